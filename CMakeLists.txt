@@ -1,0 +1,117 @@
+cmake_minimum_required(VERSION 3.18)
+project(cello VERSION 0.1.0 LANGUAGES CXX)
+
+# cello: cells as physical objects, with a deal.II chemoattractant field.
+# libcello_core holds the mechanics (Eigen, CGAL; never deal.II), libcello
+# the parameter bridge, the scenes and the field (deal.II), and `cello` is
+# a thin main over both.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Every dependency comes from a Debian package; name it when it is missing.
+macro(cello_require package debian)
+  find_package(${package} ${ARGN} QUIET)
+  if(NOT ${package}_FOUND)
+    message(FATAL_ERROR
+      "cello needs ${package}: install the Debian package '${debian}' "
+      "(scripts/install-dependencies installs everything).")
+  endif()
+endmacro()
+
+cello_require(Eigen3 libeigen3-dev 3.3 NO_MODULE)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+cello_require(CGAL libcgal-dev)
+cello_require(nlohmann_json nlohmann-json3-dev 3)
+cello_require(deal.II libdeal.ii-dev 9.4 HINTS /usr/share/cmake/deal.II)
+if(NOT DEAL_II_WITH_PETSC OR NOT DEAL_II_WITH_P4EST OR NOT DEAL_II_WITH_MPI)
+  message(FATAL_ERROR "cello needs deal.II with PETSc, p4est and MPI "
+                      "(Debian's libdeal.ii-dev has them)")
+endif()
+find_package(Python3 COMPONENTS Interpreter QUIET)
+set(CELLO_PYTHON /usr/bin/python3 CACHE FILEPATH
+    "Python with Debian's numpy and matplotlib (not a pyenv one)")
+
+add_compile_options(-Wall -Wextra)
+
+execute_process(
+  COMMAND git rev-parse --short HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE CELLO_GIT_REVISION
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CELLO_GIT_REVISION)
+  set(CELLO_GIT_REVISION "unknown")
+endif()
+
+# --- libcello_core: the cell module, no deal.II --------------------------
+add_library(cello_core SHARED
+  source/base/exceptions.cc
+  source/base/spelling.cc
+  source/base/parameter_schema.cc
+  source/base/parameter_values.cc
+  source/base/parameter_markdown.cc
+  source/base/prm_reader.cc
+  source/base/version.cc
+  source/geometry/surface_mesh.cc
+  source/geometry/mesh_io.cc
+  source/cells/population.cc
+  source/effects/gravity.cc
+  source/integrators/semi_implicit_euler.cc
+  source/field/none.cc
+  source/output/atomic_file.cc
+  source/output/progress_line.cc
+  source/output/statistics_table.cc
+  source/output/vtk_output.cc
+)
+target_include_directories(cello_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(cello_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+set_source_files_properties(source/base/version.cc PROPERTIES
+  COMPILE_DEFINITIONS
+  "CELLO_VERSION=\"${PROJECT_VERSION}\";CELLO_GIT_REVISION=\"${CELLO_GIT_REVISION}\"")
+
+# --- libcello: parameters through deal.II, scenes, the field -------------
+add_library(cello_lib SHARED
+  source/base/parameter_handler.cc
+  source/scenes/population_builder.cc
+  source/scenes/scene.cc
+  source/scenes/simulator.cc
+  source/app/command_line.cc
+)
+set_target_properties(cello_lib PROPERTIES OUTPUT_NAME cello)
+target_link_libraries(cello_lib PUBLIC cello_core
+                                PRIVATE nlohmann_json::nlohmann_json)
+
+# deal.II reaches only the translation units that include it.
+set(CELLO_DEAL_II_SOURCES source/base/parameter_handler.cc)
+set_source_files_properties(${CELLO_DEAL_II_SOURCES} PROPERTIES
+  COMPILE_DEFINITIONS "${DEAL_II_USER_DEFINITIONS}")
+target_include_directories(cello_lib SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
+target_link_libraries(cello_lib PRIVATE
+  $<IF:$<CONFIG:Debug>,deal.ii.g,deal.ii>)
+
+add_executable(cello source/app/cello.cc)
+target_link_libraries(cello PRIVATE cello_lib)
+
+# --- tests and benchmarks -------------------------------------------------
+# Our own switch: deal.II's CMake configuration resets BUILD_TESTING.
+option(CELLO_BUILD_TESTS "Build the ctest suite" ON)
+if(CELLO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+option(CELLO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+if(CELLO_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

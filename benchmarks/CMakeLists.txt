@@ -1,0 +1,8 @@
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(FATAL_ERROR "cello's benchmarks need Google Benchmark: install the "
+                      "Debian package 'libbenchmark-dev' (or configure with "
+                      "-DCELLO_BUILD_BENCHMARKS=OFF)")
+endif()
+add_executable(bench_mechanics bench_mechanics.cc)
+target_link_libraries(bench_mechanics PRIVATE cello_core benchmark::benchmark)

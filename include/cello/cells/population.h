@@ -1,0 +1,79 @@
+// All cell objects of a scene, as structure-of-arrays state: node arrays
+// are contiguous over the whole population, cells are ranges of nodes.
+#ifndef CELLO_CELLS_POPULATION_H
+#define CELLO_CELLS_POPULATION_H
+
+#include <cello/geometry/surface_mesh.h>
+#include <cello/geometry/vec.h>
+
+#include <string>
+#include <vector>
+
+namespace cello
+{
+  /**
+   * @brief The cells of a scene and their node state.
+   *
+   * Cell c owns nodes [first_node[c], first_node[c+1]); its facets are
+   * those of shapes[shape[c]] offset by first_node[c]. Shapes are shared
+   * by all cells made from the same mesh. Node arrays never change size
+   * during a run, so the time step allocates nothing.
+   */
+  class Population
+  {
+  public:
+    /// Registers a rest shape (a validated mesh); returns its index.
+    unsigned int
+    add_shape (SurfaceMesh shape);
+
+    /**
+     * Adds a cell of shape @p shape_index whose nodes are the shape's
+     * vertices translated by @p offset, at rest, with @p node_mass each.
+     */
+    unsigned int
+    add_cell (unsigned int shape_index,
+              const Vec3  &offset,
+              unsigned int cell_type,
+              double       node_mass);
+
+    unsigned int
+    n_cells () const
+    {
+      return static_cast<unsigned int> (shape.size ());
+    }
+    unsigned int
+    n_nodes () const
+    {
+      return static_cast<unsigned int> (positions.size ());
+    }
+    unsigned int
+    n_facets () const;
+
+    const std::vector<Facet> &
+    facets_of (unsigned int cell) const
+    {
+      return shapes[shape[cell]].facets;
+    }
+
+    double
+    volume (unsigned int cell) const;
+    Vec3
+    centroid (unsigned int cell) const;
+
+    // Per node.
+    std::vector<Vec3>   positions;  ///< µm
+    std::vector<Vec3>   velocities; ///< µm/s
+    std::vector<Vec3>   forces;     ///< pN, rebuilt every step
+    std::vector<double> masses;     ///< pN·s²/µm
+
+    // Per cell.
+    std::vector<unsigned int> first_node{0}; ///< n_cells() + 1 offsets
+    std::vector<unsigned int> shape;
+    std::vector<unsigned int> type;
+
+    std::vector<SurfaceMesh> shapes;
+    std::vector<std::string> type_names;
+  };
+} // namespace cello
+
+#endif

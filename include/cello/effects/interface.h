@@ -1,0 +1,97 @@
+// What every effect can do in the time loop. An effect is one piece of
+// physics a scene names in Scene/Effects: a force (gravity, shape memory),
+// a constraint imposed as displacements (incompressibility, substrate), or
+// an event (links made and broken). Effects that are not named are never
+// constructed.
+#ifndef CELLO_EFFECTS_INTERFACE_H
+#define CELLO_EFFECTS_INTERFACE_H
+
+#include <cello/base/plugin_registry.h>
+#include <cello/cells/population.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cello
+{
+  /// Where the time loop is when it calls an effect.
+  struct StepContext
+  {
+    double        time = 0; ///< at the start of the step, s
+    double        dt   = 0; ///< s
+    unsigned long step = 0;
+  };
+
+  /// Named scalar results, in the order they were added.
+  using Observables = std::vector<std::pair<std::string, double>>;
+
+  class Effect
+  {
+  public:
+    static constexpr const char *plugin_family = "effect";
+
+    virtual ~Effect () = default;
+
+    /// Once, before the first step, when the population exists.
+    virtual void
+    initialize (const Population &)
+    {}
+
+    /// Adds this effect's forces to population.forces.
+    virtual void
+    add_forces (Population &, const StepContext &)
+    {}
+
+    /// True for effects that impose displacements after integration.
+    virtual bool
+    is_constraint () const
+    {
+      return false;
+    }
+
+    /**
+     * Moves nodes so that the constraint holds; returns the remaining
+     * violation after the move, relative to the constraint's own scale
+     * (0 when exactly satisfied), so that the time loop can iterate
+     * coupled constraints to a tolerance.
+     */
+    virtual double
+    impose (Population &, const StepContext &)
+    {
+      return 0;
+    }
+
+    /// After the step is complete (links, aggregates, random directions).
+    virtual void
+    after_step (Population &, const StepContext &)
+    {}
+
+    /**
+     * A bound on the largest eigenvalue of the stiffness −∂F/∂x this
+     * effect adds at any node (a Gershgorin row sum), in pN/µm; 0 for
+     * forces that do not depend on positions. The integrator turns the sum
+     * over effects into its explicit stability limit.
+     */
+    virtual double
+    stiffness (const Population &) const
+    {
+      return 0;
+    }
+
+    /// Adds scalar observables (statistics.csv columns, summary.json).
+    virtual void
+    report (const Population &, Observables &) const
+    {}
+
+    /// The name the scene used; set by the factory.
+    std::string name;
+  };
+
+  using EffectRegistry = PluginRegistry<Effect>;
+} // namespace cello
+
+#define CELLO_REGISTER_EFFECT(classname, name, section, description) \
+  CELLO_REGISTER_PLUGIN (::cello::Effect, classname, name, section, description)
+
+#endif

@@ -1,0 +1,66 @@
+// The chemoattractant field seen by the cells: advanced in time by the
+// operator splitting of the time loop, evaluated in batches at the node
+// positions. The interface passes plain arrays only, so the cell module
+// never sees deal.II.
+#ifndef CELLO_FIELD_INTERFACE_H
+#define CELLO_FIELD_INTERFACE_H
+
+#include <cello/base/plugin_registry.h>
+#include <cello/cells/population.h>
+#include <cello/geometry/vec.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cello
+{
+  class Field
+  {
+  public:
+    static constexpr const char *plugin_family = "field";
+
+    virtual ~Field () = default;
+
+    /// Once, before the first step.
+    virtual void
+    initialize (const Population &)
+    {}
+
+    /// Advances the field from @p time to @p time + @p dt.
+    virtual void
+    advance (double time, double dt) = 0;
+
+    /**
+     * Concentration and gradient at each of @p points (resized to match).
+     * Batched: implementations cache point locations between calls.
+     */
+    virtual void
+    values_and_gradients (const std::vector<Vec3> &points,
+                          std::vector<double>     &values,
+                          std::vector<Vec3>       &gradients) = 0;
+
+    /**
+     * Writes the field at output number @p index into @p directory and
+     * returns the file to list in field.pvd, or "" if the field has
+     * nothing to write.
+     */
+    virtual std::string
+    write_output (const std::string &, unsigned int, double)
+    {
+      return "";
+    }
+
+    /// Scalar observables for statistics.csv and summary.json.
+    virtual void
+    report (std::vector<std::pair<std::string, double>> &) const
+    {}
+  };
+
+  using FieldRegistry = PluginRegistry<Field>;
+} // namespace cello
+
+#define CELLO_REGISTER_FIELD(classname, name, section, description) \
+  CELLO_REGISTER_PLUGIN (::cello::Field, classname, name, section, description)
+
+#endif

@@ -1,0 +1,27 @@
+// The 3D vector type of cello's mechanics.
+#ifndef CELLO_GEOMETRY_VEC_H
+#define CELLO_GEOMETRY_VEC_H
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+
+namespace cello
+{
+  /// A point or vector in µm (or a force in pN): 24 bytes, no alignment
+  /// requirement, so std::vector<Vec3> is a contiguous array of xyz.
+  using Vec3 = Eigen::Vector3d;
+
+  /// A triangle by its three node indices, counter-clockwise seen from
+  /// outside (outward normal by the right-hand rule).
+  using Facet = std::array<unsigned int, 3>;
+
+  inline Vec3
+  to_vec (const std::array<double, 3> &p)
+  {
+    return Vec3 (p[0], p[1], p[2]);
+  }
+} // namespace cello
+
+#endif

@@ -1,0 +1,27 @@
+// The Cells section: which surface mesh the cells are made of, how many,
+// where they are put, and their node masses.
+#ifndef CELLO_SCENES_POPULATION_BUILDER_H
+#define CELLO_SCENES_POPULATION_BUILDER_H
+
+#include <cello/base/parameter_schema.h>
+#include <cello/base/parameter_values.h>
+#include <cello/cells/population.h>
+
+#include <string>
+
+namespace cello
+{
+  void
+  declare_population_parameters (SectionSpec &section);
+
+  /**
+   * Builds the population from the resolved Cells section; mesh files are
+   * looked up relative to @p prm_directory. Throws InputError naming the
+   * entry when a mesh cannot be made or read.
+   */
+  Population
+  build_population (const ParameterValues &section,
+                    const std::string     &prm_directory);
+} // namespace cello
+
+#endif

@@ -1,0 +1,75 @@
+// A scene: the validated parameters of a run and everything built from
+// them — the population, the effects the scene names, the integrator and
+// the field. Loading a scene reads and checks everything (mesh files
+// included) and creates nothing on disk, so `cello --check` is a load.
+#ifndef CELLO_SCENES_SCENE_H
+#define CELLO_SCENES_SCENE_H
+
+#include <cello/base/parameter_schema.h>
+#include <cello/base/parameter_values.h>
+#include <cello/cells/population.h>
+#include <cello/effects/interface.h>
+#include <cello/field/interface.h>
+#include <cello/integrators/interface.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cello
+{
+  /// The plain settings of the Scene, Medium, Constraints and Output
+  /// sections.
+  struct SceneSettings
+  {
+    std::string              name;
+    std::string              description;
+    double                   end_time        = 0;
+    double                   time_step       = 0;
+    double                   output_interval = 0;
+    unsigned long            random_seed     = 0;
+    std::vector<std::string> effect_names;
+    std::string              integrator_name;
+    std::string              field_name;
+    double                   drag                 = 0;
+    double                   constraint_tolerance = 0;
+    unsigned int             constraint_iterations = 0;
+    std::string              output_directory;
+    bool                     write_vtk = true;
+  };
+
+
+  class Scene
+  {
+  public:
+    /**
+     * Reads @p prm_file, applies @p overrides ("Section/Entry=value"),
+     * validates every entry and builds the scene. Sections of plugins the
+     * scene does not name are skipped, each with a line in @p notes.
+     * Throws InputError on any bad input.
+     */
+    static Scene
+    load (const std::string              &prm_file,
+          const std::vector<std::string> &overrides,
+          std::vector<std::string>       &notes);
+
+    /// Every section cello declares, all plugins included.
+    static SectionSpec
+    full_schema ();
+
+    /// The explicit stability limit of the named effects, s.
+    double
+    stable_time_step () const;
+
+    std::string                          prm_file;
+    SceneSettings                        settings;
+    SectionSpec                          schema; ///< this run's sections
+    ParameterValues                      values;
+    Population                           population;
+    std::vector<std::unique_ptr<Effect>> effects;
+    std::unique_ptr<Integrator>          integrator;
+    std::unique_ptr<Field>               field;
+  };
+} // namespace cello
+
+#endif

@@ -1,0 +1,81 @@
+// The time loop of a scene (design.md, section 2):
+//   field.advance -> cell steps (forces -> unconstrained integration ->
+//   constraints as imposed displacements -> velocity adjustment) -> events
+//   -> outputs,
+// and the output contract: parameters.prm, statistics.csv, summary.json,
+// VTK files with .pvd series.
+#ifndef CELLO_SCENES_SIMULATOR_H
+#define CELLO_SCENES_SIMULATOR_H
+
+#include <cello/base/timer.h>
+#include <cello/effects/interface.h>
+#include <cello/output/statistics_table.h>
+#include <cello/output/vtk_output.h>
+#include <cello/scenes/scene.h>
+
+#include <string>
+#include <vector>
+
+namespace cello
+{
+  struct RunOptions
+  {
+    std::string output_directory; ///< empty: the scene's own
+    bool        show_progress = false;
+  };
+
+
+  class Simulator
+  {
+  public:
+    Simulator (Scene &scene, const RunOptions &options);
+
+    /// Runs the scene to its end time and writes all output. Throws
+    /// RunError when the run cannot go on (after writing summary.json with
+    /// status "failed").
+    void
+    run ();
+
+    /// The output directory of this run.
+    const std::string &
+    output_directory () const
+    {
+      return directory;
+    }
+
+    /// One mechanics step of the population (public for tests).
+    void
+    step_cells (const StepContext &context);
+
+    /// Scalar observables of the current state.
+    Observables
+    observe () const;
+
+  private:
+    void
+    prepare_output_directory ();
+    void
+    write_output (double time, unsigned long step);
+    void
+    write_summary (const std::string &status,
+                   const std::string &error,
+                   unsigned long      steps,
+                   double             time,
+                   double             wall_seconds) const;
+    void
+    check_finite (const StepContext &context) const;
+
+    Scene                &scene;
+    std::string           directory;
+    bool                  show_progress;
+    std::vector<Effect *> constraints;
+    std::vector<Vec3>     unconstrained_positions;
+    Timings               timings;
+    StatisticsTable       statistics;
+    PvdSeries             cells_series;
+    PvdSeries             field_series;
+    unsigned int          n_outputs = 0;
+  };
+} // namespace cello
+
+#endif

@@ -1,0 +1,196 @@
+#include <cello/app/command_line.h>
+#include <cello/base/exceptions.h>
+#include <cello/base/parameter_handler.h>
+#include <cello/base/spelling.h>
+#include <cello/base/version.h>
+#include <cello/scenes/scene.h>
+#include <cello/scenes/simulator.h>
+
+#include <chrono>
+#include <iomanip>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace cello
+{
+  namespace
+  {
+    const char *usage_text =
+      "usage: cello SCENE.prm [--set \"Section/Entry=value\"]... "
+      "[--output DIR] [--quiet]\n"
+      "       cello --check SCENE.prm [--set ...]...\n"
+      "       cello --print-parameters [prm|json|md]\n"
+      "       cello --help | --version\n";
+
+    const char *help_text =
+      "\n"
+      "cello simulates living cells as physical objects: closed triangulated\n"
+      "surfaces with shape memory, exact incompressibility and contacts,\n"
+      "migrating in a chemoattractant field solved with deal.II.\n"
+      "\n"
+      "  SCENE.prm            run the scene; output goes to output/<name>/\n"
+      "  --set S/E=V          override entry E of section S (repeatable)\n"
+      "  --output DIR         write the output into DIR instead\n"
+      "  --quiet              no progress line and no closing report\n"
+      "  --check              read and validate the scene (meshes included),\n"
+      "                       run nothing, write nothing\n"
+      "  --print-parameters   every entry with its default, allowed values,\n"
+      "                       unit and documentation (prm, json or md)\n"
+      "  --version            the version\n"
+      "\n"
+      "Exit status: 0 done, 1 bad input, 2 the run stopped, 3 internal "
+      "error.\n";
+
+    struct Options
+    {
+      std::string              prm_file;
+      std::vector<std::string> overrides;
+      std::string              output;
+      std::string              print_format;
+      bool                     quiet = false, check = false, help = false,
+           version = false, print = false;
+    };
+
+    Options
+    parse (const int argc, const char *const *argv)
+    {
+      const std::vector<std::string> known = {"--set",
+                                              "--output",
+                                              "--quiet",
+                                              "--check",
+                                              "--print-parameters",
+                                              "--help",
+                                              "--version"};
+      Options o;
+      for (int i = 1; i < argc; ++i)
+        {
+          const std::string arg = argv[i];
+          const auto        value_of = [&] (const std::string &option) {
+            if (arg.size () > option.size () && arg[option.size ()] == '=')
+              return arg.substr (option.size () + 1);
+            if (i + 1 >= argc)
+              throw InputError (option + " needs a value");
+            return std::string (argv[++i]);
+          };
+          const auto is = [&] (const std::string &option) {
+            return arg == option || arg.rfind (option + "=", 0) == 0;
+          };
+          if (is ("--set"))
+            o.overrides.push_back (value_of ("--set"));
+          else if (is ("--output"))
+            o.output = value_of ("--output");
+          else if (arg == "--quiet")
+            o.quiet = true;
+          else if (arg == "--check")
+            o.check = true;
+          else if (arg == "--help" || arg == "-h")
+            o.help = true;
+          else if (arg == "--version")
+            o.version = true;
+          else if (arg == "--print-parameters")
+            {
+              o.print        = true;
+              o.print_format = "prm";
+              if (i + 1 < argc && argv[i + 1][0] != '-')
+                o.print_format = argv[++i];
+            }
+          else if (arg.rfind ("--print-parameters=", 0) == 0)
+            {
+              o.print        = true;
+              o.print_format = arg.substr (19);
+            }
+          else if (!arg.empty () && arg[0] == '-')
+            throw InputError ("unknown option '" + arg + "'" +
+                              did_you_mean (arg, known) + "\n" + usage_text);
+          else if (o.prm_file.empty ())
+            o.prm_file = arg;
+          else
+            throw InputError ("more than one parameter file ('" + o.prm_file +
+                              "' and '" + arg + "')\n" + usage_text);
+        }
+      return o;
+    }
+
+    int
+    run (const Options &o, std::ostream &out, std::ostream &err)
+    {
+      if (o.help)
+        {
+          out << usage_text << help_text;
+          return exit_success;
+        }
+      if (o.version)
+        {
+          out << "cello " << version_string () << "\n";
+          return exit_success;
+        }
+      if (o.print)
+        {
+          const auto format = parse_parameter_format (o.print_format);
+          print_parameters (Scene::full_schema (), nullptr, format, out);
+          return exit_success;
+        }
+      if (o.prm_file.empty ())
+        throw InputError (std::string ("no scene given\n") + usage_text);
+
+      std::vector<std::string> notes;
+      Scene scene = Scene::load (o.prm_file, o.overrides, notes);
+      for (const auto &note : notes)
+        err << "cello: note: " << note << "\n";
+      if (o.check)
+        {
+          if (!o.quiet)
+            out << "cello: " << o.prm_file << ": scene '"
+                << scene.settings.name << "' is valid ("
+                << scene.population.n_cells () << " cells, "
+                << scene.population.n_nodes () << " nodes)\n";
+          return exit_success;
+        }
+
+      RunOptions run_options;
+      run_options.output_directory = o.output;
+      run_options.show_progress    = !o.quiet && isatty (STDOUT_FILENO);
+      Simulator  simulator (scene, run_options);
+      const auto start = std::chrono::steady_clock::now ();
+      simulator.run ();
+      if (!o.quiet)
+        out << "cello: scene '" << scene.settings.name << "' done: "
+            << scene.settings.end_time << " s simulated in " << std::fixed
+            << std::setprecision (2)
+            << std::chrono::duration<double> (std::chrono::steady_clock::now () -
+                                              start)
+                 .count ()
+            << " s; output in " << simulator.output_directory () << "/\n";
+      return exit_success;
+    }
+  } // namespace
+
+
+  int
+  run_command_line (const int          argc,
+                    const char *const *argv,
+                    std::ostream      &out,
+                    std::ostream      &err)
+  {
+    try
+      {
+        return run (parse (argc, argv), out, err);
+      }
+    catch (const InputError &e)
+      {
+        err << "cello: error: " << e.what () << "\n";
+        return exit_bad_input;
+      }
+    catch (const RunError &e)
+      {
+        err << "cello: run stopped: " << e.what () << "\n";
+        return exit_run_failed;
+      }
+    catch (const std::exception &e)
+      {
+        err << "cello: internal error: " << e.what () << "\n";
+        return exit_internal_error;
+      }
+  }
+} // namespace cello

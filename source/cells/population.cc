@@ -1,0 +1,62 @@
+#include <cello/cells/population.h>
+
+namespace cello
+{
+  unsigned int
+  Population::add_shape (SurfaceMesh mesh)
+  {
+    shapes.push_back (std::move (mesh));
+    return static_cast<unsigned int> (shapes.size () - 1);
+  }
+
+
+  unsigned int
+  Population::add_cell (const unsigned int shape_index,
+                        const Vec3        &offset,
+                        const unsigned int cell_type,
+                        const double       node_mass)
+  {
+    for (const auto &v : shapes[shape_index].vertices)
+      {
+        positions.push_back (v + offset);
+        velocities.push_back (Vec3::Zero ());
+        forces.push_back (Vec3::Zero ());
+        masses.push_back (node_mass);
+      }
+    shape.push_back (shape_index);
+    type.push_back (cell_type);
+    first_node.push_back (static_cast<unsigned int> (positions.size ()));
+    return n_cells () - 1;
+  }
+
+
+  unsigned int
+  Population::n_facets () const
+  {
+    unsigned int n = 0;
+    for (unsigned int c = 0; c < n_cells (); ++c)
+      n += static_cast<unsigned int> (facets_of (c).size ());
+    return n;
+  }
+
+
+  double
+  Population::volume (const unsigned int cell) const
+  {
+    const Vec3 *x          = positions.data () + first_node[cell];
+    double      six_volume = 0;
+    for (const auto &f : facets_of (cell))
+      six_volume += x[f[0]].dot (x[f[1]].cross (x[f[2]]));
+    return six_volume / 6.0;
+  }
+
+
+  Vec3
+  Population::centroid (const unsigned int cell) const
+  {
+    Vec3 c = Vec3::Zero ();
+    for (unsigned int i = first_node[cell]; i < first_node[cell + 1]; ++i)
+      c += positions[i];
+    return c / static_cast<double> (first_node[cell + 1] - first_node[cell]);
+  }
+} // namespace cello

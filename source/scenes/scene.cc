@@ -1,0 +1,327 @@
+#include <cello/base/exceptions.h>
+#include <cello/base/parameter_handler.h>
+#include <cello/base/prm_reader.h>
+#include <cello/geometry/mesh_io.h>
+#include <cello/scenes/population_builder.h>
+#include <cello/scenes/scene.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace cello
+{
+  namespace
+  {
+    template <typename Interface>
+    std::vector<std::string>
+    plugin_names ()
+    {
+      return PluginRegistry<Interface>::instance ().names ();
+    }
+
+    void
+    declare_core (SectionSpec &schema)
+    {
+      SectionSpec &scene = schema.enter ("Scene");
+      scene.declare ("Name",
+                     "demo",
+                     Pattern::text (),
+                     "",
+                     "Name of the scene; the default output directory is "
+                     "output/<Name>.");
+      scene.declare ("Description",
+                     "",
+                     Pattern::text (),
+                     "",
+                     "One line on what the scene shows (copied to "
+                     "summary.json).");
+      scene.declare ("End time",
+                     "1",
+                     Pattern::real (0),
+                     "s",
+                     "Simulated time at which the run stops.");
+      scene.declare ("Time step",
+                     "1e-3",
+                     Pattern::real (0),
+                     "s",
+                     "Time step of the cell mechanics; must be positive and "
+                     "below the explicit stability limit of the effects.");
+      scene.declare ("Output interval",
+                     "0.1",
+                     Pattern::real (0),
+                     "s",
+                     "Simulated time between two outputs (VTK files and "
+                     "statistics rows); 0 writes only the first and last "
+                     "state.");
+      scene.declare ("Random seed",
+                     "1",
+                     Pattern::integer (0),
+                     "",
+                     "Seed of every random stream of the run: the same seed "
+                     "gives the same run.");
+      scene.declare ("Effects",
+                     "",
+                     Pattern::multiple_selection (plugin_names<Effect> ()),
+                     "",
+                     "The physics of the scene, a comma-separated list of "
+                     "effect names. Only these are built and run, and only "
+                     "their sections are read.");
+      scene.declare ("Integrator",
+                     "semi-implicit Euler",
+                     Pattern::selection (plugin_names<Integrator> ()),
+                     "",
+                     "Time integrator of the node equations.");
+
+      SectionSpec &medium = schema.enter ("Medium");
+      medium.declare ("Drag coefficient",
+                      "0.01",
+                      Pattern::real (0),
+                      "pN·s/µm",
+                      "Viscous drag γ of the medium on each node: the force "
+                      "−γ v. 0 means no medium.");
+
+      SectionSpec &constraints = schema.enter ("Constraints");
+      constraints.declare ("Tolerance",
+                           "1e-12",
+                           Pattern::real (0),
+                           "",
+                           "Relative residual at which coupled constraints "
+                           "(volume, substrate, fixed nodes) count as met.");
+      constraints.declare ("Maximum iterations",
+                           "50",
+                           Pattern::integer (1, 100000),
+                           "",
+                           "Iterations over the constraints allowed per step "
+                           "before the run stops with an error.");
+
+      SectionSpec &field = schema.enter ("Field");
+      field.declare ("Type",
+                     "none",
+                     Pattern::selection (plugin_names<Field> ()),
+                     "",
+                     "The chemoattractant field: only the chosen field is "
+                     "built and its section read.");
+
+      SectionSpec &output = schema.enter ("Output");
+      output.declare ("Directory",
+                      "",
+                      Pattern::text (),
+                      "",
+                      "Where the run writes its files; empty means "
+                      "output/<Scene/Name>. The --output option overrides "
+                      "it.");
+      output.declare ("VTK",
+                      "true",
+                      Pattern::boolean (),
+                      "",
+                      "Write cell surfaces (and the field) as VTK for "
+                      "ParaView at every output time.");
+
+      declare_population_parameters (schema.enter ("Cells"));
+    }
+
+    template <typename Interface>
+    void
+    declare_plugin (SectionSpec &schema, const std::string &name)
+    {
+      const auto &plugin = PluginRegistry<Interface>::instance ().get (name, "");
+      if (!plugin.section.empty ())
+        plugin.declare_parameters (schema.enter_path (plugin.section));
+    }
+
+    template <typename Interface>
+    void
+    declare_all_plugins (SectionSpec &schema)
+    {
+      for (const auto &[name, plugin] : PluginRegistry<Interface>::instance ().all ())
+        if (!plugin.section.empty ())
+          plugin.declare_parameters (schema.enter_path (plugin.section));
+    }
+
+    // Why a section of a registered but unnamed plugin may be skipped.
+    std::string
+    unused_plugin_section (const std::string &path)
+    {
+      for (const auto &[name, plugin] : EffectRegistry::instance ().all ())
+        if (plugin.section == path)
+          return "effect '" + name + "' is not in Scene/Effects";
+      for (const auto &[name, plugin] : FieldRegistry::instance ().all ())
+        if (plugin.section == path)
+          return "Field/Type is not '" + name + "'";
+      for (const auto &[name, plugin] : IntegratorRegistry::instance ().all ())
+        if (plugin.section == path)
+          return "Scene/Integrator is not '" + name + "'";
+      return "";
+    }
+
+    // The value a selection entry takes, checked against the registry
+    // before the schema that depends on it is built.
+    template <typename Interface>
+    std::vector<std::string>
+    chosen_plugins (const std::vector<Assignment> &assignments,
+                    const std::string             &path,
+                    const std::string             &fallback,
+                    const bool                     several)
+    {
+      ValueOrigin       origin;
+      const std::string value = last_value (assignments, path, fallback, &origin);
+      const std::string where =
+        (origin.file.empty () ? std::string ("default") : origin.describe ()) +
+        ": entry '" + path + "': ";
+      std::vector<std::string> names;
+      std::stringstream        items (value);
+      std::string              item;
+      while (std::getline (items, item, several ? ',' : '\n'))
+        {
+          item.erase (0, item.find_first_not_of (" \t"));
+          item.erase (item.find_last_not_of (" \t") + 1);
+          if (item.empty () && several)
+            continue;
+          PluginRegistry<Interface>::instance ().get (item, where);
+          if (std::find (names.begin (), names.end (), item) != names.end ())
+            throw InputError (where + "'" + item + "' is named twice");
+          names.push_back (item);
+        }
+      if (!several && names.empty ())
+        PluginRegistry<Interface>::instance ().get ("", where);
+      return names;
+    }
+
+    std::string
+    directory_of (const std::string &file)
+    {
+      const auto slash = file.find_last_of ('/');
+      return slash == std::string::npos ? "" : file.substr (0, slash + 1);
+    }
+
+    SceneSettings
+    read_settings (const ParameterValues &values)
+    {
+      SceneSettings s;
+      const auto    scene = values.section ("Scene");
+      s.name              = scene.get ("Name");
+      s.description       = scene.get ("Description");
+      s.end_time          = scene.get_double ("End time");
+      s.time_step         = scene.get_double ("Time step");
+      s.output_interval   = scene.get_double ("Output interval");
+      s.random_seed       = static_cast<unsigned long> (scene.get_integer ("Random seed"));
+      s.effect_names      = scene.get_list ("Effects");
+      s.integrator_name   = scene.get ("Integrator");
+      s.field_name        = values.get ("Field/Type");
+      s.drag              = values.get_double ("Medium/Drag coefficient");
+      s.constraint_tolerance  = values.get_double ("Constraints/Tolerance");
+      s.constraint_iterations = static_cast<unsigned int> (
+        values.get_integer ("Constraints/Maximum iterations"));
+      s.output_directory = values.get ("Output/Directory");
+      s.write_vtk        = values.get_bool ("Output/VTK");
+
+      if (s.name.empty () || s.name.find ('/') != std::string::npos)
+        scene.fail ("Name", "must be a non-empty name without '/'");
+      if (!(s.time_step > 0))
+        scene.fail ("Time step", "must be positive");
+      if (s.time_step > s.end_time && s.end_time > 0)
+        scene.fail ("Time step",
+                    "is longer than Scene/End time = " +
+                      scene.get ("End time") + "; shorten it");
+      if (s.output_directory.empty ())
+        s.output_directory = "output/" + s.name;
+      return s;
+    }
+  } // namespace
+
+
+  SectionSpec
+  Scene::full_schema ()
+  {
+    SectionSpec schema;
+    declare_core (schema);
+    declare_all_plugins<Effect> (schema);
+    declare_all_plugins<Integrator> (schema);
+    declare_all_plugins<Field> (schema);
+    return schema;
+  }
+
+
+  Scene
+  Scene::load (const std::string              &prm_file,
+               const std::vector<std::string> &overrides,
+               std::vector<std::string>       &notes)
+  {
+    std::vector<Assignment> assignments = read_prm_file (prm_file);
+    for (const auto &text : overrides)
+      assignments.push_back (parse_override (text));
+
+    // What the scene names decides which sections exist.
+    const auto effect_names =
+      chosen_plugins<Effect> (assignments, "Scene/Effects", "", true);
+    const auto integrator_name = chosen_plugins<Integrator> (
+      assignments, "Scene/Integrator", "semi-implicit Euler", false);
+    const auto field_name =
+      chosen_plugins<Field> (assignments, "Field/Type", "none", false);
+
+    Scene scene;
+    scene.prm_file = prm_file;
+    declare_core (scene.schema);
+    for (const auto &name : effect_names)
+      declare_plugin<Effect> (scene.schema, name);
+    declare_plugin<Integrator> (scene.schema, integrator_name.front ());
+    declare_plugin<Field> (scene.schema, field_name.front ());
+
+    scene.values =
+      resolve_parameters (scene.schema, assignments, unused_plugin_section, notes);
+    scene.settings = read_settings (scene.values);
+
+    scene.population = build_population (scene.values.section ("Cells"),
+                                         directory_of (prm_file));
+
+    const auto create = [&] (const auto &registry, const std::string &name) {
+      const auto &plugin = registry.get (name, "");
+      auto object = plugin.create (plugin.section.empty () ?
+                                     scene.values.section ("") :
+                                     scene.values.section (plugin.section));
+      return object;
+    };
+    for (const auto &name : effect_names)
+      {
+        scene.effects.push_back (create (EffectRegistry::instance (), name));
+        scene.effects.back ()->name = name;
+      }
+    scene.integrator =
+      create (IntegratorRegistry::instance (), integrator_name.front ());
+    scene.field = create (FieldRegistry::instance (), field_name.front ());
+
+    for (auto &effect : scene.effects)
+      effect->initialize (scene.population);
+    scene.field->initialize (scene.population);
+
+    const double limit = scene.stable_time_step ();
+    if (scene.settings.time_step > limit)
+      {
+        std::ostringstream allowed;
+        allowed.precision (3);
+        allowed << limit;
+        scene.values.fail ("Scene/Time step",
+                           "is above the explicit stability limit " +
+                             allowed.str () +
+                             " s of the named effects with this integrator; "
+                             "set Scene/Time step <= " + allowed.str ());
+      }
+    return scene;
+  }
+
+
+  double
+  Scene::stable_time_step () const
+  {
+    double stiffness = 0;
+    for (const auto &effect : effects)
+      stiffness += effect->stiffness (population);
+    const double min_mass =
+      population.masses.empty () ?
+        1.0 :
+        *std::min_element (population.masses.begin (), population.masses.end ());
+    return integrator->stable_time_step (stiffness, min_mass, settings.drag);
+  }
+} // namespace cello

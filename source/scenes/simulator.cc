@@ -1,0 +1,316 @@
+#include <cello/base/exceptions.h>
+#include <cello/base/parameter_handler.h>
+#include <cello/base/version.h>
+#include <cello/output/atomic_file.h>
+#include <cello/output/progress_line.h>
+#include <cello/scenes/simulator.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace cello
+{
+  Simulator::Simulator (Scene &scene, const RunOptions &options)
+    : scene (scene)
+    , directory (options.output_directory.empty () ?
+                   scene.settings.output_directory :
+                   options.output_directory)
+    , show_progress (options.show_progress)
+  {
+    for (auto &effect : scene.effects)
+      if (effect->is_constraint ())
+        constraints.push_back (effect.get ());
+    unconstrained_positions.resize (scene.population.n_nodes ());
+  }
+
+
+  void
+  Simulator::step_cells (const StepContext &context)
+  {
+    Population &p = scene.population;
+    for (auto &f : p.forces)
+      f.setZero ();
+    for (auto &effect : scene.effects)
+      {
+        ScopedTimer timer (timings, "forces/" + effect->name);
+        effect->add_forces (p, context);
+      }
+    {
+      ScopedTimer timer (timings, "integration");
+      scene.integrator->advance (p, context.dt, scene.settings.drag);
+    }
+    if (!constraints.empty ())
+      {
+        ScopedTimer timer (timings, "constraints");
+        unconstrained_positions = p.positions;
+        double       residual   = 0;
+        unsigned int iteration  = 0;
+        const Effect *worst     = nullptr;
+        do
+          {
+            residual = 0;
+            for (Effect *constraint : constraints)
+              {
+                const double r = constraint->impose (p, context);
+                if (r >= residual)
+                  {
+                    residual = r;
+                    worst    = constraint;
+                  }
+              }
+            ++iteration;
+          }
+        while (residual > scene.settings.constraint_tolerance &&
+               iteration < scene.settings.constraint_iterations);
+        if (residual > scene.settings.constraint_tolerance)
+          {
+            std::ostringstream message;
+            message << "step " << context.step << " (t = " << context.time
+                    << " s): the constraints did not converge in "
+                    << iteration << " iterations (residual " << residual
+                    << " of '" << worst->name << "', tolerance "
+                    << scene.settings.constraint_tolerance
+                    << "); shorten Scene/Time step or raise "
+                       "Constraints/Maximum iterations";
+            throw RunError (message.str ());
+          }
+        // The imposed displacements become part of the velocity.
+        const double inverse_dt = 1.0 / context.dt;
+        for (unsigned int i = 0; i < p.n_nodes (); ++i)
+          p.velocities[i] +=
+            (p.positions[i] - unconstrained_positions[i]) * inverse_dt;
+      }
+    for (auto &effect : scene.effects)
+      effect->after_step (p, context);
+    check_finite (context);
+  }
+
+
+  void
+  Simulator::check_finite (const StepContext &context) const
+  {
+    const Population &p   = scene.population;
+    bool              bad = false;
+    for (unsigned int i = 0; i < p.n_nodes (); ++i)
+      bad = bad || !p.positions[i].allFinite () || !p.velocities[i].allFinite ();
+    if (!bad)
+      return;
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+        if (!p.positions[i].allFinite () || !p.velocities[i].allFinite ())
+          {
+            std::ostringstream message;
+            message << "step " << context.step << " (t = " << context.time
+                    << " s): node " << i - p.first_node[c] << " of cell " << c
+                    << " has a non-finite position or velocity; the time step "
+                       "is probably too long for the forces";
+            throw RunError (message.str ());
+          }
+  }
+
+
+  Observables
+  Simulator::observe () const
+  {
+    const Population &p = scene.population;
+    Observables       o;
+    Vec3              mean_centroid = Vec3::Zero ();
+    Vec3              mean_velocity = Vec3::Zero ();
+    double            speed = 0, kinetic = 0, volume = 0;
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      {
+        mean_centroid += p.centroid (c);
+        volume += p.volume (c);
+      }
+    for (unsigned int i = 0; i < p.n_nodes (); ++i)
+      {
+        mean_velocity += p.velocities[i];
+        speed += p.velocities[i].norm ();
+        kinetic += 0.5 * p.masses[i] * p.velocities[i].squaredNorm ();
+      }
+    const double n_cells = std::max (1u, p.n_cells ());
+    const double n_nodes = std::max (1u, p.n_nodes ());
+    mean_centroid /= n_cells;
+    mean_velocity /= n_nodes;
+    o.emplace_back ("mean_centroid_x", mean_centroid[0]);
+    o.emplace_back ("mean_centroid_y", mean_centroid[1]);
+    o.emplace_back ("mean_centroid_z", mean_centroid[2]);
+    o.emplace_back ("mean_velocity_x", mean_velocity[0]);
+    o.emplace_back ("mean_velocity_y", mean_velocity[1]);
+    o.emplace_back ("mean_velocity_z", mean_velocity[2]);
+    o.emplace_back ("mean_node_speed", speed / n_nodes);
+    o.emplace_back ("kinetic_energy", kinetic);
+    o.emplace_back ("total_volume", volume);
+    for (const auto &effect : scene.effects)
+      effect->report (p, o);
+    scene.field->report (o);
+    return o;
+  }
+
+
+  void
+  Simulator::prepare_output_directory ()
+  {
+    namespace fs = std::filesystem;
+    std::error_code error;
+    fs::create_directories (fs::path (directory) / "vtk", error);
+    if (error)
+      throw RunError ("cannot create output directory '" + directory +
+                      "': " + error.message ());
+    // Files of an earlier run in the same place would mix with this one.
+    for (const auto &entry : fs::directory_iterator (fs::path (directory) / "vtk"))
+      {
+        const std::string name = entry.path ().filename ().string ();
+        if (name.rfind ("cells_", 0) == 0 || name.rfind ("field_", 0) == 0)
+          fs::remove (entry.path ());
+      }
+    for (const char *stale : {"cells.pvd", "field.pvd", "summary.json"})
+      fs::remove (fs::path (directory) / stale, error);
+
+    std::ostringstream prm;
+    print_parameters (scene.schema, &scene.values, ParameterFormat::prm, prm);
+    write_file_atomically (directory + "/parameters.prm", prm.str ());
+  }
+
+
+  void
+  Simulator::write_output (const double time, const unsigned long step)
+  {
+    ScopedTimer timer (timings, "output");
+    StatisticsTable::Row row{{"time", time}, {"step", double (step)}};
+    for (const auto &item : observe ())
+      row.push_back (item);
+    statistics.add_row (row);
+    statistics.write (directory + "/statistics.csv");
+
+    if (scene.settings.write_vtk)
+      {
+        std::ostringstream name;
+        name << "vtk/cells_" << std::setw (5) << std::setfill ('0') << n_outputs
+             << ".vtp";
+        write_cells_vtp (scene.population, directory + "/" + name.str ());
+        cells_series.add (time, name.str ());
+        cells_series.write (directory + "/cells.pvd");
+
+        const std::string field_file =
+          scene.field->write_output (directory + "/vtk", n_outputs, time);
+        if (!field_file.empty ())
+          {
+            field_series.add (time, "vtk/" + field_file);
+            field_series.write (directory + "/field.pvd");
+          }
+      }
+    ++n_outputs;
+  }
+
+
+  void
+  Simulator::write_summary (const std::string &status,
+                            const std::string &error,
+                            const unsigned long steps,
+                            const double        time,
+                            const double        wall_seconds) const
+  {
+    const SceneSettings &s = scene.settings;
+    nlohmann::ordered_json summary;
+    summary["scene"]          = s.name;
+    summary["description"]    = s.description;
+    summary["status"]         = status;
+    if (!error.empty ())
+      summary["error"] = error;
+    summary["cello version"]  = version_string ();
+    summary["parameter file"] = scene.prm_file;
+    summary["effects"]        = s.effect_names;
+    summary["integrator"]     = s.integrator_name;
+    summary["field"]          = s.field_name;
+    summary["cells"]          = scene.population.n_cells ();
+    summary["nodes"]          = scene.population.n_nodes ();
+    summary["steps"]          = steps;
+    summary["time step"]      = s.time_step;
+    summary["simulated time"] = time;
+    summary["wall time"]      = wall_seconds;
+    nlohmann::ordered_json parts = nlohmann::ordered_json::object ();
+    for (const auto &[name, seconds] : timings.all ())
+      parts[name] = seconds;
+    summary["timings"] = parts;
+    nlohmann::ordered_json observables = nlohmann::ordered_json::object ();
+    for (const auto &[name, value] : observe ())
+      observables[name] = value;
+    summary["observables"] = observables;
+    write_file_atomically (directory + "/summary.json", summary.dump (2) + "\n");
+  }
+
+
+  void
+  Simulator::run ()
+  {
+    const auto           start = Timings::Clock::now ();
+    const SceneSettings &s     = scene.settings;
+    {
+      ScopedTimer timer (timings, "output");
+      prepare_output_directory ();
+    }
+
+    // A short last step lands exactly on the end time.
+    const double        dt = s.time_step;
+    const unsigned long n_steps =
+      s.end_time > 0 ?
+        static_cast<unsigned long> (std::ceil (s.end_time / dt - 1e-9)) :
+        0;
+    double next_output = s.output_interval;
+    double time        = 0;
+    write_output (0, 0);
+
+    ProgressLine  progress (show_progress, s.end_time);
+    unsigned long step = 0;
+    try
+      {
+        for (step = 1; step <= n_steps; ++step)
+          {
+            StepContext context;
+            context.time = time;
+            context.step = step;
+            context.dt   = (step == n_steps) ? s.end_time - time : dt;
+            {
+              ScopedTimer timer (timings, "field");
+              scene.field->advance (time, context.dt);
+            }
+            step_cells (context);
+            time = (step == n_steps) ? s.end_time : step * dt;
+
+            const bool last = (step == n_steps);
+            if (last || (s.output_interval > 0 &&
+                         time >= next_output - 1e-9 * dt))
+              {
+                write_output (time, step);
+                while (s.output_interval > 0 && next_output <= time + 1e-9 * dt)
+                  next_output += s.output_interval;
+              }
+            progress.update (time);
+          }
+      }
+    catch (const RunError &e)
+      {
+        progress.finish ();
+        write_summary ("failed",
+                       e.what (),
+                       step,
+                       time,
+                       std::chrono::duration<double> (Timings::Clock::now () -
+                                                      start)
+                         .count ());
+        throw;
+      }
+    progress.finish ();
+    write_summary (
+      "completed",
+      "",
+      n_steps,
+      time,
+      std::chrono::duration<double> (Timings::Clock::now () - start).count ());
+  }
+} // namespace cello

@@ -1,0 +1,68 @@
+find_package(GTest QUIET)
+if(NOT GTest_FOUND)
+  message(FATAL_ERROR "cello's tests need GoogleTest: install the Debian "
+                      "package 'libgtest-dev'")
+endif()
+include(GoogleTest)
+
+# --- unit tests (label unit) ---------------------------------------------
+file(GLOB CELLO_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
+add_executable(cello_unit_tests ${CELLO_UNIT_SOURCES})
+target_link_libraries(cello_unit_tests PRIVATE cello_lib GTest::gtest_main)
+target_compile_definitions(cello_unit_tests PRIVATE
+  CELLO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(cello_unit_tests
+  PROPERTIES LABELS unit
+  DISCOVERY_TIMEOUT 60)
+
+set(CELLO_EXE $<TARGET_FILE:cello>)
+set(PY ${CELLO_PYTHON})
+
+# --- scene tests (label scene): a prm and the summary values it must give -
+file(GLOB CELLO_SCENE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.prm)
+foreach(prm ${CELLO_SCENE_TESTS})
+  get_filename_component(name ${prm} NAME_WE)
+  add_test(NAME scene.${name}
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/check_scene.py
+            --cello ${CELLO_EXE} --prm ${prm}
+            --expected ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${name}.expected.json
+            --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/${name})
+  set_tests_properties(scene.${name} PROPERTIES LABELS scene)
+endforeach()
+
+# --- every shipped scene passes --check ----------------------------------
+file(GLOB_RECURSE CELLO_SHIPPED_PRMS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/prms/*.prm)
+foreach(prm ${CELLO_SHIPPED_PRMS})
+  file(RELATIVE_PATH name ${CMAKE_SOURCE_DIR}/prms ${prm})
+  add_test(NAME check.prms/${name} COMMAND ${CELLO_EXE} --check --quiet ${prm})
+  set_tests_properties(check.prms/${name} PROPERTIES LABELS scene)
+endforeach()
+
+# --- the default run writes the whole output contract --------------------
+add_test(NAME output_contract.demo
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_contract.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/demo)
+set_tests_properties(output_contract.demo PROPERTIES LABELS scene)
+
+# --- doc/parameters.md is what the program prints ------------------------
+add_test(NAME doc.parameters_md_is_current
+  COMMAND ${CMAKE_COMMAND} -DCELLO=${CELLO_EXE}
+          -DEXPECTED=${CMAKE_SOURCE_DIR}/doc/parameters.md
+          -DACTUAL=${CMAKE_CURRENT_BINARY_DIR}/parameters.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_parameters_md.cmake)
+set_tests_properties(doc.parameters_md_is_current PROPERTIES LABELS unit)
+
+# --- bad input: exit status and message (label unit) ---------------------
+# cello_bad_input(NAME FRAGMENT ARGS...): cello ARGS must exit with status 1,
+# print FRAGMENT on stderr and create no output directory.
+function(cello_bad_input name fragment)
+  add_test(NAME bad_input.${name}
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.py
+            --status 1 --fragment ${fragment}
+            --output ${CMAKE_CURRENT_BINARY_DIR}/bad-input-output/${name}
+            -- ${CELLO_EXE} ${ARGN})
+  set_tests_properties(bad_input.${name} PROPERTIES LABELS unit)
+endfunction()
+set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.cmake)
