@@ -11,7 +11,7 @@ namespace
   make_population (const unsigned int n_cells, const unsigned int level)
   {
     cello::Population p;
-    const auto shape = p.add_shape (cello::make_icosphere (level, 5.0));
+    const auto        shape = p.add_shape (cello::make_icosphere (level, 5.0));
     for (unsigned int c = 0; c < n_cells; ++c)
       p.add_cell (shape, cello::Vec3 (12.0 * c, 0, 5), 0, 1e-7);
     return p;
@@ -29,8 +29,8 @@ namespace
   void
   gravity_and_euler (benchmark::State &state)
   {
-    auto population = make_population (
-      static_cast<unsigned int> (state.range (0)), 2);
+    auto population =
+      make_population (static_cast<unsigned int> (state.range (0)), 2);
     auto gravity = cello::EffectRegistry::instance ()
                      .get ("gravity", "")
                      .create (values_with ("Acceleration", "0, 0, -9.81e6"));

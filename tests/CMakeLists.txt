@@ -43,7 +43,15 @@ add_test(NAME output_contract.demo
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_contract.py
           --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm
           --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/demo)
-set_tests_properties(output_contract.demo PROPERTIES LABELS scene)
+set_tests_properties(output_contract.demo PROPERTIES LABELS scene
+  FIXTURES_SETUP demo_output)
+add_test(NAME postprocess.plot_statistics
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_png.py
+          ${CMAKE_CURRENT_BINARY_DIR}/contract-output/demo/statistics.png --
+          ${PY} ${CMAKE_SOURCE_DIR}/postprocess/plot_statistics.py
+          ${CMAKE_CURRENT_BINARY_DIR}/contract-output/demo)
+set_tests_properties(postprocess.plot_statistics PROPERTIES LABELS scene
+  FIXTURES_REQUIRED demo_output)
 
 # --- doc/parameters.md is what the program prints ------------------------
 add_test(NAME doc.parameters_md_is_current

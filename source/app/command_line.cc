@@ -6,10 +6,11 @@
 #include <cello/scenes/scene.h>
 #include <cello/scenes/simulator.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <iomanip>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace cello
@@ -48,8 +49,8 @@ namespace cello
       std::vector<std::string> overrides;
       std::string              output;
       std::string              print_format;
-      bool                     quiet = false, check = false, help = false,
-           version = false, print = false;
+      bool quiet = false, check = false, help = false, version = false,
+           print = false;
     };
 
     Options
@@ -62,10 +63,10 @@ namespace cello
                                               "--print-parameters",
                                               "--help",
                                               "--version"};
-      Options o;
+      Options                        o;
       for (int i = 1; i < argc; ++i)
         {
-          const std::string arg = argv[i];
+          const std::string arg      = argv[i];
           const auto        value_of = [&] (const std::string &option) {
             if (arg.size () > option.size () && arg[option.size ()] == '=')
               return arg.substr (option.size () + 1);
@@ -141,9 +142,8 @@ namespace cello
       if (o.check)
         {
           if (!o.quiet)
-            out << "cello: " << o.prm_file << ": scene '"
-                << scene.settings.name << "' is valid ("
-                << scene.population.n_cells () << " cells, "
+            out << "cello: " << o.prm_file << ": scene '" << scene.settings.name
+                << "' is valid (" << scene.population.n_cells () << " cells, "
                 << scene.population.n_nodes () << " nodes)\n";
           return exit_success;
         }
@@ -155,11 +155,11 @@ namespace cello
       const auto start = std::chrono::steady_clock::now ();
       simulator.run ();
       if (!o.quiet)
-        out << "cello: scene '" << scene.settings.name << "' done: "
-            << scene.settings.end_time << " s simulated in " << std::fixed
-            << std::setprecision (2)
-            << std::chrono::duration<double> (std::chrono::steady_clock::now () -
-                                              start)
+        out << "cello: scene '" << scene.settings.name
+            << "' done: " << scene.settings.end_time << " s simulated in "
+            << std::fixed << std::setprecision (2)
+            << std::chrono::duration<double> (
+                 std::chrono::steady_clock::now () - start)
                  .count ()
             << " s; output in " << simulator.output_directory () << "/\n";
       return exit_success;

@@ -54,9 +54,9 @@ namespace cello
     std::string
     documentation_with_unit (const EntrySpec &entry)
     {
-      return entry.unit.empty () ?
-               entry.documentation :
-               entry.documentation + " [" + entry.unit + "]";
+      return entry.unit.empty ()
+               ? entry.documentation
+               : entry.documentation + " [" + entry.unit + "]";
     }
 
     void
@@ -76,10 +76,10 @@ namespace cello
     }
 
     void
-    collect (const SectionSpec        &section,
-             dealii::ParameterHandler &prm,
-             const std::string        &prefix,
-             ParameterValues          &values,
+    collect (const SectionSpec                        &section,
+             dealii::ParameterHandler                 &prm,
+             const std::string                        &prefix,
+             ParameterValues                          &values,
              const std::map<std::string, ValueOrigin> &origins)
     {
       for (const auto &entry : section.entries ())
@@ -139,7 +139,7 @@ namespace cello
     std::set<std::string>              noted;
     for (const auto &a : assignments)
       {
-        const std::string where = a.origin.describe () + ": ";
+        const std::string  where   = a.origin.describe () + ": ";
         const SectionSpec *section = &schema;
         std::string        section_path;
         bool               skip = false;
@@ -168,10 +168,10 @@ namespace cello
                 throw InputError (
                   at_section + "unknown section '" + path + "'" +
                   did_you_mean (name, section->section_names ()) +
-                  (section->section_names ().empty () ?
-                     std::string ("; this place has no subsections") :
-                     "; known sections here: " +
-                       quoted_list (section->section_names ())));
+                  (section->section_names ().empty ()
+                     ? std::string ("; this place has no subsections")
+                     : "; known sections here: " +
+                         quoted_list (section->section_names ())));
               }
             section      = sub;
             section_path = path;
@@ -183,8 +183,8 @@ namespace cello
         if (entry == nullptr)
           throw InputError (
             where + "unknown entry '" + a.entry + "' in section '" +
-            (section_path.empty () ? std::string ("(top level)") :
-                                     section_path) +
+            (section_path.empty () ? std::string ("(top level)")
+                                   : section_path) +
             "'" + did_you_mean (a.entry, section->entry_names ()) +
             "; known entries: " + quoted_list (section->entry_names ()));
 
@@ -258,9 +258,9 @@ namespace cello
           for (std::size_t i = 0; i + 1 < parts.size (); ++i)
             prm.leave_subsection ();
         }
-    const auto style = (format == ParameterFormat::json) ?
-                         dealii::ParameterHandler::JSON :
-                         dealii::ParameterHandler::PRM;
+    const auto style = (format == ParameterFormat::json)
+                         ? dealii::ParameterHandler::JSON
+                         : dealii::ParameterHandler::PRM;
     prm.print_parameters (out,
                           static_cast<dealii::ParameterHandler::OutputStyle> (
                             style |

@@ -123,13 +123,13 @@ namespace cello
         case Kind::real_list:
           {
             std::string count =
-              (min_items == max_items) ?
-                std::to_string (min_items) :
-                std::to_string (min_items) + " to " +
-                  (max_items >= static_cast<unsigned int> (
-                                  std::numeric_limits<int>::max ()) ?
-                     std::string ("any number of") :
-                     std::to_string (max_items));
+              (min_items == max_items)
+                ? std::to_string (min_items)
+                : std::to_string (min_items) + " to " +
+                    (max_items >= static_cast<unsigned int> (
+                                    std::numeric_limits<int>::max ())
+                       ? std::string ("any number of")
+                       : std::to_string (max_items));
             return count + " comma-separated real numbers in " +
                    interval (lower, upper);
           }

@@ -151,13 +151,14 @@ namespace cello
 
 
   void
-  ParameterValues::fail (const std::string &entry, const std::string &what) const
+  ParameterValues::fail (const std::string &entry,
+                         const std::string &what) const
   {
     const ValueOrigin &where = origin (entry);
     const std::string  value = has (entry) ? get (entry) : std::string ();
-    const std::string  place =
-      where.file.empty () ? std::string ("(default value) ") :
-                             where.describe () + ": ";
+    const std::string  place = where.file.empty ()
+                                 ? std::string ("(default value) ")
+                                 : where.describe () + ": ";
     throw InputError (place + "entry '" + path (entry) + "' = '" + value +
                       "': " + what);
   }

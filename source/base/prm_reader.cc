@@ -62,8 +62,8 @@ namespace cello
       in.seekg (0, std::ios::beg);
 
       const std::size_t outer_depth = sections.size ();
-      std::string               raw;
-      unsigned int              line_number = 0;
+      std::string       raw;
+      unsigned int      line_number = 0;
       while (std::getline (in, raw))
         {
           ++line_number;
@@ -108,16 +108,17 @@ namespace cello
             {
               const std::string rest  = line.substr (3);
               const auto        equal = rest.find ('=');
-              if (equal == std::string::npos || trim (rest.substr (0, equal)).empty ())
+              if (equal == std::string::npos ||
+                  trim (rest.substr (0, equal)).empty ())
                 throw InputError (location_prefix (filename, first_line) +
                                   "expected 'set <entry> = <value>', got '" +
                                   line + "'");
               Assignment a;
               a.sections      = sections;
               a.section_lines = opened_at;
-              a.entry    = trim (rest.substr (0, equal));
-              a.value    = trim (rest.substr (equal + 1));
-              a.origin   = {filename, first_line};
+              a.entry         = trim (rest.substr (0, equal));
+              a.value         = trim (rest.substr (equal + 1));
+              a.origin        = {filename, first_line};
               out.push_back (std::move (a));
             }
           else if (starts_with_word (line, "include"))
@@ -176,14 +177,14 @@ namespace cello
     if (equal == std::string::npos)
       throw bad ();
     Assignment  a;
-    std::string path = trim (text.substr (0, equal));
-    a.value          = trim (text.substr (equal + 1));
-    a.origin         = {"--set " + text, 0};
+    std::string path             = trim (text.substr (0, equal));
+    a.value                      = trim (text.substr (equal + 1));
+    a.origin                     = {"--set " + text, 0};
     std::string::size_type start = 0;
     while (true)
       {
-        const auto slash = path.find ('/', start);
-        const std::string part = trim (path.substr (start, slash - start));
+        const auto        slash = path.find ('/', start);
+        const std::string part  = trim (path.substr (start, slash - start));
         if (part.empty ())
           throw bad ();
         if (slash == std::string::npos)

@@ -16,9 +16,9 @@ namespace cello
         current[0] = i;
         for (unsigned int j = 1; j <= b.size (); ++j)
           {
-            const bool same = std::tolower (static_cast<unsigned char> (
-                                a[i - 1])) ==
-                              std::tolower (static_cast<unsigned char> (b[j - 1]));
+            const bool same =
+              std::tolower (static_cast<unsigned char> (a[i - 1])) ==
+              std::tolower (static_cast<unsigned char> (b[j - 1]));
             current[j] = std::min ({previous[j] + 1,
                                     current[j - 1] + 1,
                                     previous[j - 1] + (same ? 0 : 1)});

@@ -12,8 +12,7 @@ namespace cello
   {
     double six_volume = 0;
     for (const auto &f : facets)
-      six_volume +=
-        vertices[f[0]].dot (vertices[f[1]].cross (vertices[f[2]]));
+      six_volume += vertices[f[0]].dot (vertices[f[1]].cross (vertices[f[2]]));
     return six_volume / 6.0;
   }
 
@@ -52,7 +51,7 @@ namespace cello
     std::vector<bool> used (vertices.size (), false);
     // Directed edge -> number of facets traversing it in that direction.
     std::map<std::pair<unsigned int, unsigned int>, unsigned int> directed;
-    double scale = 0;
+    double                                                        scale = 0;
     for (const auto &v : vertices)
       scale = std::max (scale, v.norm ());
     for (std::size_t i = 0; i < facets.size (); ++i)
@@ -67,8 +66,7 @@ namespace cello
             used[n] = true;
           }
         if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
-          fail ("degenerate facet " + std::to_string (i) +
-                " (repeats a node)");
+          fail ("degenerate facet " + std::to_string (i) + " (repeats a node)");
         const double area2 = (vertices[f[1]] - vertices[f[0]])
                                .cross (vertices[f[2]] - vertices[f[0]])
                                .norm ();
@@ -77,7 +75,8 @@ namespace cello
         for (unsigned int k = 0; k < 3; ++k)
           if (++directed[{f[k], f[(k + 1) % 3]}] > 1)
             fail ("non-manifold or inconsistently oriented at edge " +
-                  std::to_string (f[k]) + "-" + std::to_string (f[(k + 1) % 3]) +
+                  std::to_string (f[k]) + "-" +
+                  std::to_string (f[(k + 1) % 3]) +
                   " (two facets traverse it in the same direction)");
       }
     for (const auto &[edge, count] : directed)
@@ -135,7 +134,8 @@ namespace cello
             return it->second;
           const Vec3 m = 0.5 * (mesh.vertices[a] + mesh.vertices[b]);
           mesh.vertices.push_back (m * (radius / m.norm ()));
-          const auto index = static_cast<unsigned int> (mesh.vertices.size () - 1);
+          const auto index =
+            static_cast<unsigned int> (mesh.vertices.size () - 1);
           midpoint.emplace (key, index);
           return index;
         };

@@ -1,5 +1,6 @@
 // Semi-implicit (symplectic) Euler with implicit drag:
-//   v_{n+1} = (v_n + dt F_n / m) / (1 + dt γ / m),   x_{n+1} = x_n + dt v_{n+1}.
+//   v_{n+1} = (v_n + dt F_n / m) / (1 + dt γ / m),   x_{n+1} = x_n + dt
+//   v_{n+1}.
 // Treating the drag implicitly removes the explicit limit dt < 2 m / γ
 // and makes the terminal velocity F / γ an exact fixed point.
 #include <cello/integrators/interface.h>
@@ -28,8 +29,9 @@ namespace cello
         for (unsigned int i = 0; i < n; ++i)
           {
             const double inverse_mass = 1.0 / p.masses[i];
-            p.velocities[i] = (p.velocities[i] + dt * inverse_mass * p.forces[i]) /
-                              (1.0 + dt * drag * inverse_mass);
+            p.velocities[i] =
+              (p.velocities[i] + dt * inverse_mass * p.forces[i]) /
+              (1.0 + dt * drag * inverse_mass);
             p.positions[i] += dt * p.velocities[i];
           }
       }

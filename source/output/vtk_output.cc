@@ -66,8 +66,9 @@ namespace cello
     write_vectors (out, "positions", population.positions);
     out << "</Points>\n";
 
-    out << "<Polys>\n"
-        << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    out
+      << "<Polys>\n"
+      << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
     for (unsigned int c = 0; c < population.n_cells (); ++c)
       for (const auto &f : population.facets_of (c))
         out << population.first_node[c] + f[0] << ' '
@@ -98,8 +99,8 @@ namespace cello
         << "<VTKFile type=\"Collection\" version=\"0.1\" "
            "byte_order=\"LittleEndian\">\n<Collection>\n";
     for (const auto &[time, name] : items)
-      out << "<DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\""
-          << name << "\"/>\n";
+      out << "<DataSet timestep=\"" << time
+          << "\" group=\"\" part=\"0\" file=\"" << name << "\"/>\n";
     out << "</Collection>\n</VTKFile>\n";
     file.commit ();
   }

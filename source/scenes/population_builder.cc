@@ -53,7 +53,8 @@ namespace cello
   namespace
   {
     SurfaceMesh
-    make_shape (const ParameterValues &section, const std::string &prm_directory)
+    make_shape (const ParameterValues &section,
+                const std::string     &prm_directory)
     {
       const std::string spec   = section.get ("Mesh");
       const double      radius = section.get_double ("Radius");
@@ -91,7 +92,8 @@ namespace cello
                     const std::string     &prm_directory)
   {
     Population population;
-    const auto shape = population.add_shape (make_shape (section, prm_directory));
+    const auto shape =
+      population.add_shape (make_shape (section, prm_directory));
 
     const double node_mass = section.get_double ("Node mass");
     if (!(node_mass > 0))
@@ -100,8 +102,8 @@ namespace cello
     const long   n       = section.get_integer ("Number of cells");
     const double spacing = section.get_double ("Spacing");
     const double height  = section.get_double ("Height");
-    const long   columns = static_cast<long> (std::ceil (std::sqrt (double (n))));
-    const double start   = -0.5 * spacing * static_cast<double> (columns - 1);
+    const long columns = static_cast<long> (std::ceil (std::sqrt (double (n))));
+    const double start = -0.5 * spacing * static_cast<double> (columns - 1);
     population.type_names = {"A"};
     for (long i = 0; i < n; ++i)
       {

@@ -126,7 +126,8 @@ namespace cello
     void
     declare_plugin (SectionSpec &schema, const std::string &name)
     {
-      const auto &plugin = PluginRegistry<Interface>::instance ().get (name, "");
+      const auto &plugin =
+        PluginRegistry<Interface>::instance ().get (name, "");
       if (!plugin.section.empty ())
         plugin.declare_parameters (schema.enter_path (plugin.section));
     }
@@ -135,7 +136,8 @@ namespace cello
     void
     declare_all_plugins (SectionSpec &schema)
     {
-      for (const auto &[name, plugin] : PluginRegistry<Interface>::instance ().all ())
+      for (const auto &[name, plugin] :
+           PluginRegistry<Interface>::instance ().all ())
         if (!plugin.section.empty ())
           plugin.declare_parameters (schema.enter_path (plugin.section));
     }
@@ -166,7 +168,8 @@ namespace cello
                     const bool                     several)
     {
       ValueOrigin       origin;
-      const std::string value = last_value (assignments, path, fallback, &origin);
+      const std::string value =
+        last_value (assignments, path, fallback, &origin);
       const std::string where =
         (origin.file.empty () ? std::string ("default") : origin.describe ()) +
         ": entry '" + path + "': ";
@@ -206,11 +209,12 @@ namespace cello
       s.end_time          = scene.get_double ("End time");
       s.time_step         = scene.get_double ("Time step");
       s.output_interval   = scene.get_double ("Output interval");
-      s.random_seed       = static_cast<unsigned long> (scene.get_integer ("Random seed"));
-      s.effect_names      = scene.get_list ("Effects");
-      s.integrator_name   = scene.get ("Integrator");
-      s.field_name        = values.get ("Field/Type");
-      s.drag              = values.get_double ("Medium/Drag coefficient");
+      s.random_seed =
+        static_cast<unsigned long> (scene.get_integer ("Random seed"));
+      s.effect_names          = scene.get_list ("Effects");
+      s.integrator_name       = scene.get ("Integrator");
+      s.field_name            = values.get ("Field/Type");
+      s.drag                  = values.get_double ("Medium/Drag coefficient");
       s.constraint_tolerance  = values.get_double ("Constraints/Tolerance");
       s.constraint_iterations = static_cast<unsigned int> (
         values.get_integer ("Constraints/Maximum iterations"));
@@ -256,8 +260,11 @@ namespace cello
     // What the scene names decides which sections exist.
     const auto effect_names =
       chosen_plugins<Effect> (assignments, "Scene/Effects", "", true);
-    const auto integrator_name = chosen_plugins<Integrator> (
-      assignments, "Scene/Integrator", "semi-implicit Euler", false);
+    const auto integrator_name =
+      chosen_plugins<Integrator> (assignments,
+                                  "Scene/Integrator",
+                                  "semi-implicit Euler",
+                                  false);
     const auto field_name =
       chosen_plugins<Field> (assignments, "Field/Type", "none", false);
 
@@ -269,8 +276,10 @@ namespace cello
     declare_plugin<Integrator> (scene.schema, integrator_name.front ());
     declare_plugin<Field> (scene.schema, field_name.front ());
 
-    scene.values =
-      resolve_parameters (scene.schema, assignments, unused_plugin_section, notes);
+    scene.values   = resolve_parameters (scene.schema,
+                                       assignments,
+                                       unused_plugin_section,
+                                       notes);
     scene.settings = read_settings (scene.values);
 
     scene.population = build_population (scene.values.section ("Cells"),
@@ -278,9 +287,9 @@ namespace cello
 
     const auto create = [&] (const auto &registry, const std::string &name) {
       const auto &plugin = registry.get (name, "");
-      auto object = plugin.create (plugin.section.empty () ?
-                                     scene.values.section ("") :
-                                     scene.values.section (plugin.section));
+      auto        object = plugin.create (plugin.section.empty ()
+                                     ? scene.values.section ("")
+                                     : scene.values.section (plugin.section));
       return object;
     };
     for (const auto &name : effect_names)
@@ -306,7 +315,8 @@ namespace cello
                            "is above the explicit stability limit " +
                              allowed.str () +
                              " s of the named effects with this integrator; "
-                             "set Scene/Time step <= " + allowed.str ());
+                             "set Scene/Time step <= " +
+                             allowed.str ());
       }
     return scene;
   }
@@ -318,10 +328,10 @@ namespace cello
     double stiffness = 0;
     for (const auto &effect : effects)
       stiffness += effect->stiffness (population);
-    const double min_mass =
-      population.masses.empty () ?
-        1.0 :
-        *std::min_element (population.masses.begin (), population.masses.end ());
+    const double min_mass = population.masses.empty ()
+                              ? 1.0
+                              : *std::min_element (population.masses.begin (),
+                                                   population.masses.end ());
     return integrator->stable_time_step (stiffness, min_mass, settings.drag);
   }
 } // namespace cello

@@ -16,9 +16,9 @@ namespace cello
 {
   Simulator::Simulator (Scene &scene, const RunOptions &options)
     : scene (scene)
-    , directory (options.output_directory.empty () ?
-                   scene.settings.output_directory :
-                   options.output_directory)
+    , directory (options.output_directory.empty ()
+                   ? scene.settings.output_directory
+                   : options.output_directory)
     , show_progress (options.show_progress)
   {
     for (auto &effect : scene.effects)
@@ -47,8 +47,8 @@ namespace cello
       {
         ScopedTimer timer (timings, "constraints");
         unconstrained_positions = p.positions;
-        double       residual   = 0;
-        unsigned int iteration  = 0;
+        double        residual  = 0;
+        unsigned int  iteration = 0;
         const Effect *worst     = nullptr;
         do
           {
@@ -63,16 +63,15 @@ namespace cello
                   }
               }
             ++iteration;
-          }
-        while (residual > scene.settings.constraint_tolerance &&
-               iteration < scene.settings.constraint_iterations);
+        } while (residual > scene.settings.constraint_tolerance &&
+                 iteration < scene.settings.constraint_iterations);
         if (residual > scene.settings.constraint_tolerance)
           {
             std::ostringstream message;
             message << "step " << context.step << " (t = " << context.time
-                    << " s): the constraints did not converge in "
-                    << iteration << " iterations (residual " << residual
-                    << " of '" << worst->name << "', tolerance "
+                    << " s): the constraints did not converge in " << iteration
+                    << " iterations (residual " << residual << " of '"
+                    << worst->name << "', tolerance "
                     << scene.settings.constraint_tolerance
                     << "); shorten Scene/Time step or raise "
                        "Constraints/Maximum iterations";
@@ -96,7 +95,8 @@ namespace cello
     const Population &p   = scene.population;
     bool              bad = false;
     for (unsigned int i = 0; i < p.n_nodes (); ++i)
-      bad = bad || !p.positions[i].allFinite () || !p.velocities[i].allFinite ();
+      bad =
+        bad || !p.positions[i].allFinite () || !p.velocities[i].allFinite ();
     if (!bad)
       return;
     for (unsigned int c = 0; c < p.n_cells (); ++c)
@@ -162,7 +162,8 @@ namespace cello
       throw RunError ("cannot create output directory '" + directory +
                       "': " + error.message ());
     // Files of an earlier run in the same place would mix with this one.
-    for (const auto &entry : fs::directory_iterator (fs::path (directory) / "vtk"))
+    for (const auto &entry :
+         fs::directory_iterator (fs::path (directory) / "vtk"))
       {
         const std::string name = entry.path ().filename ().string ();
         if (name.rfind ("cells_", 0) == 0 || name.rfind ("field_", 0) == 0)
@@ -180,7 +181,7 @@ namespace cello
   void
   Simulator::write_output (const double time, const unsigned long step)
   {
-    ScopedTimer timer (timings, "output");
+    ScopedTimer          timer (timings, "output");
     StatisticsTable::Row row{{"time", time}, {"step", double (step)}};
     for (const auto &item : observe ())
       row.push_back (item);
@@ -209,39 +210,40 @@ namespace cello
 
 
   void
-  Simulator::write_summary (const std::string &status,
-                            const std::string &error,
+  Simulator::write_summary (const std::string  &status,
+                            const std::string  &error,
                             const unsigned long steps,
                             const double        time,
                             const double        wall_seconds) const
   {
-    const SceneSettings &s = scene.settings;
+    const SceneSettings   &s = scene.settings;
     nlohmann::ordered_json summary;
-    summary["scene"]          = s.name;
-    summary["description"]    = s.description;
-    summary["status"]         = status;
+    summary["scene"]       = s.name;
+    summary["description"] = s.description;
+    summary["status"]      = status;
     if (!error.empty ())
       summary["error"] = error;
-    summary["cello version"]  = version_string ();
-    summary["parameter file"] = scene.prm_file;
-    summary["effects"]        = s.effect_names;
-    summary["integrator"]     = s.integrator_name;
-    summary["field"]          = s.field_name;
-    summary["cells"]          = scene.population.n_cells ();
-    summary["nodes"]          = scene.population.n_nodes ();
-    summary["steps"]          = steps;
-    summary["time step"]      = s.time_step;
-    summary["simulated time"] = time;
-    summary["wall time"]      = wall_seconds;
+    summary["cello version"]     = version_string ();
+    summary["parameter file"]    = scene.prm_file;
+    summary["effects"]           = s.effect_names;
+    summary["integrator"]        = s.integrator_name;
+    summary["field"]             = s.field_name;
+    summary["cells"]             = scene.population.n_cells ();
+    summary["nodes"]             = scene.population.n_nodes ();
+    summary["steps"]             = steps;
+    summary["time step"]         = s.time_step;
+    summary["simulated time"]    = time;
+    summary["wall time"]         = wall_seconds;
     nlohmann::ordered_json parts = nlohmann::ordered_json::object ();
     for (const auto &[name, seconds] : timings.all ())
       parts[name] = seconds;
-    summary["timings"] = parts;
+    summary["timings"]                 = parts;
     nlohmann::ordered_json observables = nlohmann::ordered_json::object ();
     for (const auto &[name, value] : observe ())
       observables[name] = value;
     summary["observables"] = observables;
-    write_file_atomically (directory + "/summary.json", summary.dump (2) + "\n");
+    write_file_atomically (directory + "/summary.json",
+                           summary.dump (2) + "\n");
   }
 
 
@@ -258,9 +260,9 @@ namespace cello
     // A short last step lands exactly on the end time.
     const double        dt = s.time_step;
     const unsigned long n_steps =
-      s.end_time > 0 ?
-        static_cast<unsigned long> (std::ceil (s.end_time / dt - 1e-9)) :
-        0;
+      s.end_time > 0
+        ? static_cast<unsigned long> (std::ceil (s.end_time / dt - 1e-9))
+        : 0;
     double next_output = s.output_interval;
     double time        = 0;
     write_output (0, 0);
@@ -283,8 +285,8 @@ namespace cello
             time = (step == n_steps) ? s.end_time : step * dt;
 
             const bool last = (step == n_steps);
-            if (last || (s.output_interval > 0 &&
-                         time >= next_output - 1e-9 * dt))
+            if (last ||
+                (s.output_interval > 0 && time >= next_output - 1e-9 * dt))
               {
                 write_output (time, step);
                 while (s.output_interval > 0 && next_output <= time + 1e-9 * dt)

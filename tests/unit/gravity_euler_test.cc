@@ -39,13 +39,13 @@ namespace
   double
   fall_error (const double dt, const double T)
   {
-    Population  p = one_cell ();
-    auto        g = gravity ("0, 0, -10");
-    auto        integrator = euler ();
+    Population   p          = one_cell ();
+    auto         g          = gravity ("0, 0, -10");
+    auto         integrator = euler ();
     const double drag = 1e-6, b = drag / 2e-7, v_terminal = -10 / b;
     const double z0 = p.positions[0][2];
     StepContext  context;
-    context.dt = dt;
+    context.dt   = dt;
     const auto n = static_cast<unsigned int> (std::lround (T / dt));
     for (unsigned int s = 0; s < n; ++s)
       {
@@ -71,10 +71,10 @@ TEST (Gravity, AddsMassTimesAccelerationToEveryNode)
 
 TEST (SemiImplicitEuler, TerminalVelocityIsAnExactFixedPoint)
 {
-  Population p = one_cell ();
-  auto       g = gravity ("0, 0, -9.81e6");
-  auto       integrator = euler ();
-  const double drag     = 0.01, v_terminal = -2e-7 * 9.81e6 / drag;
+  Population   p          = one_cell ();
+  auto         g          = gravity ("0, 0, -9.81e6");
+  auto         integrator = euler ();
+  const double drag = 0.01, v_terminal = -2e-7 * 9.81e6 / drag;
   for (auto &v : p.velocities)
     v = Vec3 (0, 0, v_terminal);
   const Vec3 shape_before = p.positions[5] - p.positions[0];
@@ -93,7 +93,7 @@ TEST (SemiImplicitEuler, TerminalVelocityIsAnExactFixedPoint)
 
 TEST (SemiImplicitEuler, ConvergesAtFirstOrderToTheContinuousFall)
 {
-  const double T = 1.0;
+  const double T        = 1.0;
   double       previous = fall_error (T / 50, T);
   for (const double dt : {T / 100, T / 200, T / 400})
     {
@@ -118,10 +118,10 @@ TEST (SemiImplicitEuler, StabilityLimitSeparatesBoundedFromGrowingSprings)
         }
       const auto amplitude_after = [&] (const double dt) {
         Population p;
-        p.positions  = {Vec3 (1, 0, 0)};
-        p.velocities = {Vec3::Zero ()};
-        p.forces     = {Vec3::Zero ()};
-        p.masses     = {m};
+        p.positions    = {Vec3 (1, 0, 0)};
+        p.velocities   = {Vec3::Zero ()};
+        p.forces       = {Vec3::Zero ()};
+        p.masses       = {m};
         double largest = 0;
         for (int s = 0; s < 2000; ++s)
           {

@@ -13,7 +13,7 @@ namespace
   SectionSpec
   schema ()
   {
-    SectionSpec s;
+    SectionSpec  s;
     SectionSpec &scene = s.enter ("Scene");
     scene.declare ("End time", "1", Pattern::real (0), "s", "When to stop.");
     scene.declare ("Steps", "10", Pattern::integer (1, 100), "", "How many.");
@@ -22,24 +22,33 @@ namespace
                    Pattern::selection ({"fast", "exact"}),
                    "",
                    "Which.");
-    scene.declare ("Point", "0, 0, 1", Pattern::real_list (3, 3), "µm", "Where.");
-    s.enter ("Output").declare ("VTK", "true", Pattern::boolean (), "", "Write.");
+    scene.declare ("Point",
+                   "0, 0, 1",
+                   Pattern::real_list (3, 3),
+                   "µm",
+                   "Where.");
+    s.enter ("Output").declare ("VTK",
+                                "true",
+                                Pattern::boolean (),
+                                "",
+                                "Write.");
     return s;
   }
 
   Assignment
   at (const std::string &text, unsigned int line)
   {
-    Assignment a  = parse_override (text);
-    a.origin      = {"scene.prm", line};
+    Assignment a = parse_override (text);
+    a.origin     = {"scene.prm", line};
     return a;
   }
 
   std::string
-  error_of (const std::vector<Assignment> &assignments,
-            const IgnoredSection          &ignored = [] (const std::string &) {
-              return std::string ();
-            })
+  error_of (
+    const std::vector<Assignment> &assignments,
+    const IgnoredSection          &ignored = [] (const std::string &) {
+      return std::string ();
+    })
   {
     std::vector<std::string> notes;
     try
@@ -98,8 +107,9 @@ TEST (ParameterHandler, ValuesOutsideTheirPatternAreRefused)
                .find ("scene.prm:5: entry 'Scene/End time' = '-1' is not "
                       "allowed: expected a real number in [0, inf)"),
              std::string::npos);
-  EXPECT_NE (error_of ({at ("Scene/Steps=101", 5)}).find ("an integer in [1, 100]"),
-             std::string::npos);
+  EXPECT_NE (
+    error_of ({at ("Scene/Steps=101", 5)}).find ("an integer in [1, 100]"),
+    std::string::npos);
   EXPECT_NE (error_of ({at ("Scene/Steps=2.5", 5)}).find ("is not allowed"),
              std::string::npos);
   EXPECT_NE (error_of ({at ("Scene/Point=1, 2", 5)})
@@ -110,19 +120,23 @@ TEST (ParameterHandler, ValuesOutsideTheirPatternAreRefused)
                              "them (did you mean 'exact'?)"),
              std::string::npos)
     << selection;
-  EXPECT_NE (error_of ({at ("Output/VTK=yes please", 1)}).find ("true or false"),
-             std::string::npos);
+  EXPECT_NE (
+    error_of ({at ("Output/VTK=yes please", 1)}).find ("true or false"),
+    std::string::npos);
 }
 
 TEST (ParameterHandler, IgnoredSectionsAreSkippedWithANote)
 {
   std::vector<std::string> notes;
   const auto               ignore = [] (const std::string &path) {
-    return path == "Gravity" ? std::string ("effect 'gravity' is not named") :
-                               std::string ();
+    return path == "Gravity" ? std::string ("effect 'gravity' is not named")
+                                           : std::string ();
   };
-  const auto values = resolve_parameters (
-    schema (), {at ("Gravity/Acceleration=1", 9), at ("Gravity/X=2", 10)}, ignore, notes);
+  const auto values = resolve_parameters (schema (),
+                                          {at ("Gravity/Acceleration=1", 9),
+                                           at ("Gravity/X=2", 10)},
+                                          ignore,
+                                          notes);
   ASSERT_EQ (notes.size (), 1u);
   EXPECT_EQ (notes[0],
              "scene.prm:9: section 'Gravity' is not used: effect 'gravity' is "
@@ -153,18 +167,21 @@ TEST (ParameterHandler, FailNamesOriginEntryAndValue)
 TEST (ParameterHandler, PrintedPrmReadsBackToTheSameValues)
 {
   std::vector<std::string> notes;
-  const auto               none = [] (const std::string &) { return std::string (); };
-  const auto values = resolve_parameters (schema (),
+  const auto               none = [] (const std::string &) {
+    return std::string ();
+  };
+  const auto         values = resolve_parameters (schema (),
                                           {at ("Scene/End time=3.25", 1),
-                                           at ("Scene/Point=1, 2, 3", 2),
-                                           at ("Output/VTK=false", 3)},
+                                                   at ("Scene/Point=1, 2, 3", 2),
+                                                   at ("Output/VTK=false", 3)},
                                           none,
                                           notes);
   std::ostringstream out;
   print_parameters (schema (), &values, ParameterFormat::prm, out);
   const std::string path = testing::TempDir () + "roundtrip.prm";
   std::ofstream (path) << out.str ();
-  const auto again = resolve_parameters (schema (), read_prm_file (path), none, notes);
+  const auto again =
+    resolve_parameters (schema (), read_prm_file (path), none, notes);
   for (const auto &[key, value] : values.all ())
     EXPECT_EQ (again.get (key), value) << key;
 }

@@ -45,7 +45,7 @@ TEST (PrmReader, ReadsSectionsEntriesCommentsAndContinuations)
                                      "  end\n"
                                      "  set X=y\n"
                                      "end\n");
-  const auto a = read_prm_file (path);
+  const auto a    = read_prm_file (path);
   ASSERT_EQ (a.size (), 3u);
   EXPECT_EQ (a[0].path (), "Top");
   EXPECT_EQ (a[0].value, "1");
@@ -72,26 +72,30 @@ TEST (PrmReader, IncludeIsRelativeToTheIncludingFile)
 
 TEST (PrmReader, SyntaxErrorsNameFileAndLine)
 {
-  const auto unbalanced = write_temporary ("unbalanced.prm", "set A = 1\nend\n");
+  const auto unbalanced =
+    write_temporary ("unbalanced.prm", "set A = 1\nend\n");
   EXPECT_EQ (error_of ([&] { read_prm_file (unbalanced); }),
              unbalanced + ":2: 'end' without a matching 'subsection'");
 
   const auto garbage = write_temporary ("garbage.prm", "\n\nsett A = 1\n");
-  EXPECT_NE (error_of ([&] { read_prm_file (garbage); })
-               .find (garbage + ":3: cannot read 'sett A = 1'"),
+  EXPECT_NE (error_of ([&] {
+               read_prm_file (garbage);
+             }).find (garbage + ":3: cannot read 'sett A = 1'"),
              std::string::npos);
 
   const auto no_equal = write_temporary ("noequal.prm", "set A 1\n");
-  EXPECT_NE (error_of ([&] { read_prm_file (no_equal); })
-               .find (no_equal + ":1: expected 'set <entry> = <value>'"),
+  EXPECT_NE (error_of ([&] {
+               read_prm_file (no_equal);
+             }).find (no_equal + ":1: expected 'set <entry> = <value>'"),
              std::string::npos);
 
   const auto open = write_temporary ("open.prm", "subsection X\nset A = 1\n");
   EXPECT_EQ (error_of ([&] { read_prm_file (open); }),
              open + ":1: 'subsection X' is never closed with 'end'");
 
-  EXPECT_NE (error_of ([] { read_prm_file ("/nonexistent/x.prm"); })
-               .find ("cannot open parameter file '/nonexistent/x.prm'"),
+  EXPECT_NE (error_of ([] {
+               read_prm_file ("/nonexistent/x.prm");
+             }).find ("cannot open parameter file '/nonexistent/x.prm'"),
              std::string::npos);
 }
 
@@ -108,15 +112,17 @@ TEST (PrmReader, OverridesSplitPathAndValue)
   EXPECT_EQ (parse_override ("Top=").value, "");
   EXPECT_EQ (parse_override ("A/B=x=y").value, "x=y");
   for (const char *bad : {"Scene/End time", "=1", "Scene//E=1", "Scene/=1"})
-    EXPECT_NE (error_of ([&] { parse_override (bad); })
-                 .find ("expected \"Section/Subsection/Entry=value\""),
+    EXPECT_NE (error_of ([&] {
+                 parse_override (bad);
+               }).find ("expected \"Section/Subsection/Entry=value\""),
                std::string::npos)
       << bad;
 }
 
 TEST (PrmReader, LastAssignmentWins)
 {
-  std::vector<Assignment> a = {parse_override ("S/E=1"), parse_override ("S/E=2")};
+  std::vector<Assignment> a = {parse_override ("S/E=1"),
+                               parse_override ("S/E=2")};
   EXPECT_EQ (last_value (a, "S/E", "0"), "2");
   EXPECT_EQ (last_value (a, "S/F", "0"), "0");
 }

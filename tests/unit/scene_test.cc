@@ -23,20 +23,21 @@ namespace
 
 TEST (Scene, BuildsOnlyTheNamedEffectsAndNotesUnusedSections)
 {
-  const auto path = write_scene ("named.prm",
+  const auto               path = write_scene ("named.prm",
                                  "subsection Scene\n"
-                                 "  set Effects = \n"
-                                 "end\n"
-                                 "subsection Gravity\n"
-                                 "  set Acceleration = 0, 0, -1\n"
-                                 "end\n");
+                                               "  set Effects = \n"
+                                               "end\n"
+                                               "subsection Gravity\n"
+                                               "  set Acceleration = 0, 0, -1\n"
+                                               "end\n");
   std::vector<std::string> notes;
   const Scene              scene = Scene::load (path, {}, notes);
   EXPECT_TRUE (scene.effects.empty ());
   EXPECT_EQ (scene.schema.find_section ("Gravity"), nullptr);
   ASSERT_EQ (notes.size (), 1u);
-  EXPECT_NE (notes[0].find ("section 'Gravity' is not used: effect 'gravity' is "
-                            "not in Scene/Effects"),
+  EXPECT_NE (notes[0].find (
+               "section 'Gravity' is not used: effect 'gravity' is "
+               "not in Scene/Effects"),
              std::string::npos);
 
   notes.clear ();
@@ -57,10 +58,10 @@ TEST (Scene, FullSchemaDeclaresEveryPluginSection)
 
 TEST (Scene, NamingAnEffectTwiceIsRefused)
 {
-  const auto path = write_scene ("twice.prm",
+  const auto               path = write_scene ("twice.prm",
                                  "subsection Scene\n"
-                                 "  set Effects = gravity, gravity\n"
-                                 "end\n");
+                                               "  set Effects = gravity, gravity\n"
+                                               "end\n");
   std::vector<std::string> notes;
   try
     {
@@ -78,24 +79,24 @@ TEST (Scene, NamingAnEffectTwiceIsRefused)
 
 TEST (Simulator, WritesOneStatisticsRowPerOutputTimeAndStopsOnTheEndTime)
 {
-  const auto path = write_scene ("loop.prm",
+  const auto               path = write_scene ("loop.prm",
                                  "subsection Scene\n"
-                                 "  set End time = 1.05e-3\n"
-                                 "  set Time step = 1e-4\n"
-                                 "  set Output interval = 5e-4\n"
-                                 "  set Effects = gravity\n"
-                                 "end\n"
-                                 "subsection Output\n"
-                                 "  set VTK = false\n"
-                                 "end\n");
+                                               "  set End time = 1.05e-3\n"
+                                               "  set Time step = 1e-4\n"
+                                               "  set Output interval = 5e-4\n"
+                                               "  set Effects = gravity\n"
+                                               "end\n"
+                                               "subsection Output\n"
+                                               "  set VTK = false\n"
+                                               "end\n");
   std::vector<std::string> notes;
   Scene                    scene = Scene::load (path, {}, notes);
   RunOptions               options;
   options.output_directory = testing::TempDir () + "loop-output";
   Simulator simulator (scene, options);
   simulator.run ();
-  std::ifstream      csv (options.output_directory + "/statistics.csv");
-  std::string        line;
+  std::ifstream       csv (options.output_directory + "/statistics.csv");
+  std::string         line;
   std::vector<double> times;
   std::getline (csv, line);
   EXPECT_EQ (line.rfind ("time,step,", 0), 0u);
@@ -106,22 +107,24 @@ TEST (Simulator, WritesOneStatisticsRowPerOutputTimeAndStopsOnTheEndTime)
   EXPECT_DOUBLE_EQ (times[1], 5e-4);
   EXPECT_DOUBLE_EQ (times[2], 1e-3);
   EXPECT_DOUBLE_EQ (times[3], 1.05e-3);
-  EXPECT_FALSE (std::filesystem::exists (options.output_directory + "/cells.pvd"));
+  EXPECT_FALSE (
+    std::filesystem::exists (options.output_directory + "/cells.pvd"));
 }
 
 TEST (Simulator, NonFiniteStateStopsTheRunNamingStepCellAndNode)
 {
-  const auto path = write_scene ("nan.prm",
+  const auto               path = write_scene ("nan.prm",
                                  "subsection Scene\n"
-                                 "  set Effects = gravity\n"
-                                 "  set End time = 1e-2\n"
-                                 "end\n"
-                                 "subsection Cells\n"
-                                 "  set Number of cells = 2\n"
-                                 "end\n");
+                                               "  set Effects = gravity\n"
+                                               "  set End time = 1e-2\n"
+                                               "end\n"
+                                               "subsection Cells\n"
+                                               "  set Number of cells = 2\n"
+                                               "end\n");
   std::vector<std::string> notes;
   Scene                    scene = Scene::load (path, {}, notes);
-  scene.population.positions[scene.population.first_node[1] + 3][0] = std::nan ("");
+  scene.population.positions[scene.population.first_node[1] + 3][0] =
+    std::nan ("");
   RunOptions options;
   options.output_directory = testing::TempDir () + "nan-output";
   Simulator simulator (scene, options);
@@ -132,8 +135,9 @@ TEST (Simulator, NonFiniteStateStopsTheRunNamingStepCellAndNode)
     }
   catch (const RunError &e)
     {
-      EXPECT_NE (std::string (e.what ()).find ("step 1 (t = 0 s): node 3 of cell 1 "
-                                               "has a non-finite position"),
+      EXPECT_NE (std::string (e.what ()).find (
+                   "step 1 (t = 0 s): node 3 of cell 1 "
+                   "has a non-finite position"),
                  std::string::npos)
         << e.what ();
     }

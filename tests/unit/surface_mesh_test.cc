@@ -35,7 +35,9 @@ TEST (SurfaceMesh, IcosahedronHasTheRegularIcosahedronsVolumeAndArea)
   EXPECT_EQ (defect_of (mesh), "(valid)");
   // Edge a = R / sin(2π/5); V = 5(3 + √5) a³ / 12, A = 5 √3 a².
   const double a = R / std::sin (2 * M_PI / 5);
-  EXPECT_NEAR (mesh.volume (), 5 * (3 + std::sqrt (5.0)) * a * a * a / 12, 1e-12);
+  EXPECT_NEAR (mesh.volume (),
+               5 * (3 + std::sqrt (5.0)) * a * a * a / 12,
+               1e-12);
   EXPECT_NEAR (mesh.area (), 5 * std::sqrt (3.0) * a * a, 1e-12);
   for (const auto &v : mesh.vertices)
     EXPECT_NEAR (v.norm (), R, 1e-14);
@@ -88,7 +90,7 @@ TEST (SurfaceMesh, ValidateRefusesEachDefectByName)
              std::string::npos);
 
   SurfaceMesh repeated = tetra;
-  repeated.facets[0] = {0, 0, 1};
+  repeated.facets[0]   = {0, 0, 1};
   EXPECT_NE (defect_of (repeated).find ("repeats a node"), std::string::npos);
 
   SurfaceMesh unused = tetra;
@@ -97,7 +99,7 @@ TEST (SurfaceMesh, ValidateRefusesEachDefectByName)
              std::string::npos);
 
   SurfaceMesh out_of_range = tetra;
-  out_of_range.facets[0] = {0, 2, 9};
+  out_of_range.facets[0]   = {0, 2, 9};
   EXPECT_NE (defect_of (out_of_range).find ("refers to node 9"),
              std::string::npos);
 }

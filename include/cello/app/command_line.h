@@ -17,8 +17,10 @@ namespace cello
   };
 
   int
-  run_command_line (int argc, const char *const *argv, std::ostream &out,
-                    std::ostream &err);
+  run_command_line (int                argc,
+                    const char *const *argv,
+                    std::ostream      &out,
+                    std::ostream      &err);
 } // namespace cello
 
 #endif

@@ -32,9 +32,9 @@ namespace cello
   public:
     struct Plugin
     {
-      std::string name;
-      std::string description;
-      std::string section;
+      std::string                         name;
+      std::string                         description;
+      std::string                         section;
       std::function<void (SectionSpec &)> declare_parameters;
       std::function<std::unique_ptr<Interface> (const ParameterValues &)>
         create;
@@ -67,11 +67,10 @@ namespace cello
     {
       const auto it = plugins.find (name);
       if (it == plugins.end ())
-        throw InputError (where + "unknown " +
-                          std::string (Interface::plugin_family) + " '" + name +
-                          "'" + did_you_mean (name, names ()) + "; known " +
-                          Interface::plugin_family +
-                          "s: " + quoted_list (names ()));
+        throw InputError (
+          where + "unknown " + std::string (Interface::plugin_family) + " '" +
+          name + "'" + did_you_mean (name, names ()) + "; known " +
+          Interface::plugin_family + "s: " + quoted_list (names ()));
       return it->second;
     }
 
@@ -101,19 +100,23 @@ namespace cello
  * The class provides `static void declare_parameters (SectionSpec &)` and a
  * constructor from the resolved values of its section @p section.
  */
-#define CELLO_REGISTER_PLUGIN(interface, classname, name, section, description) \
-  namespace                                                                    \
-  {                                                                            \
-    const bool classname##_is_registered =                                     \
-      ::cello::PluginRegistry<interface>::instance ().add (                    \
-        {name,                                                                 \
-         description,                                                          \
-         section,                                                              \
-         &classname::declare_parameters,                                       \
-         [] (const ::cello::ParameterValues &values)                           \
-           -> std::unique_ptr<interface> {                                     \
-           return std::make_unique<classname> (values);                        \
-         }});                                                                  \
+#define CELLO_REGISTER_PLUGIN(interface,                    \
+                              classname,                    \
+                              name,                         \
+                              section,                      \
+                              description)                  \
+  namespace                                                 \
+  {                                                         \
+    const bool classname##_is_registered =                  \
+      ::cello::PluginRegistry<interface>::instance ().add ( \
+        {name,                                              \
+         description,                                       \
+         section,                                           \
+         &classname::declare_parameters,                    \
+         [] (const ::cello::ParameterValues &values)        \
+           -> std::unique_ptr<interface> {                  \
+           return std::make_unique<classname> (values);     \
+         }});                                               \
   }
 
 #endif

@@ -18,9 +18,9 @@ namespace cello
     std::vector<std::string> sections;
     /// Line of each "subsection" in @p sections (0 for --set overrides).
     std::vector<unsigned int> section_lines;
-    std::string              entry;
-    std::string              value;
-    ValueOrigin              origin;
+    std::string               entry;
+    std::string               value;
+    ValueOrigin               origin;
 
     /// "Section/Sub/Entry"
     std::string

@@ -52,8 +52,8 @@ namespace cello
     operator= (const ScopedTimer &) = delete;
 
   private:
-    Timings                 &timings;
-    std::string              name;
+    Timings                   &timings;
+    std::string                name;
     Timings::Clock::time_point start;
   };
 } // namespace cello

@@ -31,8 +31,8 @@ namespace cello
     std::vector<std::string> effect_names;
     std::string              integrator_name;
     std::string              field_name;
-    double                   drag                 = 0;
-    double                   constraint_tolerance = 0;
+    double                   drag                  = 0;
+    double                   constraint_tolerance  = 0;
     unsigned int             constraint_iterations = 0;
     std::string              output_directory;
     bool                     write_vtk = true;
