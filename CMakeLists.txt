@@ -66,8 +66,14 @@ add_library(cello_core SHARED
   source/base/version.cc
   source/geometry/surface_mesh.cc
   source/geometry/mesh_io.cc
+  source/geometry/node_rings.cc
+  source/geometry/node_sets.cc
   source/cells/population.cc
+  source/effects/fixed_nodes.cc
   source/effects/gravity.cc
+  source/effects/incompressibility.cc
+  source/effects/shape_memory.cc
+  source/effects/substrate.cc
   source/integrators/semi_implicit_euler.cc
   source/field/none.cc
   source/output/atomic_file.cc

@@ -22,6 +22,7 @@ namespace cello
         velocities.push_back (Vec3::Zero ());
         forces.push_back (Vec3::Zero ());
         masses.push_back (node_mass);
+        mobility.push_back (1.0 / node_mass);
       }
     shape.push_back (shape_index);
     type.push_back (cell_type);

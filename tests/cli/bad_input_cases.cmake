@@ -15,8 +15,9 @@ cello_bad_input(value_out_of_range
 cello_bad_input(unknown_effect
   "unknown effect 'gravit' (did you mean 'gravity'?)"
   ${BAD}/unknown_effect.prm)
+# The full list is checked against the registry in unit/scene_test.cc.
 cello_bad_input(unknown_effect_lists_known
-  "known effects: 'gravity'"
+  "; known effects: '"
   ${BAD}/unknown_effect.prm)
 cello_bad_input(unknown_selection_value
   "unknown integrator 'semi-implicit Eular' (did you mean 'semi-implicit Euler'?)"
@@ -51,3 +52,9 @@ cello_bad_input(unknown_option
 cello_bad_input(print_parameters_format
   "--print-parameters 'yaml': expected 'prm', 'json' or 'md'"
   --print-parameters yaml)
+cello_bad_input(bad_node_set
+  "bad_node_set.prm:5: entry 'Fixed nodes/Node set' = 'lowest 500 along z': node set 'lowest 500 along z': K must be from 1 to the number of nodes (12)"
+  ${BAD}/bad_node_set.prm)
+cello_bad_input(time_step_above_stability_limit
+  "unstable_time_step.prm:3: entry 'Scene/Time step' = '1e-2': is above the explicit stability limit"
+  ${BAD}/unstable_time_step.prm)

@@ -56,6 +56,29 @@ TEST (Scene, FullSchemaDeclaresEveryPluginSection)
     EXPECT_NE (schema.find_section (core), nullptr) << core;
 }
 
+TEST (Scene, AnUnknownEffectIsRefusedWithEveryKnownName)
+{
+  const auto path = write_scene ("unknown.prm",
+                                 "subsection Scene\n"
+                                 "  set Effects = gravity, gravit\n"
+                                 "end\n");
+  std::vector<std::string> notes;
+  try
+    {
+      Scene::load (path, {}, notes);
+      FAIL ();
+    }
+  catch (const InputError &e)
+    {
+      const std::string message = e.what ();
+      EXPECT_NE (message.find ("unknown effect 'gravit' (did you mean "
+                               "'gravity'?); known effects: " +
+                               quoted_list (EffectRegistry::instance ().names ())),
+                 std::string::npos)
+        << message;
+    }
+}
+
 TEST (Scene, NamingAnEffectTwiceIsRefused)
 {
   const auto               path = write_scene ("twice.prm",

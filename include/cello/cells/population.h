@@ -65,6 +65,9 @@ namespace cello
     std::vector<Vec3>   velocities; ///< µm/s
     std::vector<Vec3>   forces;     ///< pN, rebuilt every step
     std::vector<double> masses;     ///< pN·s²/µm
+    /// Weight of each node in the constraint projections: 1/m, or 0 for
+    /// a fixed node (set by the fixed-nodes effect).
+    std::vector<double> mobility;
 
     // Per cell.
     std::vector<unsigned int> first_node{0}; ///< n_cells() + 1 offsets

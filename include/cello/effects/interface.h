@@ -33,9 +33,10 @@ namespace cello
 
     virtual ~Effect () = default;
 
-    /// Once, before the first step, when the population exists.
+    /// Once, before the first step, when the population exists; may set
+    /// per-node properties such as the mobility of fixed nodes.
     virtual void
-    initialize (const Population &)
+    initialize (Population &)
     {}
 
     /// Adds this effect's forces to population.forces.
@@ -51,10 +52,11 @@ namespace cello
     }
 
     /**
-     * Moves nodes so that the constraint holds; returns the remaining
-     * violation after the move, relative to the constraint's own scale
-     * (0 when exactly satisfied), so that the time loop can iterate
-     * coupled constraints to a tolerance.
+     * Moves nodes so that the constraint holds; returns the violation it
+     * found before moving them, relative to the constraint's own scale
+     * (0 when already satisfied). The time loop repeats passes over all
+     * constraints until a whole pass finds every violation below the
+     * tolerance, which is how coupled constraints are iterated.
      */
     virtual double
     impose (Population &, const StepContext &)

@@ -1,0 +1,102 @@
+// Fixed nodes (§3.1: the basal nodes attached to the substratum): a set of
+// nodes of every cell keeps its initial position, an imposed displacement,
+// and has mobility 0 in the other projections (volume), which therefore
+// never move it.
+#include <cello/base/exceptions.h>
+#include <cello/cells/length_scale.h>
+#include <cello/effects/interface.h>
+#include <cello/geometry/node_sets.h>
+
+namespace cello
+{
+  namespace
+  {
+    class FixedNodes : public Effect
+    {
+    public:
+      static void
+      declare_parameters (SectionSpec &section)
+      {
+        section.declare ("Node set",
+                         "lowest 5 along z",
+                         Pattern::text (),
+                         "",
+                         "Which nodes of every cell are fixed, chosen on its "
+                         "initial shape: 'all', 'lowest K along x|y|z', "
+                         "'highest K along x|y|z', 'nearest K to X, Y, Z', "
+                         "'within R of X, Y, Z' or 'nodes I J ...'.");
+      }
+
+      explicit FixedNodes (const ParameterValues &section)
+        : section (section)
+      {}
+
+      void
+      initialize (Population &p) override
+      {
+        length = largest_cell_size (p);
+        nodes.clear ();
+        anchors.clear ();
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            const std::vector<Vec3>   cell (p.positions.begin () +
+                                            p.first_node[c],
+                                          p.positions.begin () +
+                                            p.first_node[c + 1]);
+            std::vector<unsigned int> chosen;
+            try
+              {
+                chosen = select_nodes (cell, section.get ("Node set"));
+              }
+            catch (const InputError &e)
+              {
+                section.fail ("Node set", e.what ());
+              }
+            for (const unsigned int i : chosen)
+              {
+                nodes.push_back (p.first_node[c] + i);
+                anchors.push_back (p.positions[p.first_node[c] + i]);
+                p.mobility[p.first_node[c] + i] = 0;
+              }
+          }
+      }
+
+      bool
+      is_constraint () const override
+      {
+        return true;
+      }
+
+      double
+      impose (Population &p, const StepContext &) override
+      {
+        double largest = 0;
+        for (std::size_t k = 0; k < nodes.size (); ++k)
+          {
+            Vec3 &x = p.positions[nodes[k]];
+            largest = std::max (largest, (x - anchors[k]).norm ());
+            x       = anchors[k];
+          }
+        return largest / length;
+      }
+
+      void
+      report (const Population &, Observables &o) const override
+      {
+        o.emplace_back ("fixed_nodes", static_cast<double> (nodes.size ()));
+      }
+
+    private:
+      const ParameterValues     section;
+      std::vector<unsigned int> nodes;
+      std::vector<Vec3>         anchors;
+      double                    length = 1;
+    };
+  } // namespace
+
+  CELLO_REGISTER_EFFECT (
+    FixedNodes,
+    "fixed nodes",
+    "Fixed nodes",
+    "a node set of every cell held at its initial position")
+} // namespace cello

@@ -1,0 +1,73 @@
+// Non-penetration of the substrate, the plane z = Height (§2.2.4): a node
+// below it is put back on it, an imposed displacement; the velocity
+// adjustment of the time loop then removes the velocity into the plane.
+#include <cello/cells/length_scale.h>
+#include <cello/effects/interface.h>
+
+namespace cello
+{
+  namespace
+  {
+    class Substrate : public Effect
+    {
+    public:
+      static void
+      declare_parameters (SectionSpec &section)
+      {
+        section.declare ("Height",
+                         "0",
+                         Pattern::real (),
+                         "µm",
+                         "The substrate is the plane z = Height; nodes stay "
+                         "at or above it.");
+      }
+
+      explicit Substrate (const ParameterValues &section)
+        : height (section.get_double ("Height"))
+      {}
+
+      void
+      initialize (Population &p) override
+      {
+        length = largest_cell_size (p);
+      }
+
+      bool
+      is_constraint () const override
+      {
+        return true;
+      }
+
+      double
+      impose (Population &p, const StepContext &) override
+      {
+        double deepest = 0;
+        for (auto &x : p.positions)
+          if (x[2] < height)
+            {
+              deepest = std::max (deepest, height - x[2]);
+              x[2]    = height;
+            }
+        return deepest / length;
+      }
+
+      void
+      report (const Population &p, Observables &o) const override
+      {
+        double touching = 0;
+        for (const auto &x : p.positions)
+          touching += (x[2] <= height + 1e-9 * length) ? 1 : 0;
+        o.emplace_back ("substrate_contact_nodes", touching);
+      }
+
+    private:
+      const double height;
+      double       length = 1;
+    };
+  } // namespace
+
+  CELLO_REGISTER_EFFECT (Substrate,
+                         "substrate",
+                         "Substrate",
+                         "non-penetration of the substrate plane z = Height")
+} // namespace cello
