@@ -58,10 +58,10 @@ TEST (Scene, FullSchemaDeclaresEveryPluginSection)
 
 TEST (Scene, AnUnknownEffectIsRefusedWithEveryKnownName)
 {
-  const auto path = write_scene ("unknown.prm",
+  const auto               path = write_scene ("unknown.prm",
                                  "subsection Scene\n"
-                                 "  set Effects = gravity, gravit\n"
-                                 "end\n");
+                                               "  set Effects = gravity, gravit\n"
+                                               "end\n");
   std::vector<std::string> notes;
   try
     {
@@ -71,9 +71,10 @@ TEST (Scene, AnUnknownEffectIsRefusedWithEveryKnownName)
   catch (const InputError &e)
     {
       const std::string message = e.what ();
-      EXPECT_NE (message.find ("unknown effect 'gravit' (did you mean "
-                               "'gravity'?); known effects: " +
-                               quoted_list (EffectRegistry::instance ().names ())),
+      EXPECT_NE (message.find (
+                   "unknown effect 'gravit' (did you mean "
+                   "'gravity'?); known effects: " +
+                   quoted_list (EffectRegistry::instance ().names ())),
                  std::string::npos)
         << message;
     }
