@@ -69,12 +69,16 @@ add_library(cello_core SHARED
   source/geometry/node_rings.cc
   source/geometry/node_sets.cc
   source/cells/population.cc
+  source/effects/applied_load.cc
+  source/effects/cytoskeleton.cc
   source/effects/fixed_nodes.cc
   source/effects/gravity.cc
   source/effects/incompressibility.cc
   source/effects/shape_memory.cc
   source/effects/substrate.cc
+  source/integrators/overdamped.cc
   source/integrators/semi_implicit_euler.cc
+  source/integrators/velocity_verlet.cc
   source/field/none.cc
   source/output/atomic_file.cc
   source/output/progress_line.cc

@@ -150,6 +150,22 @@ namespace cello
   }
 
 
+  std::string
+  ParameterValues::get_path (const std::string &entry) const
+  {
+    const std::string &value = get (entry);
+    if (value.empty () || value.front () == '/')
+      return value;
+    const std::string &file = origin (entry).file;
+    // Overrides have origins "--set ..."; defaults have none.
+    if (file.empty () || file.rfind ("--set", 0) == 0)
+      return value;
+    const auto slash = file.find_last_of ('/');
+    return slash == std::string::npos ? value
+                                      : file.substr (0, slash + 1) + value;
+  }
+
+
   void
   ParameterValues::fail (const std::string &entry,
                          const std::string &what) const

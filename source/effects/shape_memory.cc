@@ -9,6 +9,7 @@
 // a deforming free cell is then not zero and the cell can push itself
 // along. The "momentum conserving" form hands −F/k back to each of the k
 // neighbours, so that the forces of every node sum to zero.
+#include <cello/cells/laf.h>
 #include <cello/cells/local_frame.h>
 #include <cello/effects/interface.h>
 #include <cello/geometry/node_rings.h>
@@ -114,7 +115,8 @@ namespace cello
                 const unsigned int *ring  = &r.neighbours[r.offset[i]];
                 const unsigned int  size  = r.size (i);
                 const LocalFrame    frame = local_frame (x, ring, size);
-                const Vec3          force = k * (frame.point (c0[i]) - x[i]);
+                const Vec3          force =
+                  linear_actuator_force (k, frame.point (c0[i]), x[i]);
                 f[i] += force;
                 net_force += force;
                 if (conserving)

@@ -18,7 +18,7 @@ namespace cello
                      "facets), 'icosphere N' (the icosahedron subdivided N "
                      "times, 10·4^N + 2 nodes), or a triangle mesh file "
                      "(.off, .obj, .ply, .stl) relative to the directory of "
-                     "the parameter file.");
+                     "the parameter file that names it.");
     section.declare ("Radius",
                      "5",
                      Pattern::real (0),
@@ -53,8 +53,7 @@ namespace cello
   namespace
   {
     SurfaceMesh
-    make_shape (const ParameterValues &section,
-                const std::string     &prm_directory)
+    make_shape (const ParameterValues &section)
     {
       const std::string spec   = section.get ("Mesh");
       const double      radius = section.get_double ("Radius");
@@ -73,8 +72,7 @@ namespace cello
                           "(10·4^N + 2 nodes)");
           return make_icosphere (static_cast<unsigned int> (level), radius);
         }
-      const std::string path =
-        (spec.front () == '/') ? spec : prm_directory + spec;
+      const std::string path = section.get_path ("Mesh");
       try
         {
           return read_surface_mesh (path);
@@ -88,12 +86,10 @@ namespace cello
 
 
   Population
-  build_population (const ParameterValues &section,
-                    const std::string     &prm_directory)
+  build_population (const ParameterValues &section)
   {
     Population population;
-    const auto shape =
-      population.add_shape (make_shape (section, prm_directory));
+    const auto shape = population.add_shape (make_shape (section));
 
     const double node_mass = section.get_double ("Node mass");
     if (!(node_mass > 0))

@@ -192,13 +192,6 @@ namespace cello
       return names;
     }
 
-    std::string
-    directory_of (const std::string &file)
-    {
-      const auto slash = file.find_last_of ('/');
-      return slash == std::string::npos ? "" : file.substr (0, slash + 1);
-    }
-
     SceneSettings
     read_settings (const ParameterValues &values)
     {
@@ -282,8 +275,7 @@ namespace cello
                                        notes);
     scene.settings = read_settings (scene.values);
 
-    scene.population = build_population (scene.values.section ("Cells"),
-                                         directory_of (prm_file));
+    scene.population = build_population (scene.values.section ("Cells"));
 
     const auto create = [&] (const auto &registry, const std::string &name) {
       const auto &plugin = registry.get (name, "");
@@ -301,6 +293,11 @@ namespace cello
       create (IntegratorRegistry::instance (), integrator_name.front ());
     scene.field = create (FieldRegistry::instance (), field_name.front ());
 
+    if (scene.integrator->needs_drag () && !(scene.settings.drag > 0))
+      scene.values.fail ("Medium/Drag coefficient",
+                         "must be positive with Scene/Integrator = '" +
+                           scene.settings.integrator_name +
+                           "', which moves nodes at F / γ");
     for (auto &effect : scene.effects)
       effect->initialize (scene.population);
     scene.field->initialize (scene.population);

@@ -68,6 +68,15 @@ namespace cello
     const ValueOrigin &
     origin (const std::string &entry) const;
 
+    /**
+     * The value of @p entry as a file path: an absolute path as it is; a
+     * relative one relative to the directory of the parameter file that
+     * set it (relative to the working directory when it came from --set
+     * or is the default).
+     */
+    std::string
+    get_path (const std::string &entry) const;
+
     /// The full path of @p entry in this view.
     std::string
     path (const std::string &entry) const;

@@ -30,6 +30,13 @@ namespace cello
      */
     virtual double
     stable_time_step (double stiffness, double mass, double drag) const = 0;
+
+    /// True for schemes that divide by the drag (the overdamped limit).
+    virtual bool
+    needs_drag () const
+    {
+      return false;
+    }
   };
 
   using IntegratorRegistry = PluginRegistry<Integrator>;

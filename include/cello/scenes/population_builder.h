@@ -15,13 +15,12 @@ namespace cello
   declare_population_parameters (SectionSpec &section);
 
   /**
-   * Builds the population from the resolved Cells section; mesh files are
-   * looked up relative to @p prm_directory. Throws InputError naming the
-   * entry when a mesh cannot be made or read.
+   * Builds the population from the resolved Cells section (a mesh file is
+   * looked up relative to the parameter file that names it). Throws
+   * InputError naming the entry when a mesh cannot be made or read.
    */
   Population
-  build_population (const ParameterValues &section,
-                    const std::string     &prm_directory);
+  build_population (const ParameterValues &section);
 } // namespace cello
 
 #endif

@@ -1,0 +1,163 @@
+// A locally applied force (Promayon et al. 2003, §2.2.2): a total force F
+// shared equally by the nodes of a node set of every cell, with a time
+// profile — a linear ramp from 0 to F over the ramp time, held, and
+// removed at the release time. An optional opposite node set receives −F,
+// the pair of an optical trap pulling two beads apart.
+#include <cello/base/exceptions.h>
+#include <cello/effects/interface.h>
+#include <cello/geometry/node_sets.h>
+
+#include <algorithm>
+
+namespace cello
+{
+  namespace
+  {
+    class AppliedLoad : public Effect
+    {
+    public:
+      static void
+      declare_parameters (SectionSpec &section)
+      {
+        section.declare ("Node set",
+                         "highest 5 along z",
+                         Pattern::text (),
+                         "",
+                         "Nodes of every cell that share the force, chosen "
+                         "on the initial shape (see Fixed nodes/Node set for "
+                         "the forms).");
+        section.declare ("Opposite node set",
+                         "",
+                         Pattern::text (),
+                         "",
+                         "If not empty, nodes that share the opposite force "
+                         "−F (two traps pulling apart).");
+        section.declare ("Force",
+                         "0, 0, -10",
+                         Pattern::real_list (3, 3),
+                         "pN",
+                         "Total force F on the node set of each cell.");
+        section.declare ("Ramp time",
+                         "0",
+                         Pattern::real (0),
+                         "s",
+                         "The force grows linearly from 0 to F over this "
+                         "time; 0 applies it at once.");
+        section.declare ("Release time",
+                         "1e30",
+                         Pattern::real (0),
+                         "s",
+                         "Time at which the force is removed (by default "
+                         "never).");
+      }
+
+      explicit AppliedLoad (const ParameterValues &section)
+        : section (section)
+        , total (to_vec (section.get_point ("Force")))
+        , ramp_time (section.get_double ("Ramp time"))
+        , release_time (section.get_double ("Release time"))
+      {
+        if (release_time < ramp_time)
+          section.fail ("Release time",
+                        "comes before the end of the ramp (Ramp time = " +
+                          section.get ("Ramp time") + ")");
+      }
+
+      void
+      initialize (Population &p) override
+      {
+        nodes    = select (p, "Node set");
+        opposite = section.get ("Opposite node set").empty ()
+                     ? std::vector<std::vector<unsigned int>> (p.n_cells ())
+                     : select (p, "Opposite node set");
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          for (const unsigned int i : nodes[c])
+            if (std::find (opposite[c].begin (), opposite[c].end (), i) !=
+                opposite[c].end ())
+              section.fail ("Opposite node set",
+                            "shares node " + std::to_string (i) +
+                              " with Node set");
+      }
+
+      void
+      add_forces (Population &p, const StepContext &context) override
+      {
+        // The force over the step, at its midpoint for a ramp.
+        current = total * factor (context.time + 0.5 * context.dt);
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            const unsigned int first = p.first_node[c];
+            for (const unsigned int i : nodes[c])
+              p.forces[first + i] += current / double (nodes[c].size ());
+            for (const unsigned int i : opposite[c])
+              p.forces[first + i] -= current / double (opposite[c].size ());
+          }
+      }
+
+      void
+      report (const Population &p, Observables &o) const override
+      {
+        Vec3 mean = Vec3::Zero ();
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            Vec3 m = Vec3::Zero ();
+            for (const unsigned int i : nodes[c])
+              m += p.positions[p.first_node[c] + i];
+            mean += m / double (nodes[c].size ());
+          }
+        mean /= double (std::max (1u, p.n_cells ()));
+        o.emplace_back ("load_force_x", current[0]);
+        o.emplace_back ("load_force_y", current[1]);
+        o.emplace_back ("load_force_z", current[2]);
+        o.emplace_back ("load_set_mean_z", mean[2]);
+      }
+
+    private:
+      double
+      factor (const double t) const
+      {
+        if (t >= release_time)
+          return 0;
+        if (ramp_time > 0 && t < ramp_time)
+          return t / ramp_time;
+        return 1;
+      }
+
+      std::vector<std::vector<unsigned int>>
+      select (const Population &p, const std::string &entry) const
+      {
+        std::vector<std::vector<unsigned int>> chosen (p.n_cells ());
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            const std::vector<Vec3> cell (p.positions.begin () +
+                                            p.first_node[c],
+                                          p.positions.begin () +
+                                            p.first_node[c + 1]);
+            try
+              {
+                chosen[c] = select_nodes (cell, section.get (entry));
+              }
+            catch (const InputError &e)
+              {
+                section.fail (entry, e.what ());
+              }
+          }
+        return chosen;
+      }
+
+      const ParameterValues                  section;
+      const Vec3                             total;
+      const double                           ramp_time;
+      const double                           release_time;
+      std::vector<std::vector<unsigned int>> nodes;
+      std::vector<std::vector<unsigned int>> opposite;
+      Vec3                                   current = Vec3::Zero ();
+    };
+  } // namespace
+
+  CELLO_REGISTER_EFFECT (AppliedLoad,
+                         "load",
+                         "Load",
+                         "a force shared by a node set of every cell, with a "
+                         "ramp, hold and release")
+} // namespace cello
