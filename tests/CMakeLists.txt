@@ -30,6 +30,13 @@ foreach(prm ${CELLO_SCENE_TESTS})
   set_tests_properties(scene.${name} PROPERTIES LABELS scene)
 endforeach()
 
+# --- the compression scenes keep the properties the model implies -------
+add_test(NAME scene.compression_properties
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/compression_properties.py
+          --cello ${CELLO_EXE} --prms ${CMAKE_SOURCE_DIR}/prms
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/compression)
+set_tests_properties(scene.compression_properties PROPERTIES LABELS scene)
+
 # --- every shipped scene passes --check ----------------------------------
 file(GLOB_RECURSE CELLO_SHIPPED_PRMS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/prms/*.prm)
 foreach(prm ${CELLO_SHIPPED_PRMS})

@@ -1,14 +1,20 @@
 // Elasticity by local shape memory (Promayon et al. 2003, §2.2.3): each
 // node remembers its rest position in the local frame of its neighbours,
 // (h, φ, ψ) in spherical coordinates, stored here as the equivalent
-// Cartesian coordinates in the frame. Each step the target P_t is that
+// Cartesian coordinates c in the frame. Each step the target T is that
 // rest position in the current frame, and a Linear Actuator Force
-// k_elas (P_t − P) pulls the node towards it.
+// F = k_elas (T − P) pulls the node towards it. Three forms differ in what
+// the neighbours feel:
 //
-// The paper applies the force to P alone ("paper" form): the net force on
-// a deforming free cell is then not zero and the cell can push itself
-// along. The "momentum conserving" form hands −F/k back to each of the k
-// neighbours, so that the forces of every node sum to zero.
+// - "paper": nothing; F acts on P alone, as in the paper. The net force on
+//   a deforming cell is not zero, so a free cell can push itself along,
+//   and the force field does work around closed paths.
+// - "reaction to neighbours": each of the k neighbours gets −F/k, the
+//   reaction to moving their barycentre G. The net force is zero; the net
+//   torque is not.
+// - "energy": the forces are −∇E of E = ½ k Σ |P − T(neighbours)|², so
+//   each neighbour also gets the reaction to turning the frame. Net force
+//   and net torque are zero, and with drag the motion dissipates E.
 #include <cello/cells/laf.h>
 #include <cello/cells/local_frame.h>
 #include <cello/effects/interface.h>
@@ -21,6 +27,44 @@ namespace cello
 {
   namespace
   {
+    enum class Form
+    {
+      paper,
+      reaction,
+      energy
+    };
+
+    // Adds the shape memory forces of one cell (stiffness k) to f.
+    void
+    add_cell_forces (const Vec3        *x,
+                     const unsigned int n,
+                     const NodeRings   &rings,
+                     const Vec3        *rest,
+                     const double       k,
+                     const Form         form,
+                     Vec3              *f)
+    {
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          const unsigned int *ring  = &rings.neighbours[rings.offset[i]];
+          const unsigned int  size  = rings.size (i);
+          const LocalFrame    frame = local_frame (x, ring, size);
+          const Vec3          force =
+            linear_actuator_force (k, frame.point (rest[i]), x[i]);
+          f[i] += force;
+          if (form == Form::reaction)
+            {
+              const Vec3 share = force / static_cast<double> (size);
+              for (unsigned int j = 0; j < size; ++j)
+                f[ring[j]] -= share;
+            }
+          else if (form == Form::energy)
+            // −∂E/∂N_j = −(∂T/∂N_j)^T k (T − P) = −(∂T/∂N_j)^T F.
+            add_target_adjoint (x, ring, size, frame, rest[i], -force, f);
+        }
+    }
+
+
     class ShapeMemory : public Effect
     {
     public:
@@ -35,19 +79,24 @@ namespace cello
                          "cells, or one per cell type in the order of the "
                          "types.");
         section.declare ("Form",
-                         "momentum conserving",
-                         Pattern::selection ({"paper", "momentum conserving"}),
+                         "energy",
+                         Pattern::selection (
+                           {"paper", "reaction to neighbours", "energy"}),
                          "",
-                         "'paper': the force acts on the node alone, as in "
-                         "Promayon et al. 2003; 'momentum conserving': each "
-                         "of the node's k neighbours receives −F/k, so the "
-                         "net elastic force is zero.");
+                         "'paper': the force acts on the node alone (Promayon "
+                         "et al. 2003); 'reaction to neighbours': each of the "
+                         "k neighbours also gets −F/k (zero net force); "
+                         "'energy': forces are the gradient of ½ k Σ|P − T|² "
+                         "(zero net force and torque, dissipative with drag).");
       }
 
       explicit ShapeMemory (const ParameterValues &section)
         : section (section)
         , stiffness_per_type (section.get_reals ("Stiffness"))
-        , conserving (section.get ("Form") == "momentum conserving")
+        , form (section.get ("Form") == "paper"
+                  ? Form::paper
+                  : (section.get ("Form") == "energy" ? Form::energy
+                                                      : Form::reaction))
       {}
 
       void
@@ -60,99 +109,156 @@ namespace cello
                           std::to_string (p.type_names.size ()) + ")");
         rings.clear ();
         rest.clear ();
-        double largest_ratio = 0;
+        unit_stiffness_bound = 0;
         for (const auto &shape : p.shapes)
           {
             rings.push_back (compute_node_rings (shape));
             const NodeRings  &r = rings.back ();
             std::vector<Vec3> coordinates (shape.vertices.size ());
             for (unsigned int i = 0; i < shape.vertices.size (); ++i)
-              {
-                const LocalFrame frame =
-                  local_frame (shape.vertices.data (),
-                               &r.neighbours[r.offset[i]],
-                               r.size (i));
-                coordinates[i]     = frame.coordinates (shape.vertices[i]);
-                double ring_radius = 0;
-                for (unsigned int j = r.offset[i]; j < r.offset[i + 1]; ++j)
-                  ring_radius +=
-                    (shape.vertices[r.neighbours[j]] - frame.origin).norm ();
-                ring_radius /= r.size (i);
-                largest_ratio = std::max (largest_ratio,
-                                          coordinates[i].norm () / ring_radius);
-              }
+              coordinates[i] = local_frame (shape.vertices.data (),
+                                            &r.neighbours[r.offset[i]],
+                                            r.size (i))
+                                 .coordinates (shape.vertices[i]);
             rest.push_back (std::move (coordinates));
+            unit_stiffness_bound =
+              std::max (unit_stiffness_bound,
+                        gershgorin_bound (shape, r, rest.back ()));
           }
         cell_stiffness.resize (p.n_cells ());
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           cell_stiffness[c] = stiffness_per_type.size () == 1
                                 ? stiffness_per_type[0]
                                 : stiffness_per_type[p.type[c]];
-        // Gershgorin-type row sum of −∂F/∂x at a node: k from the node
-        // itself, k from G, and about 2 k h/ρ from the turning frame
-        // (h = |P − G|, ρ the ring radius); doubled when the reaction is
-        // handed to the neighbours.
-        const double k_max = *std::max_element (stiffness_per_type.begin (),
-                                                stiffness_per_type.end ());
-        stiffness_bound =
-          k_max * (2 + 2 * largest_ratio) * (conserving ? 2 : 1);
       }
 
       void
       add_forces (Population &p, const StepContext &) override
       {
-        net_force.setZero ();
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          {
-            const NodeRings   &r  = rings[p.shape[c]];
-            const auto        &c0 = rest[p.shape[c]];
-            const Vec3        *x  = p.positions.data () + p.first_node[c];
-            Vec3              *f  = p.forces.data () + p.first_node[c];
-            const double       k  = cell_stiffness[c];
-            const unsigned int n  = p.first_node[c + 1] - p.first_node[c];
-            for (unsigned int i = 0; i < n; ++i)
-              {
-                const unsigned int *ring  = &r.neighbours[r.offset[i]];
-                const unsigned int  size  = r.size (i);
-                const LocalFrame    frame = local_frame (x, ring, size);
-                const Vec3          force =
-                  linear_actuator_force (k, frame.point (c0[i]), x[i]);
-                f[i] += force;
-                net_force += force;
-                if (conserving)
-                  {
-                    const Vec3 share = force / static_cast<double> (size);
-                    for (unsigned int j = 0; j < size; ++j)
-                      {
-                        f[ring[j]] -= share;
-                        net_force -= share;
-                      }
-                  }
-              }
-          }
+          add_cell_forces (p.positions.data () + p.first_node[c],
+                           p.first_node[c + 1] - p.first_node[c],
+                           rings[p.shape[c]],
+                           rest[p.shape[c]].data (),
+                           cell_stiffness[c],
+                           form,
+                           p.forces.data () + p.first_node[c]);
       }
 
       double
       stiffness (const Population &) const override
       {
-        return stiffness_bound;
+        const double k_max = *std::max_element (stiffness_per_type.begin (),
+                                                stiffness_per_type.end ());
+        return k_max * unit_stiffness_bound;
       }
 
+      // The net force and torque (about each cell's centroid) of the
+      // elastic forces alone, summed over the cells.
       void
-      report (const Population &, Observables &o) const override
+      report (const Population &p, Observables &o) const override
       {
-        o.emplace_back ("shape_memory_net_force", net_force.norm ());
+        Vec3 net_force = Vec3::Zero (), net_torque = Vec3::Zero ();
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            const unsigned int n = p.first_node[c + 1] - p.first_node[c];
+            const Vec3        *x = p.positions.data () + p.first_node[c];
+            scratch.assign (n, Vec3::Zero ());
+            add_cell_forces (x,
+                             n,
+                             rings[p.shape[c]],
+                             rest[p.shape[c]].data (),
+                             cell_stiffness[c],
+                             form,
+                             scratch.data ());
+            const Vec3 centre = p.centroid (c);
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                net_force += scratch[i];
+                net_torque += (x[i] - centre).cross (scratch[i]);
+              }
+          }
+        o.emplace_back ("elastic_net_force", net_force.norm ());
+        o.emplace_back ("elastic_net_torque", net_torque.norm ());
       }
 
     private:
+      // Largest Gershgorin row sum of −∂F/∂x at the rest shape for k = 1,
+      // from central differences of the forces of one cell. Shapes larger
+      // than a few thousand nodes use the cheaper bound 2 + 2 h/ρ per
+      // node (h = |P − G|, ρ the ring radius), doubled unless the form is
+      // the paper's.
+      double
+      gershgorin_bound (const SurfaceMesh       &shape,
+                        const NodeRings         &r,
+                        const std::vector<Vec3> &c0) const
+      {
+        const unsigned int n =
+          static_cast<unsigned int> (shape.vertices.size ());
+        if (n > 4000)
+          {
+            double ratio = 0;
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                double           ring_radius = 0;
+                const LocalFrame frame =
+                  local_frame (shape.vertices.data (),
+                               &r.neighbours[r.offset[i]],
+                               r.size (i));
+                for (unsigned int j = r.offset[i]; j < r.offset[i + 1]; ++j)
+                  ring_radius +=
+                    (shape.vertices[r.neighbours[j]] - frame.origin).norm ();
+                ratio =
+                  std::max (ratio, c0[i].norm () * r.size (i) / ring_radius);
+              }
+            return (2 + 2 * ratio) * (form == Form::paper ? 1 : 2);
+          }
+        double size = 0;
+        for (const auto &v : shape.vertices)
+          size = std::max (size, (v - shape.vertices[0]).norm ());
+        const double      eps = 1e-6 * size;
+        std::vector<Vec3> x   = shape.vertices, plus (n), minus (n);
+        std::vector<Vec3> row_sum (n, Vec3::Zero ());
+        for (unsigned int j = 0; j < n; ++j)
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              const double original = x[j][d];
+              plus.assign (n, Vec3::Zero ());
+              minus.assign (n, Vec3::Zero ());
+              x[j][d] = original + eps;
+              add_cell_forces (x.data (),
+                               n,
+                               r,
+                               c0.data (),
+                               1.0,
+                               form,
+                               plus.data ());
+              x[j][d] = original - eps;
+              add_cell_forces (x.data (),
+                               n,
+                               r,
+                               c0.data (),
+                               1.0,
+                               form,
+                               minus.data ());
+              x[j][d] = original;
+              for (unsigned int i = 0; i < n; ++i)
+                row_sum[i] += ((plus[i] - minus[i]) / (2 * eps)).cwiseAbs ();
+            }
+        double bound = 0;
+        for (const auto &s : row_sum)
+          bound = std::max (bound, s.maxCoeff ());
+        return bound;
+      }
+
       const ParameterValues          section;
       const std::vector<double>      stiffness_per_type;
-      const bool                     conserving;
+      const Form                     form;
       std::vector<NodeRings>         rings;
       std::vector<std::vector<Vec3>> rest;
       std::vector<double>            cell_stiffness;
-      double                         stiffness_bound = 0;
-      Vec3                           net_force       = Vec3::Zero ();
+      double                         unit_stiffness_bound = 0;
+      mutable std::vector<Vec3>      scratch;
     };
   } // namespace
 

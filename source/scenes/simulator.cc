@@ -25,6 +25,15 @@ namespace cello
       if (effect->is_constraint ())
         constraints.push_back (effect.get ());
     unconstrained_positions.resize (scene.population.n_nodes ());
+    const Population &p = scene.population;
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      {
+        unsigned int top = p.first_node[c];
+        for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+          if (p.positions[i][2] > p.positions[top][2])
+            top = i;
+        apical_node.push_back (top);
+      }
   }
 
 
@@ -121,6 +130,7 @@ namespace cello
     Vec3              mean_centroid = Vec3::Zero ();
     Vec3              mean_velocity = Vec3::Zero ();
     double            speed = 0, kinetic = 0, volume = 0;
+    double            top = p.n_nodes () > 0 ? p.positions[0][2] : 0;
     for (unsigned int c = 0; c < p.n_cells (); ++c)
       {
         mean_centroid += p.centroid (c);
@@ -131,6 +141,7 @@ namespace cello
         mean_velocity += p.velocities[i];
         speed += p.velocities[i].norm ();
         kinetic += 0.5 * p.masses[i] * p.velocities[i].squaredNorm ();
+        top = std::max (top, p.positions[i][2]);
       }
     const double n_cells = std::max (1u, p.n_cells ());
     const double n_nodes = std::max (1u, p.n_nodes ());
@@ -145,6 +156,11 @@ namespace cello
     o.emplace_back ("mean_node_speed", speed / n_nodes);
     o.emplace_back ("kinetic_energy", kinetic);
     o.emplace_back ("total_volume", volume);
+    o.emplace_back ("top_node_z", top);
+    double apical = 0;
+    for (const unsigned int i : apical_node)
+      apical += p.positions[i][2];
+    o.emplace_back ("apical_node_z", apical / n_cells);
     for (const auto &effect : scene.effects)
       effect->report (p, o);
     scene.field->report (o);

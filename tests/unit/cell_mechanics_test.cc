@@ -119,7 +119,7 @@ TEST (NodeRings, RingsAreClosedOrderedAndOutward)
 
 TEST (ShapeMemory, ForceIsZeroAtTheRestShape)
 {
-  for (const char *form : {"paper", "momentum conserving"})
+  for (const char *form : {"paper", "reaction to neighbours", "energy"})
     {
       Population p = population_of (bumpy_sphere (2, 5.0, 2), 2);
       auto       effect =
@@ -132,7 +132,7 @@ TEST (ShapeMemory, ForceIsZeroAtTheRestShape)
 
 TEST (ShapeMemory, ForcesAreInvariantUnderRigidMotions)
 {
-  for (const char *form : {"paper", "momentum conserving"})
+  for (const char *form : {"paper", "reaction to neighbours", "energy"})
     {
       Population p      = population_of (bumpy_sphere (2, 5.0, 3));
       auto       effect = make_effect ("shape memory", {{"Form", form}});
@@ -158,30 +158,95 @@ TEST (ShapeMemory, ForcesAreInvariantUnderRigidMotions)
     }
 }
 
-TEST (ShapeMemory, MomentumConservingFormHasZeroNetForceThePaperFormDoesNot)
+TEST (ShapeMemory, NetForceAndTorqueVanishExactlyWhereTheFormSaysSo)
 {
-  double net[2];
-  int    k = 0;
-  for (const char *form : {"momentum conserving", "paper"})
+  struct Expected
+  {
+    const char *form;
+    bool        zero_force, zero_torque;
+  };
+  for (const Expected e : {Expected{"paper", false, false},
+                           Expected{"reaction to neighbours", true, false},
+                           Expected{"energy", true, true}})
     {
       Population p      = population_of (bumpy_sphere (2, 5.0, 5));
-      auto       effect = make_effect ("shape memory", {{"Form", form}});
+      auto       effect = make_effect ("shape memory", {{"Form", e.form}});
       effect->initialize (p);
       perturb (p, 1.0, 6);
-      Vec3   total = Vec3::Zero ();
-      double sum   = 0;
-      for (const auto &f : forces_of (*effect, p))
+      const auto f      = forces_of (*effect, p);
+      const Vec3 centre = p.centroid (0);
+      Vec3       force = Vec3::Zero (), torque = Vec3::Zero ();
+      double     sum = 0, moment = 0;
+      for (std::size_t i = 0; i < f.size (); ++i)
         {
-          total += f;
-          sum += f.norm ();
+          force += f[i];
+          torque += (p.positions[i] - centre).cross (f[i]);
+          sum += f[i].norm ();
+          moment += (p.positions[i] - centre).norm () * f[i].norm ();
         }
-      net[k++] = total.norm () / sum;
+      if (e.zero_force)
+        {
+          EXPECT_LT (force.norm (), 1e-13 * sum) << e.form;
+        }
+      else
+        {
+          EXPECT_GT (force.norm (), 1e-3 * sum) << e.form;
+        }
+      if (e.zero_torque)
+        {
+          EXPECT_LT (torque.norm (), 1e-13 * moment) << e.form;
+        }
+      else
+        {
+          EXPECT_GT (torque.norm (), 1e-4 * moment) << e.form;
+        }
       Observables o;
       effect->report (p, o);
-      EXPECT_NEAR (o.at (0).second, total.norm (), 1e-9 * sum);
+      EXPECT_NEAR (o.at (0).second, force.norm (), 1e-9 * sum);
+      EXPECT_NEAR (o.at (1).second, torque.norm (), 1e-9 * moment);
     }
-  EXPECT_LT (net[0], 1e-14);
-  EXPECT_GT (net[1], 1e-3);
+}
+
+TEST (ShapeMemory, EnergyFormIsTheGradientOfTheShapeMemoryEnergy)
+{
+  const double k = 3.0;
+  Population   p = population_of (bumpy_sphere (1, 5.0, 11));
+  auto         effect =
+    make_effect ("shape memory", {{"Form", "energy"}, {"Stiffness", "3"}});
+  effect->initialize (p);
+  const NodeRings   rings = compute_node_rings (p.shapes[0]);
+  std::vector<Vec3> rest (p.n_nodes ());
+  for (unsigned int i = 0; i < p.n_nodes (); ++i)
+    rest[i] = local_frame (p.shapes[0].vertices.data (),
+                           &rings.neighbours[rings.offset[i]],
+                           rings.size (i))
+                .coordinates (p.shapes[0].vertices[i]);
+  perturb (p, 0.7, 12);
+  const auto energy = [&] (const std::vector<Vec3> &x) {
+    double e = 0;
+    for (unsigned int i = 0; i < x.size (); ++i)
+      e += 0.5 * k *
+           (x[i] - local_frame (x.data (),
+                                &rings.neighbours[rings.offset[i]],
+                                rings.size (i))
+                     .point (rest[i]))
+             .squaredNorm ();
+    return e;
+  };
+  const auto   f     = forces_of (*effect, p);
+  const double h     = 1e-6;
+  double       worst = 0, scale = 0;
+  for (unsigned int j = 0; j < p.n_nodes (); ++j)
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        auto plus = p.positions, minus = p.positions;
+        plus[j][d] += h;
+        minus[j][d] -= h;
+        const double derivative = (energy (plus) - energy (minus)) / (2 * h);
+        worst = std::max (worst, std::abs (f[j][d] + derivative));
+        scale = std::max (scale, std::abs (derivative));
+      }
+  EXPECT_LT (worst, 1e-6 * scale);
 }
 
 TEST (Incompressibility,

@@ -69,12 +69,14 @@ namespace cello
     std::string           directory;
     bool                  show_progress;
     std::vector<Effect *> constraints;
-    std::vector<Vec3>     unconstrained_positions;
-    Timings               timings;
-    StatisticsTable       statistics;
-    PvdSeries             cells_series;
-    PvdSeries             field_series;
-    unsigned int          n_outputs = 0;
+    /// Per cell, its node that was highest at the start (the apical node).
+    std::vector<unsigned int> apical_node;
+    std::vector<Vec3>         unconstrained_positions;
+    Timings                   timings;
+    StatisticsTable           statistics;
+    PvdSeries                 cells_series;
+    PvdSeries                 field_series;
+    unsigned int              n_outputs = 0;
   };
 } // namespace cello
 
