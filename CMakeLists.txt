@@ -45,6 +45,9 @@ set(CELLO_PYTHON /usr/bin/python3 CACHE FILEPATH
     "Python with Debian's numpy and matplotlib (not a pyenv one)")
 
 add_compile_options(-Wall -Wextra)
+# cello never reads errno after a math call; without this flag every sqrt
+# carries an errno branch, which costs a third of a mechanics step.
+add_compile_options(-fno-math-errno)
 
 execute_process(
   COMMAND git rev-parse --short HEAD

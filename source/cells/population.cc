@@ -23,6 +23,7 @@ namespace cello
         forces.push_back (Vec3::Zero ());
         masses.push_back (node_mass);
         mobility.push_back (1.0 / node_mass);
+        held_direction.push_back (Vec3::Zero ());
       }
     shape.push_back (shape_index);
     type.push_back (cell_type);
@@ -44,10 +45,13 @@ namespace cello
   double
   Population::volume (const unsigned int cell) const
   {
+    // Relative to one of the cell's nodes: the same volume, without the
+    // cancellation that coordinates far from the origin would bring.
     const Vec3 *x          = positions.data () + first_node[cell];
+    const Vec3  o          = x[0];
     double      six_volume = 0;
     for (const auto &f : facets_of (cell))
-      six_volume += x[f[0]].dot (x[f[1]].cross (x[f[2]]));
+      six_volume += (x[f[0]] - o).dot ((x[f[1]] - o).cross (x[f[2]] - o));
     return six_volume / 6.0;
   }
 

@@ -1,9 +1,13 @@
 // Exact incompressibility of every cell (Promayon et al. 2003, §2.2.4), a
 // constraint imposed as displacements: after the unconstrained step the
 // nodes move by Δx_i = λ w_i ∇_i V, with w_i the node's mobility (1/m, 0
-// when fixed), and the scalar λ solves V(x + λ W ∇V) = V_0 by Newton's
-// method to round-off. V is a cubic in λ, so Newton converges in a few
-// iterations from λ = 0.
+// when fixed), and the scalar λ solves V(x + λ W ∇V) = V_0 to round-off.
+// V is a cubic in λ whose coefficients one pass over the facets gives, so
+// the solve is a scalar Newton iteration on that cubic. A node that a
+// contact constraint holds (the substrate) moves only perpendicular to the
+// held direction. Whether the volume is then exact is checked by the next
+// pass over the constraints, which the time loop repeats until every
+// constraint is met.
 #include <cello/base/exceptions.h>
 #include <cello/effects/interface.h>
 
@@ -20,24 +24,16 @@ namespace cello
       static void
       declare_parameters (SectionSpec &section)
       {
-        section.declare ("Newton tolerance",
+        section.declare ("Tolerance",
                          "1e-14",
                          Pattern::real (0, 1e-3),
                          "",
-                         "Relative volume error |V − V0| / V0 at which the "
-                         "Newton iteration for the multiplier stops.");
-        section.declare ("Maximum Newton iterations",
-                         "30",
-                         Pattern::integer (1, 1000),
-                         "",
-                         "Newton iterations per cell and projection before "
-                         "the run stops with an error naming the cell.");
+                         "Relative volume error |V − V0| / V0 below which a "
+                         "cell is left as it is.");
       }
 
       explicit Incompressibility (const ParameterValues &section)
-        : tolerance (section.get_double ("Newton tolerance"))
-        , max_iterations (static_cast<unsigned int> (
-            section.get_integer ("Maximum Newton iterations")))
+        : tolerance (section.get_double ("Tolerance"))
       {}
 
       void
@@ -54,6 +50,14 @@ namespace cello
       is_constraint () const override
       {
         return true;
+      }
+
+      // After the constraints that hold nodes (substrate, fixed nodes), so
+      // that it moves held nodes only along what holds them.
+      int
+      constraint_order () const override
+      {
+        return 1;
       }
 
       double
@@ -77,21 +81,26 @@ namespace cello
       }
 
     private:
-      // ∇_i V = (1/6) Σ over the facets (i, j, k) around i of x_j × x_k.
+      // ∇_i V = (1/6) Σ over the facets (i, j, k) around i of
+      // (x_j − o) × (x_k − o), for any fixed point o (Σ_i ∇_i V = 0); o is
+      // a node of the cell, against cancellation far from the origin.
       void
       volume_gradient (const Population &p, const unsigned int c, Vec3 *g) const
       {
         const unsigned int first = p.first_node[c];
+        const unsigned int n     = p.first_node[c + 1] - first;
         const Vec3        *x     = p.positions.data () + first;
-        for (unsigned int i = 0; i < p.first_node[c + 1] - first; ++i)
+        const Vec3         o     = x[0];
+        for (unsigned int i = 0; i < n; ++i)
           g[i].setZero ();
         for (const auto &f : p.facets_of (c))
           {
-            g[f[0]] += x[f[1]].cross (x[f[2]]);
-            g[f[1]] += x[f[2]].cross (x[f[0]]);
-            g[f[2]] += x[f[0]].cross (x[f[1]]);
+            const Vec3 a = x[f[0]] - o, b = x[f[1]] - o, d = x[f[2]] - o;
+            g[f[0]] += b.cross (d);
+            g[f[1]] += d.cross (a);
+            g[f[2]] += a.cross (b);
           }
-        for (unsigned int i = 0; i < p.first_node[c + 1] - first; ++i)
+        for (unsigned int i = 0; i < n; ++i)
           g[i] /= 6.0;
       }
 
@@ -105,45 +114,72 @@ namespace cello
         Vec3              *d     = direction.data () + first;
         const double       V0    = rest_volume[c];
 
-        volume_gradient (p, c, g);
-        for (unsigned int i = 0; i < n; ++i)
-          d[i] = p.mobility[first + i] * g[i];
-
+        // Most calls find the cell already at its volume: check first.
         double       error         = p.volume (c) - V0;
         const double initial_error = std::abs (error) / V0;
-        for (unsigned int it = 0; it < max_iterations; ++it)
-          {
-            if (std::abs (error) <= tolerance * V0)
-              return initial_error;
-            // f(λ) = V(x + λ d) − V0 with x updated in place each
-            // iteration; f'(0) = ∇V(x) · d.
-            double slope = 0;
-            for (unsigned int i = 0; i < n; ++i)
-              slope += g[i].dot (d[i]);
-            if (!(std::abs (slope) > 0))
-              break;
-            const double lambda = -error / slope;
-            for (unsigned int i = 0; i < n; ++i)
-              x[i] += lambda * d[i];
-            volume_gradient (p, c, g);
-            error = p.volume (c) - V0;
-          }
         if (std::abs (error) <= tolerance * V0)
           return initial_error;
+
+        volume_gradient (p, c, g);
+        double slope = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            d[i]             = p.mobility[first + i] * g[i];
+            const Vec3 &held = p.held_direction[first + i];
+            d[i] -= d[i].dot (held) * held;
+            slope += g[i].dot (d[i]);
+          }
+        if (std::abs (slope) > 0)
+          {
+            // Along x + λ d the volume is a cubic, 6 V(λ) = c0 + c1 λ +
+            // c2 λ² + c3 λ³, with c1 = 6 ∇V · d. One pass over the facets
+            // gives c0, c2, c3; Newton on the scalar cubic then gives the
+            // λ of the exact volume, to round-off, from λ = 0.
+            const Vec3 o  = x[0];
+            double     c0 = 0, c2 = 0, c3 = 0;
+            for (const auto &f : p.facets_of (c))
+              {
+                const Vec3  A = x[f[0]] - o, B = x[f[1]] - o, C = x[f[2]] - o;
+                const Vec3 &a = d[f[0]], &b = d[f[1]], &e = d[f[2]];
+                const Vec3  bxC = b.cross (C), Bxe = B.cross (e);
+                c0 += A.dot (B.cross (C));
+                c2 += a.dot (bxC + Bxe) + A.dot (b.cross (e));
+                c3 += a.dot (b.cross (e));
+              }
+            const double c1     = 6 * slope;
+            const double target = 6 * V0;
+            double       lambda = 0;
+            for (unsigned int it = 0; it < max_iterations; ++it)
+              {
+                const double residual =
+                  c0 + lambda * (c1 + lambda * (c2 + lambda * c3)) - target;
+                const double derivative =
+                  c1 + lambda * (2 * c2 + 3 * lambda * c3);
+                const double step = residual / derivative;
+                lambda -= step;
+                if (std::abs (step) <= 1e-16 * std::abs (lambda))
+                  break;
+              }
+            for (unsigned int i = 0; i < n; ++i)
+              x[i] += lambda * d[i];
+            // The next pass over the constraints checks the volume again.
+            return initial_error;
+          }
         std::ostringstream message;
         message << "step " << context.step << " (t = " << context.time
-                << " s): the volume of cell " << c << " did not converge in "
-                << max_iterations << " Newton iterations (relative error "
+                << " s): the volume of cell " << c << " is off by "
                 << std::abs (error) / V0
-                << "); the cell may be too deformed or all its nodes fixed";
+                << " (relative) and cannot be corrected: all its nodes are "
+                   "fixed or held";
         throw RunError (message.str ());
       }
 
-      const double        tolerance;
-      const unsigned int  max_iterations;
-      std::vector<double> rest_volume;
-      std::vector<Vec3>   gradient;
-      std::vector<Vec3>   direction;
+      const double tolerance;
+      // Newton steps on the scalar cubic; it converges in a handful.
+      static constexpr unsigned int max_iterations = 50;
+      std::vector<double>           rest_volume;
+      std::vector<Vec3>             gradient;
+      std::vector<Vec3>             direction;
     };
   } // namespace
 

@@ -15,6 +15,7 @@
 // - "energy": the forces are −∇E of E = ½ k Σ |P − T(neighbours)|², so
 //   each neighbour also gets the reaction to turning the frame. Net force
 //   and net torque are zero, and with drag the motion dissipates E.
+#include <cello/base/exceptions.h>
 #include <cello/cells/laf.h>
 #include <cello/cells/local_frame.h>
 #include <cello/effects/interface.h>
@@ -34,21 +35,32 @@ namespace cello
       energy
     };
 
-    // Adds the shape memory forces of one cell (stiffness k) to f.
+    // Adds the shape memory forces of one cell (stiffness k) to f. The
+    // frames of all nodes are built first, in a loop of their own, so that
+    // the square roots and divisions of different nodes overlap; the
+    // forces and their reactions follow in a second loop.
     void
-    add_cell_forces (const Vec3        *x,
-                     const unsigned int n,
-                     const NodeRings   &rings,
-                     const Vec3        *rest,
-                     const double       k,
-                     const Form         form,
-                     Vec3              *f)
+    add_cell_forces (const Vec3             *x,
+                     const unsigned int      n,
+                     const NodeRings        &rings,
+                     const Vec3             *rest,
+                     const double            k,
+                     const Form              form,
+                     Vec3                   *f,
+                     std::vector<RingFrame> &frames)
     {
+      if (frames.size () < n)
+        frames.resize (n);
+      for (unsigned int i = 0; i < n; ++i)
+        compute_ring_frame (x,
+                            &rings.neighbours[rings.offset[i]],
+                            rings.size (i),
+                            frames[i]);
       for (unsigned int i = 0; i < n; ++i)
         {
           const unsigned int *ring  = &rings.neighbours[rings.offset[i]];
           const unsigned int  size  = rings.size (i);
-          const LocalFrame    frame = local_frame (x, ring, size);
+          const RingFrame    &frame = frames[i];
           const Vec3          force =
             linear_actuator_force (k, frame.point (rest[i]), x[i]);
           f[i] += force;
@@ -113,7 +125,13 @@ namespace cello
         for (const auto &shape : p.shapes)
           {
             rings.push_back (compute_node_rings (shape));
-            const NodeRings  &r = rings.back ();
+            const NodeRings &r = rings.back ();
+            for (unsigned int i = 0; i + 1 < r.offset.size (); ++i)
+              if (r.size (i) > max_ring_size || r.size (i) < 3)
+                throw InputError (
+                  "shape memory needs 3 to " + std::to_string (max_ring_size) +
+                  " neighbours per node; node " + std::to_string (i) +
+                  " of the cell mesh has " + std::to_string (r.size (i)));
             std::vector<Vec3> coordinates (shape.vertices.size ());
             for (unsigned int i = 0; i < shape.vertices.size (); ++i)
               coordinates[i] = local_frame (shape.vertices.data (),
@@ -142,7 +160,8 @@ namespace cello
                            rest[p.shape[c]].data (),
                            cell_stiffness[c],
                            form,
-                           p.forces.data () + p.first_node[c]);
+                           p.forces.data () + p.first_node[c],
+                           frames);
       }
 
       double
@@ -170,7 +189,8 @@ namespace cello
                              rest[p.shape[c]].data (),
                              cell_stiffness[c],
                              form,
-                             scratch.data ());
+                             scratch.data (),
+                             frames);
             const Vec3 centre = p.centroid (c);
             for (unsigned int i = 0; i < n; ++i)
               {
@@ -232,7 +252,8 @@ namespace cello
                                c0.data (),
                                1.0,
                                form,
-                               plus.data ());
+                               plus.data (),
+                               frames);
               x[j][d] = original - eps;
               add_cell_forces (x.data (),
                                n,
@@ -240,7 +261,8 @@ namespace cello
                                c0.data (),
                                1.0,
                                form,
-                               minus.data ());
+                               minus.data (),
+                               frames);
               x[j][d] = original;
               for (unsigned int i = 0; i < n; ++i)
                 row_sum[i] += ((plus[i] - minus[i]) / (2 * eps)).cwiseAbs ();
@@ -259,6 +281,8 @@ namespace cello
       std::vector<double>            cell_stiffness;
       double                         unit_stiffness_bound = 0;
       mutable std::vector<Vec3>      scratch;
+      /// Frames of one cell's nodes, reused (sized for the largest cell).
+      mutable std::vector<RingFrame> frames;
     };
   } // namespace
 

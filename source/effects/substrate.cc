@@ -1,6 +1,9 @@
 // Non-penetration of the substrate, the plane z = Height (§2.2.4): a node
 // below it is put back on it, an imposed displacement; the velocity
 // adjustment of the time loop then removes the velocity into the plane.
+// A node on the plane is held there (normal direction) for the other
+// projections of the step, so the volume constraint slides it along the
+// plane instead of pushing it back in.
 #include <cello/cells/length_scale.h>
 #include <cello/effects/interface.h>
 
@@ -41,13 +44,19 @@ namespace cello
       double
       impose (Population &p, const StepContext &) override
       {
-        double deepest = 0;
-        for (auto &x : p.positions)
-          if (x[2] < height)
-            {
-              deepest = std::max (deepest, height - x[2]);
-              x[2]    = height;
-            }
+        double             deepest = 0;
+        const unsigned int n       = p.n_nodes ();
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            Vec3 &x = p.positions[i];
+            if (x[2] <= height)
+              {
+                deepest = std::max (deepest, height - x[2]);
+                x[2]    = height;
+                // Held on the plane for the rest of this step's passes.
+                p.held_direction[i] = Vec3::UnitZ ();
+              }
+          }
         return deepest / length;
       }
 

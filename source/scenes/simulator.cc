@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -20,10 +21,21 @@ namespace cello
                    ? scene.settings.output_directory
                    : options.output_directory)
     , show_progress (options.show_progress)
+    , field_part (timings.part ("field"))
+    , integration_part (timings.part ("integration"))
+    , constraints_part (timings.part ("constraints"))
+    , output_part (timings.part ("output"))
   {
+    for (const auto &effect : scene.effects)
+      force_parts.push_back (timings.part ("forces/" + effect->name));
     for (auto &effect : scene.effects)
       if (effect->is_constraint ())
         constraints.push_back (effect.get ());
+    std::stable_sort (constraints.begin (),
+                      constraints.end (),
+                      [] (const Effect *a, const Effect *b) {
+                        return a->constraint_order () < b->constraint_order ();
+                      });
     unconstrained_positions.resize (scene.population.n_nodes ());
     const Population &p = scene.population;
     for (unsigned int c = 0; c < p.n_cells (); ++c)
@@ -43,19 +55,21 @@ namespace cello
     Population &p = scene.population;
     for (auto &f : p.forces)
       f.setZero ();
-    for (auto &effect : scene.effects)
+    for (std::size_t e = 0; e < scene.effects.size (); ++e)
       {
-        ScopedTimer timer (timings, "forces/" + effect->name);
-        effect->add_forces (p, context);
+        ScopedTimer timer (timings, force_parts[e]);
+        scene.effects[e]->add_forces (p, context);
       }
     {
-      ScopedTimer timer (timings, "integration");
+      ScopedTimer timer (timings, integration_part);
       scene.integrator->advance (p, context.dt, scene.settings.drag);
     }
     if (!constraints.empty ())
       {
-        ScopedTimer timer (timings, "constraints");
+        ScopedTimer timer (timings, constraints_part);
         unconstrained_positions = p.positions;
+        for (auto &held : p.held_direction)
+          held.setZero ();
         double        residual  = 0;
         unsigned int  iteration = 0;
         const Effect *worst     = nullptr;
@@ -74,6 +88,8 @@ namespace cello
             ++iteration;
         } while (residual > scene.settings.constraint_tolerance &&
                  iteration < scene.settings.constraint_iterations);
+        constraint_passes += iteration;
+        ++constrained_steps;
         if (residual > scene.settings.constraint_tolerance)
           {
             std::ostringstream message;
@@ -161,6 +177,11 @@ namespace cello
     for (const unsigned int i : apical_node)
       apical += p.positions[i][2];
     o.emplace_back ("apical_node_z", apical / n_cells);
+    if (!constraints.empty ())
+      o.emplace_back ("constraint_passes_per_step",
+                      constrained_steps > 0 ? double (constraint_passes) /
+                                                double (constrained_steps)
+                                            : 0.0);
     for (const auto &effect : scene.effects)
       effect->report (p, o);
     scene.field->report (o);
@@ -197,7 +218,7 @@ namespace cello
   void
   Simulator::write_output (const double time, const unsigned long step)
   {
-    ScopedTimer          timer (timings, "output");
+    ScopedTimer          timer (timings, output_part);
     StatisticsTable::Row row{{"time", time}, {"step", double (step)}};
     for (const auto &item : observe ())
       row.push_back (item);
@@ -269,7 +290,7 @@ namespace cello
     const auto           start = Timings::Clock::now ();
     const SceneSettings &s     = scene.settings;
     {
-      ScopedTimer timer (timings, "output");
+      ScopedTimer timer (timings, output_part);
       prepare_output_directory ();
     }
 
@@ -294,7 +315,7 @@ namespace cello
             context.step = step;
             context.dt   = (step == n_steps) ? s.end_time - time : dt;
             {
-              ScopedTimer timer (timings, "field");
+              ScopedTimer timer (timings, field_part);
               scene.field->advance (time, context.dt);
             }
             step_cells (context);

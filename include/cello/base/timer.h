@@ -1,12 +1,14 @@
 // Wall-clock accounting by named part ("forces/gravity", "output", ...),
-// reported in summary.json. Plain std::chrono: the cell module has no
-// deal.II and so no TimerOutput.
+// reported in summary.json. Parts are registered once and then timed by
+// index, so that timing a step allocates nothing. Plain std::chrono: the
+// cell module has no deal.II and so no TimerOutput.
 #ifndef CELLO_BASE_TIMER_H
 #define CELLO_BASE_TIMER_H
 
 #include <chrono>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace cello
 {
@@ -15,22 +17,39 @@ namespace cello
   public:
     using Clock = std::chrono::steady_clock;
 
-    /// Adds the time since @p start to part @p name.
-    void
-    add (const std::string &name, Clock::time_point start)
+    /// The index of part @p name, registered on first use.
+    std::size_t
+    part (const std::string &name)
     {
-      seconds[name] +=
+      for (std::size_t i = 0; i < names.size (); ++i)
+        if (names[i] == name)
+          return i;
+      names.push_back (name);
+      seconds.push_back (0);
+      return names.size () - 1;
+    }
+
+    /// Adds the time since @p start to part @p index.
+    void
+    add (const std::size_t index, const Clock::time_point start)
+    {
+      seconds[index] +=
         std::chrono::duration<double> (Clock::now () - start).count ();
     }
 
-    const std::map<std::string, double> &
+    /// Seconds by part name, in name order.
+    std::map<std::string, double>
     all () const
     {
-      return seconds;
+      std::map<std::string, double> out;
+      for (std::size_t i = 0; i < names.size (); ++i)
+        out[names[i]] = seconds[i];
+      return out;
     }
 
   private:
-    std::map<std::string, double> seconds;
+    std::vector<std::string> names;
+    std::vector<double>      seconds;
   };
 
 
@@ -38,14 +57,14 @@ namespace cello
   class ScopedTimer
   {
   public:
-    ScopedTimer (Timings &timings, std::string name)
+    ScopedTimer (Timings &timings, const std::size_t part)
       : timings (timings)
-      , name (std::move (name))
+      , index (part)
       , start (Timings::Clock::now ())
     {}
     ~ScopedTimer ()
     {
-      timings.add (name, start);
+      timings.add (index, start);
     }
     ScopedTimer (const ScopedTimer &) = delete;
     ScopedTimer &
@@ -53,7 +72,7 @@ namespace cello
 
   private:
     Timings                   &timings;
-    std::string                name;
+    const std::size_t          index;
     Timings::Clock::time_point start;
   };
 } // namespace cello

@@ -68,6 +68,12 @@ namespace cello
     /// Weight of each node in the constraint projections: 1/m, or 0 for
     /// a fixed node (set by the fixed-nodes effect).
     std::vector<double> mobility;
+    /// A unit direction in which a contact constraint (the substrate)
+    /// holds the node during this step's constraint passes, or zero. The
+    /// other projections move the node only perpendicular to it, so that
+    /// coupled constraints do not undo each other. Cleared by the time
+    /// loop before each step's constraint passes.
+    std::vector<Vec3> held_direction;
 
     // Per cell.
     std::vector<unsigned int> first_node{0}; ///< n_cells() + 1 offsets

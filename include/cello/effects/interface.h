@@ -52,6 +52,18 @@ namespace cello
     }
 
     /**
+     * Constraints are imposed in increasing order within each pass (ties
+     * in the order of Scene/Effects): 0 for those that set or hold node
+     * positions (fixed nodes, substrate), 1 for projections that must
+     * respect them (volume).
+     */
+    virtual int
+    constraint_order () const
+    {
+      return 0;
+    }
+
+    /**
      * Moves nodes so that the constraint holds; returns the violation it
      * found before moving them, relative to the constraint's own scale
      * (0 when already satisfied). The time loop repeats passes over all

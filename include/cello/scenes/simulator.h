@@ -73,10 +73,16 @@ namespace cello
     std::vector<unsigned int> apical_node;
     std::vector<Vec3>         unconstrained_positions;
     Timings                   timings;
-    StatisticsTable           statistics;
-    PvdSeries                 cells_series;
-    PvdSeries                 field_series;
-    unsigned int              n_outputs = 0;
+    // Timing parts, registered once (timing a step allocates nothing).
+    std::size_t              field_part, integration_part, constraints_part;
+    std::size_t              output_part;
+    std::vector<std::size_t> force_parts;
+    StatisticsTable          statistics;
+    PvdSeries                cells_series;
+    PvdSeries                field_series;
+    unsigned int             n_outputs = 0;
+    /// Passes over the constraints, and steps that had constraints.
+    unsigned long constraint_passes = 0, constrained_steps = 0;
   };
 } // namespace cello
 

@@ -1,0 +1,155 @@
+// One full mechanics step of the cell object — shape memory (energy form),
+// cytoskeleton links, semi-implicit Euler, exact incompressibility and the
+// substrate — through the real time loop (Simulator::step_cells), on
+// 1,000 cells of 162 nodes. Reports node-steps per second, the bytes of
+// state per node, and checks that the step allocates nothing.
+#include <cello/scenes/scene.h>
+#include <cello/scenes/simulator.h>
+
+#include <benchmark/benchmark.h>
+
+// The counting operator new below hands out malloc memory that operator
+// delete frees; GCC cannot see that the pair matches.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <new>
+#include <string>
+
+namespace
+{
+  std::atomic<long> allocations{0};
+}
+
+void *
+operator new (std::size_t size)
+{
+  allocations.fetch_add (1, std::memory_order_relaxed);
+  if (void *p = std::malloc (size == 0 ? 1 : size))
+    return p;
+  throw std::bad_alloc ();
+}
+void
+operator delete (void *p) noexcept
+{
+  std::free (p);
+}
+void
+operator delete (void *p, std::size_t) noexcept
+{
+  std::free (p);
+}
+void *
+operator new[] (std::size_t size)
+{
+  return operator new (size);
+}
+void
+operator delete[] (void *p) noexcept
+{
+  std::free (p);
+}
+void
+operator delete[] (void *p, std::size_t) noexcept
+{
+  std::free (p);
+}
+
+namespace
+{
+  const char *forms[] = {"energy", "reaction to neighbours", "paper"};
+
+  std::string
+  write_scene (const unsigned int n_cells, const char *form)
+  {
+    const std::string dir = "/tmp/cello-bench-" + std::to_string (getpid ());
+    std::system (("mkdir -p " + dir).c_str ());
+    // Horizontal links across the icosphere: node i to its antipode.
+    {
+      const auto    sphere = cello::make_icosphere (2, 5.0);
+      std::ofstream links (dir + "/sphere.links");
+      for (unsigned int i = 0; i < sphere.vertices.size (); ++i)
+        for (unsigned int j = i + 1; j < sphere.vertices.size (); ++j)
+          if ((sphere.vertices[i] + sphere.vertices[j]).norm () < 1e-9)
+            links << i << ' ' << j << '\n';
+    }
+    std::ofstream prm (dir + "/bench.prm");
+    prm << "subsection Scene\n"
+           "  set Effects = shape memory, cytoskeleton, incompressibility, "
+           "substrate, gravity\n"
+           "  set Time step = 1e-5\n"
+           "end\n"
+           "subsection Cells\n"
+           "  set Mesh = icosphere 2\n"
+           "  set Number of cells = "
+        << n_cells
+        << "\n"
+           "  set Height = 5\n"
+           "end\n"
+           "subsection Shape memory\n"
+           "  set Form = "
+        << form
+        << "\n"
+           "end\n"
+           "subsection Cytoskeleton\n"
+           "  set Links file = sphere.links\n"
+           "end\n"
+           "subsection Gravity\n"
+           "  set Acceleration = 0, 0, -9.81e6\n"
+           "end\n";
+    return dir + "/bench.prm";
+  }
+
+  void
+  full_cell_step (benchmark::State &state)
+  {
+    std::vector<std::string> notes;
+    cello::Scene             scene =
+      cello::Scene::load (write_scene (state.range (0), forms[state.range (1)]),
+                          {},
+                          notes);
+    state.SetLabel (std::string ("shape memory: ") + forms[state.range (1)]);
+    cello::RunOptions options;
+    options.output_directory = "/tmp/cello-bench-output";
+    cello::Simulator   simulator (scene, options);
+    cello::StepContext context;
+    context.dt = scene.settings.time_step;
+    // Warm up into a steady state: cells resting on the substrate.
+    for (int s = 0; s < 100; ++s)
+      simulator.step_cells (context);
+    for (auto _ : state)
+      {
+        ++context.step;
+        simulator.step_cells (context);
+        context.time += context.dt;
+      }
+    // Outside the timed loop, so that the harness's own allocations do not
+    // count: ten more steps must allocate nothing.
+    const long before = allocations.load ();
+    for (int s = 0; s < 10; ++s)
+      simulator.step_cells (context);
+    const long  allocated = allocations.load () - before;
+    const auto &p         = scene.population;
+    state.SetItemsProcessed (state.iterations () * p.n_nodes ());
+    state.counters["nodes"]              = p.n_nodes ();
+    state.counters["allocs_in_10_steps"] = double (allocated);
+    // State the step touches, per node: the population's arrays, the
+    // effects' per-node arrays and the simulator's scratch positions.
+    const double per_node = 4 * sizeof (cello::Vec3) +
+                            2 * sizeof (double) +     // x v f m w
+                            sizeof (cello::Vec3) +    // scratch x
+                            2 * sizeof (cello::Vec3); // volume
+    state.counters["state_bytes_per_node"] = per_node;
+  }
+  BENCHMARK (full_cell_step)
+    ->Args ({1000, 0})
+    ->Args ({1000, 1})
+    ->Args ({1000, 2})
+    ->Unit (benchmark::kMillisecond);
+} // namespace
+
+BENCHMARK_MAIN ();
