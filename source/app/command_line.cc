@@ -21,6 +21,8 @@ namespace cello
       "usage: cello SCENE.prm [--set \"Section/Entry=value\"]... "
       "[--output DIR] [--quiet]\n"
       "       cello --check SCENE.prm [--set ...]...\n"
+      "       cello --print-output-directory SCENE.prm [--set ...] "
+      "[--output DIR]\n"
       "       cello --print-parameters [prm|json|md]\n"
       "       cello --help | --version\n";
 
@@ -36,6 +38,7 @@ namespace cello
       "  --quiet              no progress line and no closing report\n"
       "  --check              read and validate the scene (meshes included),\n"
       "                       run nothing, write nothing\n"
+      "  --print-output-directory  where a run of the scene would write\n"
       "  --print-parameters   every entry with its default, allowed values,\n"
       "                       unit and documentation (prm, json or md)\n"
       "  --version            the version\n"
@@ -49,6 +52,7 @@ namespace cello
       std::vector<std::string> overrides;
       std::string              output;
       std::string              print_format;
+      bool                     print_directory = false;
       bool quiet = false, check = false, help = false, version = false,
            print = false;
     };
@@ -61,6 +65,7 @@ namespace cello
                                               "--quiet",
                                               "--check",
                                               "--print-parameters",
+                                              "--print-output-directory",
                                               "--help",
                                               "--version"};
       Options                        o;
@@ -85,6 +90,8 @@ namespace cello
             o.quiet = true;
           else if (arg == "--check")
             o.check = true;
+          else if (arg == "--print-output-directory")
+            o.print_directory = true;
           else if (arg == "--help" || arg == "-h")
             o.help = true;
           else if (arg == "--version")
@@ -139,6 +146,13 @@ namespace cello
       Scene scene = Scene::load (o.prm_file, o.overrides, notes);
       for (const auto &note : notes)
         err << "cello: note: " << note << "\n";
+      if (o.print_directory)
+        {
+          out << (o.output.empty () ? scene.settings.output_directory
+                                    : o.output)
+              << "\n";
+          return exit_success;
+        }
       if (o.check)
         {
           if (!o.quiet)

@@ -110,6 +110,33 @@ namespace cello
         o.emplace_back ("load_force_y", current[1]);
         o.emplace_back ("load_force_z", current[2]);
         o.emplace_back ("load_set_mean_z", mean[2]);
+        if (opposite.empty () || opposite[0].empty ())
+          return;
+        // Two traps: the distance between the two node sets, and the
+        // diameter of the cell across the axis joining them (twice the
+        // largest distance of a node from that axis), averaged over cells.
+        double length = 0, diameter = 0;
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            const Vec3 *x = p.positions.data () + p.first_node[c];
+            Vec3        a = Vec3::Zero (), b = Vec3::Zero ();
+            for (const unsigned int i : nodes[c])
+              a += x[i] / double (nodes[c].size ());
+            for (const unsigned int i : opposite[c])
+              b += x[i] / double (opposite[c].size ());
+            const Vec3 axis = (a - b).normalized ();
+            double     r    = 0;
+            for (unsigned int i = 0; i < p.first_node[c + 1] - p.first_node[c];
+                 ++i)
+              {
+                const Vec3 d = x[i] - b;
+                r            = std::max (r, (d - d.dot (axis) * axis).norm ());
+              }
+            length += (a - b).norm ();
+            diameter += 2 * r;
+          }
+        o.emplace_back ("pulled_length", length / p.n_cells ());
+        o.emplace_back ("transverse_diameter", diameter / p.n_cells ());
       }
 
     private:

@@ -112,6 +112,13 @@ namespace cello
                       "Where the run writes its files; empty means "
                       "output/<Scene/Name>. The --output option overrides "
                       "it.");
+      output.declare ("Postprocess",
+                      "",
+                      Pattern::text (),
+                      "",
+                      "Comma-separated scripts of postprocess/ that "
+                      "scripts/run calls with the output directory after a "
+                      "successful run (figures); listed in summary.json.");
       output.declare ("VTK",
                       "true",
                       Pattern::boolean (),
@@ -213,6 +220,14 @@ namespace cello
         values.get_integer ("Constraints/Maximum iterations"));
       s.output_directory = values.get ("Output/Directory");
       s.write_vtk        = values.get_bool ("Output/VTK");
+      s.postprocess      = values.get_list ("Output/Postprocess");
+      for (const auto &script : s.postprocess)
+        if (script.empty () || script.find ('/') != std::string::npos ||
+            script.size () < 4 || script.substr (script.size () - 3) != ".py")
+          values.fail ("Output/Postprocess",
+                       "'" + script +
+                         "' is not the name of a script in postprocess/ "
+                         "(like 'plot_statistics.py')");
 
       if (s.name.empty () || s.name.find ('/') != std::string::npos)
         scene.fail ("Name", "must be a non-empty name without '/'");

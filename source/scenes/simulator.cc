@@ -265,6 +265,7 @@ namespace cello
     summary["effects"]           = s.effect_names;
     summary["integrator"]        = s.integrator_name;
     summary["field"]             = s.field_name;
+    summary["postprocess"]       = s.postprocess;
     summary["cells"]             = scene.population.n_cells ();
     summary["nodes"]             = scene.population.n_nodes ();
     summary["steps"]             = steps;

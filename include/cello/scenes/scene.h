@@ -36,6 +36,7 @@ namespace cello
     unsigned int             constraint_iterations = 0;
     std::string              output_directory;
     bool                     write_vtk = true;
+    std::vector<std::string> postprocess;
   };
 
 
