@@ -98,6 +98,7 @@ set_source_files_properties(source/base/version.cc PROPERTIES
 add_library(cello_lib SHARED
   source/base/parameter_handler.cc
   source/scenes/population_builder.cc
+  source/scenes/fit.cc
   source/scenes/scene.cc
   source/scenes/simulator.cc
   source/app/command_line.cc

@@ -37,6 +37,12 @@ add_test(NAME scene.compression_properties
           --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/compression)
 set_tests_properties(scene.compression_properties PROPERTIES LABELS scene)
 
+add_test(NAME scene.tweezers_properties_and_fit
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tweezers_properties.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/optical-tweezers.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/tweezers)
+set_tests_properties(scene.tweezers_properties_and_fit PROPERTIES LABELS scene)
+
 # --- every shipped scene passes --check ----------------------------------
 file(GLOB_RECURSE CELLO_SHIPPED_PRMS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/prms/*.prm)
 foreach(prm ${CELLO_SHIPPED_PRMS})

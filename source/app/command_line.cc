@@ -3,13 +3,19 @@
 #include <cello/base/parameter_handler.h>
 #include <cello/base/spelling.h>
 #include <cello/base/version.h>
+#include <cello/output/atomic_file.h>
+#include <cello/scenes/fit.h>
 #include <cello/scenes/scene.h>
 #include <cello/scenes/simulator.h>
+
+#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <iomanip>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -23,6 +29,7 @@ namespace cello
       "       cello --check SCENE.prm [--set ...]...\n"
       "       cello --print-output-directory SCENE.prm [--set ...] "
       "[--output DIR]\n"
+      "       cello fit SCENE.prm DATA.csv [--set ...]... [--output DIR]\n"
       "       cello --print-parameters [prm|json|md]\n"
       "       cello --help | --version\n";
 
@@ -41,6 +48,9 @@ namespace cello
       "  --print-output-directory  where a run of the scene would write\n"
       "  --print-parameters   every entry with its default, allowed values,\n"
       "                       unit and documentation (prm, json or md)\n"
+      "  fit                  estimate Fit/Parameter (k_elas by default) from\n"
+      "                       DATA.csv (load, observable) with Brent's method;\n"
+      "                       writes fit.json and fit.csv\n"
       "  --version            the version\n"
       "\n"
       "Exit status: 0 done, 1 bad input, 2 the run stopped, 3 internal "
@@ -53,6 +63,8 @@ namespace cello
       std::string              output;
       std::string              print_format;
       bool                     print_directory = false;
+      bool                     fit             = false;
+      std::string              data_file;
       bool quiet = false, check = false, help = false, version = false,
            print = false;
     };
@@ -108,6 +120,11 @@ namespace cello
               o.print        = true;
               o.print_format = arg.substr (19);
             }
+          else if (arg == "fit" && i == 1)
+            o.fit = true;
+          else if (o.fit && !o.prm_file.empty () && o.data_file.empty () &&
+                   !arg.empty () && arg[0] != '-')
+            o.data_file = arg;
           else if (!arg.empty () && arg[0] == '-')
             throw InputError ("unknown option '" + arg + "'" +
                               did_you_mean (arg, known) + "\n" + usage_text);
@@ -118,6 +135,48 @@ namespace cello
                               "' and '" + arg + "')\n" + usage_text);
         }
       return o;
+    }
+
+    int
+    run_fit (const Options &o, std::ostream &out, std::ostream &err)
+    {
+      if (o.data_file.empty ())
+        throw InputError (std::string ("cello fit needs a data file\n") +
+                          usage_text);
+      std::vector<std::string> notes;
+      const Scene scene = Scene::load (o.prm_file, o.overrides, notes);
+      for (const auto &note : notes)
+        err << "cello: note: " << note << "\n";
+      const std::string directory =
+        o.output.empty () ? scene.settings.output_directory + "-fit" : o.output;
+      std::ostringstream log;
+      const FitResult    r = fit_scene_parameter (o.prm_file,
+                                               o.overrides,
+                                               o.data_file,
+                                               o.quiet ? log : out);
+
+      std::filesystem::create_directories (directory);
+      std::ostringstream csv;
+      csv.precision (12);
+      csv << "load,measured,simulated\n";
+      for (std::size_t i = 0; i < r.loads.size (); ++i)
+        csv << r.loads[i] << "," << r.measured[i] << "," << r.simulated[i]
+            << "\n";
+      write_file_atomically (directory + "/fit.csv", csv.str ());
+      nlohmann::ordered_json j;
+      j["scene"]            = scene.settings.name;
+      j["data"]             = o.data_file;
+      j["parameter"]        = r.parameter;
+      j["fitted value"]     = r.value;
+      j["rms residual"]     = r.rms_residual;
+      j["observable"]       = scene.values.get ("Fit/Observable");
+      j["simulated curves"] = r.evaluations;
+      write_file_atomically (directory + "/fit.json", j.dump (2) + "\n");
+      if (!o.quiet)
+        out << "cello fit: " << r.parameter << " = " << r.value
+            << " (rms residual " << r.rms_residual << " after " << r.evaluations
+            << " curves); " << directory << "/fit.json\n";
+      return exit_success;
     }
 
     int
@@ -141,6 +200,9 @@ namespace cello
         }
       if (o.prm_file.empty ())
         throw InputError (std::string ("no scene given\n") + usage_text);
+
+      if (o.fit)
+        return run_fit (o, out, err);
 
       std::vector<std::string> notes;
       Scene scene = Scene::load (o.prm_file, o.overrides, notes);

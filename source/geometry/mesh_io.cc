@@ -1,8 +1,12 @@
 #include <cello/base/exceptions.h>
 #include <cello/geometry/mesh_io.h>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
 
 #include <cerrno>
 #include <cstring>
@@ -69,6 +73,29 @@ namespace cello
         mesh.facets.push_back (f);
       }
     mesh.validate (filename);
+
+    // Facets that cross each other, which the topological checks cannot
+    // see; CGAL's exact predicates decide.
+    using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+    CGAL::Surface_mesh<Kernel::Point_3> surface;
+    std::vector<Kernel::Point_3>        exact_points;
+    for (const auto &v : mesh.vertices)
+      exact_points.emplace_back (v[0], v[1], v[2]);
+    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh (exact_points,
+                                                                 polygons,
+                                                                 surface);
+    std::vector<std::pair<CGAL::Surface_mesh<Kernel::Point_3>::Face_index,
+                          CGAL::Surface_mesh<Kernel::Point_3>::Face_index>>
+      crossing;
+    CGAL::Polygon_mesh_processing::self_intersections (surface,
+                                                       std::back_inserter (
+                                                         crossing));
+    if (!crossing.empty ())
+      throw InputError (
+        filename + ": self-intersecting surface (facets " +
+        std::to_string (crossing.front ().first.idx ()) + " and " +
+        std::to_string (crossing.front ().second.idx ()) + " cross; " +
+        std::to_string (crossing.size ()) + " crossing pairs in all)");
     return mesh;
   }
 } // namespace cello

@@ -86,6 +86,31 @@ namespace cello
     for (std::size_t n = 0; n < used.size (); ++n)
       if (!used[n])
         fail ("node " + std::to_string (n) + " belongs to no facet");
+    // One cell is one surface: every node reachable from node 0.
+    std::vector<std::vector<unsigned int>> neighbours (vertices.size ());
+    for (const auto &[edge, count] : directed)
+      neighbours[edge.first].push_back (edge.second);
+    std::vector<bool>         reached (vertices.size (), false);
+    std::vector<unsigned int> stack = {0};
+    reached[0]                      = true;
+    std::size_t n_reached           = 1;
+    while (!stack.empty ())
+      {
+        const unsigned int n = stack.back ();
+        stack.pop_back ();
+        for (const unsigned int m : neighbours[n])
+          if (!reached[m])
+            {
+              reached[m] = true;
+              ++n_reached;
+              stack.push_back (m);
+            }
+      }
+    if (n_reached != vertices.size ())
+      fail ("more than one connected surface (" +
+            std::to_string (vertices.size () - n_reached) +
+            " nodes are not connected to node 0); a cell is one closed "
+            "surface");
     if (!(volume () > 0))
       fail ("inward-oriented surface (enclosed volume " +
             std::to_string (volume ()) +

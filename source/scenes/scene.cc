@@ -2,6 +2,7 @@
 #include <cello/base/parameter_handler.h>
 #include <cello/base/prm_reader.h>
 #include <cello/geometry/mesh_io.h>
+#include <cello/scenes/fit.h>
 #include <cello/scenes/population_builder.h>
 #include <cello/scenes/scene.h>
 
@@ -127,6 +128,7 @@ namespace cello
                       "ParaView at every output time.");
 
       declare_population_parameters (schema.enter ("Cells"));
+      declare_fit_parameters (schema.enter ("Fit"));
     }
 
     template <typename Interface>

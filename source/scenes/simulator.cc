@@ -21,6 +21,7 @@ namespace cello
                    ? scene.settings.output_directory
                    : options.output_directory)
     , show_progress (options.show_progress)
+    , write_files (options.write_files)
     , field_part (timings.part ("field"))
     , integration_part (timings.part ("integration"))
     , constraints_part (timings.part ("constraints"))
@@ -218,6 +219,8 @@ namespace cello
   void
   Simulator::write_output (const double time, const unsigned long step)
   {
+    if (!write_files)
+      return;
     ScopedTimer          timer (timings, output_part);
     StatisticsTable::Row row{{"time", time}, {"step", double (step)}};
     for (const auto &item : observe ())
@@ -253,6 +256,8 @@ namespace cello
                             const double        time,
                             const double        wall_seconds) const
   {
+    if (!write_files)
+      return;
     const SceneSettings   &s = scene.settings;
     nlohmann::ordered_json summary;
     summary["scene"]       = s.name;
@@ -290,10 +295,11 @@ namespace cello
   {
     const auto           start = Timings::Clock::now ();
     const SceneSettings &s     = scene.settings;
-    {
-      ScopedTimer timer (timings, output_part);
-      prepare_output_directory ();
-    }
+    if (write_files)
+      {
+        ScopedTimer timer (timings, output_part);
+        prepare_output_directory ();
+      }
 
     // A short last step lands exactly on the end time.
     const double        dt = s.time_step;

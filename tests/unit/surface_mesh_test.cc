@@ -131,3 +131,65 @@ TEST (MeshIo, ReadsAnOffFileAndRefusesBrokenOnes)
   std::ofstream (garbage) << "OFF\n4 4 0\n0 0 zero\n";
   EXPECT_NE (error_of (garbage).find ("cannot read mesh"), std::string::npos);
 }
+
+namespace
+{
+  std::string
+  write_off (const SurfaceMesh &mesh, const std::string &name)
+  {
+    const std::string path = testing::TempDir () + name;
+    std::ofstream     out (path);
+    out.precision (17);
+    out << "OFF\n"
+        << mesh.vertices.size () << ' ' << mesh.facets.size () << " 0\n";
+    for (const auto &v : mesh.vertices)
+      out << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
+    for (const auto &f : mesh.facets)
+      out << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+    return path;
+  }
+
+  std::string
+  read_error (const std::string &path)
+  {
+    try
+      {
+        read_surface_mesh (path);
+      }
+    catch (const InputError &e)
+      {
+        return e.what ();
+      }
+    return "(read)";
+  }
+} // namespace
+
+TEST (MeshIo, RefusesSelfIntersectingAndDisconnectedSurfaces)
+{
+  // Push the north pole of a sphere through the south side: a closed,
+  // manifold, positively oriented surface whose facets cross.
+  SurfaceMesh spike = make_icosphere (1, 1.0);
+  std::size_t north = 0;
+  for (std::size_t i = 0; i < spike.vertices.size (); ++i)
+    if (spike.vertices[i][2] > spike.vertices[north][2])
+      north = i;
+  spike.vertices[north] = Vec3 (0, 0, -1.6);
+  EXPECT_NE (read_error (write_off (spike, "spike.off"))
+               .find ("self-intersecting surface"),
+             std::string::npos)
+    << read_error (write_off (spike, "spike.off"));
+
+  // Two separate spheres in one file.
+  SurfaceMesh two = make_icosahedron (1.0);
+  const auto  n   = static_cast<unsigned int> (two.vertices.size ());
+  for (const auto &v : make_icosahedron (1.0).vertices)
+    two.vertices.push_back (v + Vec3 (5, 0, 0));
+  for (const auto &f : make_icosahedron (1.0).facets)
+    two.facets.push_back ({f[0] + n, f[1] + n, f[2] + n});
+  EXPECT_NE (read_error (write_off (two, "two.off"))
+               .find ("more than one connected surface"),
+             std::string::npos);
+
+  EXPECT_EQ (read_error (write_off (make_icosphere (2, 3.0), "good.off")),
+             "(read)");
+}

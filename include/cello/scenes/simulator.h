@@ -22,6 +22,8 @@ namespace cello
   {
     std::string output_directory; ///< empty: the scene's own
     bool        show_progress = false;
+    /// False: run the time loop only, writing no file (fits, studies).
+    bool write_files = true;
   };
 
 
@@ -68,6 +70,7 @@ namespace cello
     Scene                &scene;
     std::string           directory;
     bool                  show_progress;
+    bool                  write_files;
     std::vector<Effect *> constraints;
     /// Per cell, its node that was highest at the start (the apical node).
     std::vector<unsigned int> apical_node;

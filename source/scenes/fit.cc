@@ -1,0 +1,194 @@
+#include <cello/base/exceptions.h>
+#include <cello/scenes/fit.h>
+#include <cello/scenes/scene.h>
+#include <cello/scenes/simulator.h>
+
+#include <boost/math/tools/minima.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace cello
+{
+  void
+  declare_fit_parameters (SectionSpec &section)
+  {
+    section.declare ("Parameter",
+                     "Shape memory/Stiffness",
+                     Pattern::text (),
+                     "",
+                     "The entry that `cello fit` estimates.");
+    section.declare ("Lower",
+                     "0.1",
+                     Pattern::real (0),
+                     "",
+                     "Lower end of the bracket searched (positive; the "
+                     "search runs in log of the parameter).");
+    section.declare ("Upper",
+                     "1000",
+                     Pattern::real (0),
+                     "",
+                     "Upper end of the bracket searched.");
+    section.declare ("Load entry",
+                     "Load/Force",
+                     Pattern::text (),
+                     "",
+                     "The entry set from the first column of the data.");
+    section.declare ("Load template",
+                     "{}, 0, 0",
+                     Pattern::text (),
+                     "",
+                     "How a load value becomes the Load entry's value: '{}' "
+                     "stands for the number.");
+    section.declare ("Observable",
+                     "transverse_diameter",
+                     Pattern::text (),
+                     "",
+                     "The final observable (summary.json) compared with the "
+                     "second column of the data.");
+    section.declare ("Relative tolerance",
+                     "1e-3",
+                     Pattern::real (1e-12, 0.5),
+                     "",
+                     "Relative accuracy of the fitted value.");
+  }
+
+
+  void
+  read_fit_data (const std::string   &file,
+                 std::vector<double> &loads,
+                 std::vector<double> &observed)
+  {
+    std::ifstream in (file);
+    if (!in)
+      throw InputError ("cannot open fit data '" + file + "'");
+    std::string  line;
+    unsigned int number = 0;
+    while (std::getline (in, line))
+      {
+        ++number;
+        line = line.substr (0, line.find ('#'));
+        if (line.find_first_not_of (" \t\r,") == std::string::npos)
+          continue;
+        std::replace (line.begin (), line.end (), ',', ' ');
+        std::istringstream words (line);
+        double             a = 0, b = 0;
+        std::string        rest;
+        if (!(words >> a >> b) || (words >> rest) || !std::isfinite (a) ||
+            !std::isfinite (b))
+          {
+            if (number == 1 && loads.empty ())
+              continue; // a header
+            throw InputError (location_prefix (file, number) +
+                              "expected two numbers 'load, observable'");
+          }
+        loads.push_back (a);
+        observed.push_back (b);
+      }
+    if (loads.size () < 2)
+      throw InputError (file + ": needs at least two data points");
+  }
+
+
+  namespace
+  {
+    std::string
+    substitute (std::string text, const double value)
+    {
+      std::ostringstream number;
+      number.precision (17);
+      number << value;
+      const auto at = text.find ("{}");
+      if (at == std::string::npos)
+        throw InputError ("Fit/Load template '" + text +
+                          "' has no '{}' for the load value");
+      return text.replace (at, 2, number.str ());
+    }
+
+    double
+    simulate (const std::string       &prm_file,
+              std::vector<std::string> overrides,
+              const std::string       &observable)
+    {
+      std::vector<std::string> notes;
+      Scene                    scene = Scene::load (prm_file, overrides, notes);
+      RunOptions               options;
+      options.write_files = false;
+      Simulator simulator (scene, options);
+      simulator.run ();
+      for (const auto &[name, value] : simulator.observe ())
+        if (name == observable)
+          return value;
+      std::string known;
+      for (const auto &item : simulator.observe ())
+        known += (known.empty () ? "'" : ", '") + item.first + "'";
+      throw InputError ("Fit/Observable '" + observable +
+                        "' is not an observable of this scene; it has " +
+                        known);
+    }
+  } // namespace
+
+
+  FitResult
+  fit_scene_parameter (const std::string              &prm_file,
+                       const std::vector<std::string> &overrides,
+                       const std::string              &data_file,
+                       std::ostream                   &log)
+  {
+    std::vector<std::string> notes;
+    const Scene              base = Scene::load (prm_file, overrides, notes);
+    const auto               fit  = base.values.section ("Fit");
+    FitResult                result;
+    result.parameter = fit.get ("Parameter");
+    read_fit_data (data_file, result.loads, result.measured);
+    const double lower = fit.get_double ("Lower"),
+                 upper = fit.get_double ("Upper");
+    if (!(lower > 0) || !(upper > lower))
+      fit.fail ("Upper", "the bracket needs 0 < Lower < Upper");
+    const std::string load_entry = fit.get ("Load entry");
+    const std::string templ      = fit.get ("Load template");
+    const std::string observable = fit.get ("Observable");
+
+    const auto curve = [&] (const double value) {
+      std::vector<double> out;
+      for (const double load : result.loads)
+        {
+          auto o = overrides;
+          o.push_back (result.parameter + "=" + substitute ("{}", value));
+          o.push_back (load_entry + "=" + substitute (templ, load));
+          out.push_back (simulate (prm_file, o, observable));
+        }
+      ++result.evaluations;
+      return out;
+    };
+    const auto misfit = [&] (const double log_value) {
+      const auto simulated = curve (std::exp (log_value));
+      double     sum       = 0;
+      for (std::size_t i = 0; i < simulated.size (); ++i)
+        sum += std::pow (simulated[i] - result.measured[i], 2);
+      log << "cello fit: " << result.parameter << " = " << std::exp (log_value)
+          << ": rms misfit " << std::sqrt (sum / simulated.size ()) << "\n";
+      return sum;
+    };
+    const int bits = static_cast<int> (std::ceil (
+                       -std::log2 (fit.get_double ("Relative tolerance")))) +
+                     1;
+    const auto best  = boost::math::tools::brent_find_minima (misfit,
+                                                             std::log (lower),
+                                                             std::log (upper),
+                                                             bits);
+    result.value     = std::exp (best.first);
+    result.simulated = curve (result.value);
+    double sum       = 0;
+    for (std::size_t i = 0; i < result.simulated.size (); ++i)
+      sum += std::pow (result.simulated[i] - result.measured[i], 2);
+    result.rms_residual = std::sqrt (sum / result.simulated.size ());
+    if (std::abs (best.first - std::log (lower)) < 1e-3 ||
+        std::abs (best.first - std::log (upper)) < 1e-3)
+      log << "cello fit: warning: the best value lies at an end of the "
+             "bracket [Fit/Lower, Fit/Upper]; widen it\n";
+    return result;
+  }
+} // namespace cello

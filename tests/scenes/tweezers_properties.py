@@ -1,0 +1,80 @@
+#!/usr/bin/python3
+"""The optical tweezers scene against properties, and `cello fit` against
+a known answer (on a coarser sphere, to stay fast):
+
+- at Fs = 0 the diameter is the sphere's, 2 R;
+- pulling harder makes the cell longer along the traps and thinner across
+  them (D strictly decreasing in Fs);
+- over 0-10 pN, the linear regime of Hénon et al. 1999, D(Fs) departs from
+  its straight-line fit by less than 3 % of the total change;
+- data simulated at a stiffness k = 7 pN/µm are fitted back to 7 within 1 %
+  (the fit is told nothing but the data and the bracket [1, 50]).
+
+usage: tweezers_properties.py --cello EXE --prm SCENE --output DIR
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--cello", required=True)
+parser.add_argument("--prm", required=True)
+parser.add_argument("--output", required=True)
+args = parser.parse_args()
+coarse = ["--set", "Cells/Mesh=icosphere 2", "--set", "Output/VTK=false",
+          "--set", "Output/Postprocess=", "--set", "Scene/End time=0.6"]
+
+
+def diameter(force, stiffness=None):
+    out = os.path.join(args.output, f"F{force}")
+    command = [args.cello, args.prm, "--quiet", "--output", out,
+               "--set", f"Load/Force={force},0,0", *coarse]
+    if stiffness is not None:
+        command += ["--set", f"Shape memory/Stiffness={stiffness}"]
+    subprocess.run(command, check=True)
+    o = json.load(open(os.path.join(out, "summary.json")))["observables"]
+    return o["transverse_diameter"], o["pulled_length"]
+
+
+problems = []
+forces = [0, 2.5, 5, 7.5, 10, 20, 40]
+points = [diameter(f) for f in forces]
+D = [p[0] for p in points]
+L = [p[1] for p in points]
+print("Fs:", forces)
+print("D: ", [round(d, 5) for d in D])
+print("L: ", [round(x, 5) for x in L])
+if abs(D[0] - 6.0) > 1e-9:
+    problems.append(f"D(0) = {D[0]} is not the diameter 6 µm")
+if any(b >= a for a, b in zip(D, D[1:])):
+    problems.append("D does not decrease strictly with Fs")
+if any(b <= a for a, b in zip(L, L[1:])):
+    problems.append("the traps do not move apart as Fs grows")
+linear = [(f, d) for f, d in zip(forces, D) if f <= 10]
+n = len(linear)
+mf = sum(f for f, _ in linear) / n
+md = sum(d for _, d in linear) / n
+slope = sum((f - mf) * (d - md) for f, d in linear) / sum((f - mf) ** 2 for f, _ in linear)
+worst = max(abs(d - (md + slope * (f - mf))) for f, d in linear)
+change = abs(linear[-1][1] - linear[0][1])
+print(f"linear regime: slope {slope:.5f} µm/pN, worst departure {worst:.2e} µm of {change:.3f}")
+if worst > 0.03 * change:
+    problems.append(f"D(Fs) is not linear over 0-10 pN ({worst:.3g} µm off)")
+
+data = os.path.join(args.output, "synthetic.csv")
+with open(data, "w") as f:
+    f.write("force_pN,diameter_um\n")
+    for force in [0, 5, 10]:
+        f.write(f"{force},{diameter(force, 7)[0]!r}\n")
+fit_dir = os.path.join(args.output, "fit")
+subprocess.run([args.cello, "fit", args.prm, data, "--quiet", "--output", fit_dir,
+                "--set", "Fit/Lower=1", "--set", "Fit/Upper=50", *coarse], check=True)
+fit = json.load(open(os.path.join(fit_dir, "fit.json")))
+print(f"fitted {fit['parameter']} = {fit['fitted value']:.5f} (rms {fit['rms residual']:.2e})")
+if abs(fit["fitted value"] - 7) > 0.07:
+    problems.append(f"the fit found {fit['fitted value']}, not 7")
+if problems:
+    sys.exit("FAILED:\n  " + "\n  ".join(problems))
+print("ok")
