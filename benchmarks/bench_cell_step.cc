@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <malloc.h>
 #include <cstdlib>
 #include <fstream>
 #include <new>
@@ -108,6 +109,7 @@ namespace
   full_cell_step (benchmark::State &state)
   {
     std::vector<std::string> notes;
+    const std::size_t        heap_before = mallinfo2 ().uordblks;
     cello::Scene             scene =
       cello::Scene::load (write_scene (state.range (0), forms[state.range (1)]),
                           {},
@@ -116,6 +118,8 @@ namespace
     cello::RunOptions options;
     options.output_directory = "/tmp/cello-bench-output";
     cello::Simulator   simulator (scene, options);
+    const double       heap_bytes =
+      double (mallinfo2 ().uordblks) - double (heap_before);
     cello::StepContext context;
     context.dt = scene.settings.time_step;
     // Warm up into a steady state: cells resting on the substrate.
@@ -144,6 +148,8 @@ namespace
                             sizeof (cello::Vec3) +    // scratch x
                             2 * sizeof (cello::Vec3); // volume
     state.counters["state_bytes_per_node"] = per_node;
+    // Everything the scene and the time loop hold on the heap, per node.
+    state.counters["heap_bytes_per_node"] = heap_bytes / p.n_nodes ();
   }
   BENCHMARK (full_cell_step)
     ->Args ({1000, 0})
