@@ -12,10 +12,10 @@
 // delete frees; GCC cannot see that the pair matches.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <malloc.h>
 #include <cstdlib>
 #include <fstream>
 #include <new>
@@ -117,8 +117,8 @@ namespace
     state.SetLabel (std::string ("shape memory: ") + forms[state.range (1)]);
     cello::RunOptions options;
     options.output_directory = "/tmp/cello-bench-output";
-    cello::Simulator   simulator (scene, options);
-    const double       heap_bytes =
+    cello::Simulator simulator (scene, options);
+    const double     heap_bytes =
       double (mallinfo2 ().uordblks) - double (heap_before);
     cello::StepContext context;
     context.dt = scene.settings.time_step;

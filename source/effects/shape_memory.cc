@@ -18,6 +18,7 @@
 #include <cello/base/exceptions.h>
 #include <cello/cells/laf.h>
 #include <cello/cells/local_frame.h>
+#include <cello/cells/shape_memory_kernel.h>
 #include <cello/effects/interface.h>
 #include <cello/geometry/node_rings.h>
 
@@ -28,52 +29,34 @@ namespace cello
 {
   namespace
   {
-    enum class Form
-    {
-      paper,
-      reaction,
-      energy
-    };
+    using Form = ShapeMemoryForm;
 
-    // Adds the shape memory forces of one cell (stiffness k) to f. The
-    // frames of all nodes are built first, in a loop of their own, so that
-    // the square roots and divisions of different nodes overlap; the
-    // forces and their reactions follow in a second loop.
+    // Adds the shape memory forces of one cell (stiffness k) to f.
     void
-    add_cell_forces (const Vec3             *x,
-                     const unsigned int      n,
-                     const NodeRings        &rings,
-                     const Vec3             *rest,
-                     const double            k,
-                     const Form              form,
-                     Vec3                   *f,
-                     std::vector<RingFrame> &frames)
+    add_cell_forces (const Vec3        *x,
+                     const unsigned int n,
+                     const NodeRings   &rings,
+                     const Vec3        *rest,
+                     const double       k,
+                     const Form         form,
+                     Vec3              *f)
     {
-      if (frames.size () < n)
-        frames.resize (n);
-      for (unsigned int i = 0; i < n; ++i)
-        compute_ring_frame (x,
-                            &rings.neighbours[rings.offset[i]],
-                            rings.size (i),
-                            frames[i]);
-      for (unsigned int i = 0; i < n; ++i)
-        {
-          const unsigned int *ring  = &rings.neighbours[rings.offset[i]];
-          const unsigned int  size  = rings.size (i);
-          const RingFrame    &frame = frames[i];
-          const Vec3          force =
-            linear_actuator_force (k, frame.point (rest[i]), x[i]);
-          f[i] += force;
-          if (form == Form::reaction)
-            {
-              const Vec3 share = force / static_cast<double> (size);
-              for (unsigned int j = 0; j < size; ++j)
-                f[ring[j]] -= share;
-            }
-          else if (form == Form::energy)
-            // −∂E/∂N_j = −(∂T/∂N_j)^T k (T − P) = −(∂T/∂N_j)^T F.
-            add_target_adjoint (x, ring, size, frame, rest[i], -force, f);
-        }
+      add_shape_memory_forces<1> (&x, &f, &k, rings, rest, n, form);
+    }
+
+
+    // Four cells at once; on machines with AVX2 the loader picks a clone
+    // compiled for it (x86-64-v3), elsewhere the baseline one.
+    __attribute__ ((target_clones ("arch=x86-64-v3", "default"))) void
+    add_forces_of_four_cells (const Vec3 *const    *x,
+                              Vec3 *const          *f,
+                              const double         *k,
+                              const NodeRings      &rings,
+                              const Vec3           *rest,
+                              const unsigned int    n,
+                              const ShapeMemoryForm form)
+    {
+      add_shape_memory_forces<4> (x, f, k, rings, rest, n, form);
     }
 
 
@@ -153,15 +136,41 @@ namespace cello
       void
       add_forces (Population &p, const StepContext &) override
       {
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          add_cell_forces (p.positions.data () + p.first_node[c],
-                           p.first_node[c + 1] - p.first_node[c],
-                           rings[p.shape[c]],
-                           rest[p.shape[c]].data (),
-                           cell_stiffness[c],
-                           form,
-                           p.forces.data () + p.first_node[c],
-                           frames);
+        unsigned int c = 0;
+        while (c < p.n_cells ())
+          {
+            const unsigned int shape = p.shape[c];
+            const unsigned int n     = p.first_node[c + 1] - p.first_node[c];
+            const Vec3        *x[4];
+            Vec3              *f[4];
+            double             k[4];
+            unsigned int       w = 0;
+            while (w < 4 && c + w < p.n_cells () && p.shape[c + w] == shape)
+              {
+                x[w] = p.positions.data () + p.first_node[c + w];
+                f[w] = p.forces.data () + p.first_node[c + w];
+                k[w] = cell_stiffness[c + w];
+                ++w;
+              }
+            if (w == 4)
+              add_forces_of_four_cells (x,
+                                        f,
+                                        k,
+                                        rings[shape],
+                                        rest[shape].data (),
+                                        n,
+                                        form);
+            else
+              for (unsigned int l = 0; l < w; ++l)
+                add_shape_memory_forces<1> (&x[l],
+                                            &f[l],
+                                            &k[l],
+                                            rings[shape],
+                                            rest[shape].data (),
+                                            n,
+                                            form);
+            c += w;
+          }
       }
 
       double
@@ -189,8 +198,7 @@ namespace cello
                              rest[p.shape[c]].data (),
                              cell_stiffness[c],
                              form,
-                             scratch.data (),
-                             frames);
+                             scratch.data ());
             const Vec3 centre = p.centroid (c);
             for (unsigned int i = 0; i < n; ++i)
               {
@@ -252,8 +260,7 @@ namespace cello
                                c0.data (),
                                1.0,
                                form,
-                               plus.data (),
-                               frames);
+                               plus.data ());
               x[j][d] = original - eps;
               add_cell_forces (x.data (),
                                n,
@@ -261,8 +268,7 @@ namespace cello
                                c0.data (),
                                1.0,
                                form,
-                               minus.data (),
-                               frames);
+                               minus.data ());
               x[j][d] = original;
               for (unsigned int i = 0; i < n; ++i)
                 row_sum[i] += ((plus[i] - minus[i]) / (2 * eps)).cwiseAbs ();
@@ -281,8 +287,6 @@ namespace cello
       std::vector<double>            cell_stiffness;
       double                         unit_stiffness_bound = 0;
       mutable std::vector<Vec3>      scratch;
-      /// Frames of one cell's nodes, reused (sized for the largest cell).
-      mutable std::vector<RingFrame> frames;
     };
   } // namespace
 

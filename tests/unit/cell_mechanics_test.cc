@@ -375,3 +375,33 @@ TEST (CellObject, AFreeCellReturnsToItsRestShapeWithoutDrifting)
   EXPECT_LT (error, 0.01 * 10.0) << "largest node distance from rest, µm";
   EXPECT_LT ((p.centroid (0) - c0).norm (), 1e-9);
 }
+
+TEST (ShapeMemory, FourCellKernelAgreesWithTheOneCellKernel)
+{
+  // Six cells: one block of four through the SIMD kernel, two alone.
+  const SurfaceMesh mesh = bumpy_sphere (2, 5.0, 21);
+  for (const char *form : {"paper", "reaction to neighbours", "energy"})
+    {
+      Population p      = population_of (mesh, 6);
+      auto       effect = make_effect ("shape memory", {{"Form", form}});
+      effect->initialize (p);
+      perturb (p, 0.6, 22);
+      const auto together = forces_of (*effect, p);
+      for (unsigned int c = 0; c < 6; ++c)
+        {
+          Population alone = population_of (mesh, 1);
+          auto       one   = make_effect ("shape memory", {{"Form", form}});
+          one->initialize (alone);
+          for (unsigned int i = 0; i < alone.n_nodes (); ++i)
+            alone.positions[i] = p.positions[p.first_node[c] + i];
+          const auto separate = forces_of (*one, alone);
+          double     scale    = 0;
+          for (const auto &v : separate)
+            scale = std::max (scale, v.norm ());
+          for (unsigned int i = 0; i < alone.n_nodes (); ++i)
+            EXPECT_LT ((together[p.first_node[c] + i] - separate[i]).norm (),
+                       1e-12 * scale)
+              << form << ", cell " << c << ", node " << i;
+        }
+    }
+}
