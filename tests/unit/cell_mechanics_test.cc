@@ -10,11 +10,14 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <cmath>
 #include <fstream>
 #include <random>
 
 using namespace cello;
+using cello::testing_support::write_temporary;
 
 namespace
 {
@@ -89,13 +92,6 @@ namespace
     return q.normalized ().toRotationMatrix ();
   }
 
-  std::string
-  write_scene (const std::string &name, const std::string &text)
-  {
-    const std::string path = testing::TempDir () + name;
-    std::ofstream (path) << text;
-    return path;
-  }
 } // namespace
 
 TEST (NodeRings, RingsAreClosedOrderedAndOutward)
@@ -290,23 +286,23 @@ TEST (Incompressibility, FixedNodesDoNotMoveInTheProjection)
 TEST (CellObject, VolumeStaysExactUnderLoadOver10000Steps)
 {
   const auto path =
-    write_scene ("loaded.prm",
-                 "subsection Scene\n"
-                 "  set Effects = shape memory, incompressibility, "
-                 "substrate, fixed nodes, gravity\n"
-                 "  set Time step = 2e-5\n"
-                 "  set End time = 0.2\n"
-                 "end\n"
-                 "subsection Cells\n"
-                 "  set Mesh = icosphere 2\n"
-                 "  set Height = 5\n"
-                 "end\n"
-                 "subsection Gravity\n"
-                 "  set Acceleration = 0, 0, -1e8\n"
-                 "end\n"
-                 "subsection Medium\n"
-                 "  set Drag coefficient = 0.002\n"
-                 "end\n");
+    write_temporary ("loaded.prm",
+                     "subsection Scene\n"
+                     "  set Effects = shape memory, incompressibility, "
+                     "substrate, fixed nodes, gravity\n"
+                     "  set Time step = 2e-5\n"
+                     "  set End time = 0.2\n"
+                     "end\n"
+                     "subsection Cells\n"
+                     "  set Mesh = icosphere 2\n"
+                     "  set Height = 5\n"
+                     "end\n"
+                     "subsection Gravity\n"
+                     "  set Acceleration = 0, 0, -1e8\n"
+                     "end\n"
+                     "subsection Medium\n"
+                     "  set Drag coefficient = 0.002\n"
+                     "end\n");
   std::vector<std::string> notes;
   Scene                    scene = Scene::load (path, {}, notes);
   RunOptions               options;
@@ -334,19 +330,19 @@ TEST (CellObject, VolumeStaysExactUnderLoadOver10000Steps)
 TEST (CellObject, AFreeCellReturnsToItsRestShapeWithoutDrifting)
 {
   const auto path =
-    write_scene ("release.prm",
-                 "subsection Scene\n"
-                 "  set Effects = shape memory, incompressibility\n"
-                 "  set Time step = 2e-5\n"
-                 "  set End time = 1\n"
-                 "end\n"
-                 "subsection Cells\n"
-                 "  set Mesh = icosphere 2\n"
-                 "  set Height = 20\n"
-                 "end\n"
-                 "subsection Medium\n"
-                 "  set Drag coefficient = 0.002\n"
-                 "end\n");
+    write_temporary ("release.prm",
+                     "subsection Scene\n"
+                     "  set Effects = shape memory, incompressibility\n"
+                     "  set Time step = 2e-5\n"
+                     "  set End time = 1\n"
+                     "end\n"
+                     "subsection Cells\n"
+                     "  set Mesh = icosphere 2\n"
+                     "  set Height = 20\n"
+                     "end\n"
+                     "subsection Medium\n"
+                     "  set Drag coefficient = 0.002\n"
+                     "end\n");
   std::vector<std::string> notes;
   Scene                    scene = Scene::load (path, {}, notes);
   RunOptions               options;

@@ -3,21 +3,16 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <cstdio>
 #include <fstream>
 
 using namespace cello;
+using cello::testing_support::write_temporary;
 
 namespace
 {
-  std::string
-  write_temporary (const std::string &name, const std::string &text)
-  {
-    const std::string path = testing::TempDir () + name;
-    std::ofstream (path) << text;
-    return path;
-  }
-
   std::string
   error_of (const std::function<void ()> &f)
   {

@@ -5,31 +5,23 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <filesystem>
 #include <fstream>
 
 using namespace cello;
-
-namespace
-{
-  std::string
-  write_scene (const std::string &name, const std::string &text)
-  {
-    const std::string path = testing::TempDir () + name;
-    std::ofstream (path) << text;
-    return path;
-  }
-} // namespace
+using cello::testing_support::write_temporary;
 
 TEST (Scene, BuildsOnlyTheNamedEffectsAndNotesUnusedSections)
 {
-  const auto               path = write_scene ("named.prm",
-                                 "subsection Scene\n"
-                                               "  set Effects = \n"
-                                               "end\n"
-                                               "subsection Gravity\n"
-                                               "  set Acceleration = 0, 0, -1\n"
-                                               "end\n");
+  const auto               path = write_temporary ("named.prm",
+                                     "subsection Scene\n"
+                                                   "  set Effects = \n"
+                                                   "end\n"
+                                                   "subsection Gravity\n"
+                                                   "  set Acceleration = 0, 0, -1\n"
+                                                   "end\n");
   std::vector<std::string> notes;
   const Scene              scene = Scene::load (path, {}, notes);
   EXPECT_TRUE (scene.effects.empty ());
@@ -58,10 +50,10 @@ TEST (Scene, FullSchemaDeclaresEveryPluginSection)
 
 TEST (Scene, AnUnknownEffectIsRefusedWithEveryKnownName)
 {
-  const auto               path = write_scene ("unknown.prm",
-                                 "subsection Scene\n"
-                                               "  set Effects = gravity, gravit\n"
-                                               "end\n");
+  const auto               path = write_temporary ("unknown.prm",
+                                     "subsection Scene\n"
+                                                   "  set Effects = gravity, gravit\n"
+                                                   "end\n");
   std::vector<std::string> notes;
   try
     {
@@ -82,10 +74,10 @@ TEST (Scene, AnUnknownEffectIsRefusedWithEveryKnownName)
 
 TEST (Scene, NamingAnEffectTwiceIsRefused)
 {
-  const auto               path = write_scene ("twice.prm",
-                                 "subsection Scene\n"
-                                               "  set Effects = gravity, gravity\n"
-                                               "end\n");
+  const auto               path = write_temporary ("twice.prm",
+                                     "subsection Scene\n"
+                                                   "  set Effects = gravity, gravity\n"
+                                                   "end\n");
   std::vector<std::string> notes;
   try
     {
@@ -103,16 +95,16 @@ TEST (Scene, NamingAnEffectTwiceIsRefused)
 
 TEST (Simulator, WritesOneStatisticsRowPerOutputTimeAndStopsOnTheEndTime)
 {
-  const auto               path = write_scene ("loop.prm",
-                                 "subsection Scene\n"
-                                               "  set End time = 1.05e-3\n"
-                                               "  set Time step = 1e-4\n"
-                                               "  set Output interval = 5e-4\n"
-                                               "  set Effects = gravity\n"
-                                               "end\n"
-                                               "subsection Output\n"
-                                               "  set VTK = false\n"
-                                               "end\n");
+  const auto               path = write_temporary ("loop.prm",
+                                     "subsection Scene\n"
+                                                   "  set End time = 1.05e-3\n"
+                                                   "  set Time step = 1e-4\n"
+                                                   "  set Output interval = 5e-4\n"
+                                                   "  set Effects = gravity\n"
+                                                   "end\n"
+                                                   "subsection Output\n"
+                                                   "  set VTK = false\n"
+                                                   "end\n");
   std::vector<std::string> notes;
   Scene                    scene = Scene::load (path, {}, notes);
   RunOptions               options;
@@ -137,14 +129,14 @@ TEST (Simulator, WritesOneStatisticsRowPerOutputTimeAndStopsOnTheEndTime)
 
 TEST (Simulator, NonFiniteStateStopsTheRunNamingStepCellAndNode)
 {
-  const auto               path = write_scene ("nan.prm",
-                                 "subsection Scene\n"
-                                               "  set Effects = gravity\n"
-                                               "  set End time = 1e-2\n"
-                                               "end\n"
-                                               "subsection Cells\n"
-                                               "  set Number of cells = 2\n"
-                                               "end\n");
+  const auto               path = write_temporary ("nan.prm",
+                                     "subsection Scene\n"
+                                                   "  set Effects = gravity\n"
+                                                   "  set End time = 1e-2\n"
+                                                   "end\n"
+                                                   "subsection Cells\n"
+                                                   "  set Number of cells = 2\n"
+                                                   "end\n");
   std::vector<std::string> notes;
   Scene                    scene = Scene::load (path, {}, notes);
   scene.population.positions[scene.population.first_node[1] + 3][0] =
