@@ -82,6 +82,8 @@ add_library(cello_core SHARED
   source/integrators/overdamped.cc
   source/integrators/semi_implicit_euler.cc
   source/integrators/velocity_verlet.cc
+  source/field/chemoattractant.cc
+  source/field/fixed_central.cc
   source/field/none.cc
   source/output/atomic_file.cc
   source/output/progress_line.cc

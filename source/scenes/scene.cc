@@ -104,6 +104,34 @@ namespace cello
                      "",
                      "The chemoattractant field: only the chosen field is "
                      "built and its section read.");
+      field.declare ("Clump centre",
+                     "0, 0, 0",
+                     Pattern::real_list (3, 3),
+                     "µm",
+                     "Centre of the clump, the chemoattractant source (the "
+                     "field lives in the substrate plane; z is ignored).");
+      field.declare ("Source radius",
+                     "10",
+                     Pattern::real (0),
+                     "µm",
+                     "Radius a of the disc over which the clump releases the "
+                     "chemoattractant.");
+      field.declare ("Source rate",
+                     "1",
+                     Pattern::real (0),
+                     "amount/s",
+                     "Total release rate Q of the clump.");
+      field.declare ("Diffusion coefficient",
+                     "1000",
+                     Pattern::real (0),
+                     "µm²/s",
+                     "D of the chemoattractant on the substrate.");
+      field.declare ("Decay rate",
+                     "0.1",
+                     Pattern::real (0),
+                     "1/s",
+                     "Decay λ of the chemoattractant; ℓ = √(D/λ) is the "
+                     "decay length of the steady field.");
 
       SectionSpec &output = schema.enter ("Output");
       output.declare ("Directory",
@@ -317,7 +345,25 @@ namespace cello
                            "', which moves nodes at F / γ");
     for (auto &effect : scene.effects)
       effect->initialize (scene.population);
-    scene.field->initialize (scene.population);
+    const auto      field = scene.values.section ("Field");
+    Chemoattractant chemo;
+    chemo.centre        = to_vec (field.get_point ("Clump centre"));
+    chemo.source_radius = field.get_double ("Source radius");
+    chemo.source_rate   = field.get_double ("Source rate");
+    chemo.diffusion     = field.get_double ("Diffusion coefficient");
+    chemo.decay         = field.get_double ("Decay rate");
+    if (scene.settings.field_name != "none")
+      {
+        if (!(chemo.source_radius > 0))
+          field.fail ("Source radius", "must be positive");
+        if (!(chemo.diffusion > 0))
+          field.fail ("Diffusion coefficient", "must be positive");
+        if (!(chemo.decay > 0))
+          field.fail ("Decay rate",
+                      "must be positive (without decay a steady field does "
+                      "not exist on an unbounded substrate)");
+      }
+    scene.field->initialize (scene.population, chemo);
 
     const double limit = scene.stable_time_step ();
     if (scene.settings.time_step > limit)

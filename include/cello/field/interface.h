@@ -15,6 +15,26 @@
 
 namespace cello
 {
+  /**
+   * @brief The chemoattractant itself, shared by every field type so that
+   * "fixed central" and "diffusion" describe the same molecule and source:
+   * ∂c/∂t = D Δc − λ c + s, with the clump a disc source of radius a and
+   * total rate Q centred on the clump (Field section).
+   */
+  struct Chemoattractant
+  {
+    Vec3   centre        = Vec3::Zero (); ///< µm; the field lives in z = 0
+    double source_radius = 10;            ///< a, µm
+    double source_rate   = 1;             ///< Q, amount/s
+    double diffusion     = 1000;          ///< D, µm²/s
+    double decay         = 0.1;           ///< λ, 1/s
+
+    /// ℓ = √(D/λ), µm
+    double
+    decay_length () const;
+  };
+
+
   class Field
   {
   public:
@@ -24,7 +44,7 @@ namespace cello
 
     /// Once, before the first step.
     virtual void
-    initialize (const Population &)
+    initialize (const Population &, const Chemoattractant &)
     {}
 
     /// Advances the field from @p time to @p time + @p dt.
