@@ -99,6 +99,7 @@ set_source_files_properties(source/base/version.cc PROPERTIES
 # --- libcello: parameters through deal.II, scenes, the field -------------
 add_library(cello_lib SHARED
   source/base/parameter_handler.cc
+  source/field/diffusion.cc
   source/scenes/population_builder.cc
   source/scenes/fit.cc
   source/scenes/scene.cc
@@ -110,7 +111,8 @@ target_link_libraries(cello_lib PUBLIC cello_core
                                 PRIVATE nlohmann_json::nlohmann_json)
 
 # deal.II reaches only the translation units that include it.
-set(CELLO_DEAL_II_SOURCES source/base/parameter_handler.cc)
+set(CELLO_DEAL_II_SOURCES source/base/parameter_handler.cc
+                          source/field/diffusion.cc)
 set_source_files_properties(${CELLO_DEAL_II_SOURCES} PROPERTIES
   COMPILE_DEFINITIONS "${DEAL_II_USER_DEFINITIONS}")
 target_include_directories(cello_lib SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})

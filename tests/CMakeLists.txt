@@ -43,6 +43,12 @@ add_test(NAME scene.tweezers_properties_and_fit
           --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/tweezers)
 set_tests_properties(scene.tweezers_properties_and_fit PROPERTIES LABELS scene)
 
+add_test(NAME scene.field_convergence
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_convergence.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-convergence)
+set_tests_properties(scene.field_convergence PROPERTIES LABELS scene)
+
 # --- every shipped scene passes --check ----------------------------------
 file(GLOB_RECURSE CELLO_SHIPPED_PRMS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/prms/*.prm)
 foreach(prm ${CELLO_SHIPPED_PRMS})
@@ -58,6 +64,11 @@ add_test(NAME output_contract.demo
           --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/demo)
 set_tests_properties(output_contract.demo PROPERTIES LABELS scene
   FIXTURES_SETUP demo_output)
+add_test(NAME output_contract.field-point-source
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_contract.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/field-point-source)
+set_tests_properties(output_contract.field-point-source PROPERTIES LABELS scene)
 add_test(NAME postprocess.plot_statistics
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_png.py
           ${CMAKE_CURRENT_BINARY_DIR}/contract-output/demo/statistics.png --

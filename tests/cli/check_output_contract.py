@@ -72,6 +72,15 @@ def check_series(pvd):
             continue
         root = ET.parse(f).getroot()
         check(root.tag == "VTKFile", f"{f} is not a VTK XML file")
+        if root.get("type", "") in ("PUnstructuredGrid", "PPolyData", "PStructuredGrid",
+                                    "PRectilinearGrid", "PImageData"):
+            # A parallel record: every piece it names exists and parses.
+            for piece in root.iter("Piece"):
+                source = os.path.join(os.path.dirname(f), piece.get("Source"))
+                if check(os.path.isfile(source), f"{f} refers to missing {source}"):
+                    check(ET.parse(source).getroot().tag == "VTKFile",
+                          f"{source} is not a VTK XML file")
+            continue
         for piece in root.iter("Piece"):
             n_points = int(piece.get("NumberOfPoints"))
             n_polys = int(piece.get("NumberOfPolys", "0"))

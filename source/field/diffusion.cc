@@ -1,0 +1,558 @@
+// The chemoattractant by finite elements (deal.II): ∂c/∂t = D Δc − λ c + s
+// on the substrate, a square [−L, L]² centred on the clump, with the clump
+// a disc source of radius a and rate Q whose edge is a cosine taper of
+// width w (at least two cells), zero flux
+// or c = 0 on the boundary, FE_Q of degree 1 or 2, and the θ-scheme
+// (implicit Euler, or Crank–Nicolson started with two implicit half
+// steps, after Rannacher). Matrices are assembled once and reused while
+// dt stays the same; PETSc solves with CG, preconditioned by Jacobi or
+// BoomerAMG. The mesh lives on a parallel::distributed::Triangulation.
+//
+// Points are located with GridTools::Cache and the cell found for the
+// previous point as a hint, then the FE field is evaluated at the
+// reference point: never VectorTools::point_gradient per node, which
+// searches the whole mesh each call.
+#include <cello/base/exceptions.h>
+#include <cello/field/interface.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/petsc_precondition.h>
+#include <deal.II/lac/petsc_solver.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+namespace cello
+{
+  namespace
+  {
+    using namespace dealii;
+    constexpr int dim = 2;
+
+    // PETSc needs MPI; a run that names no diffusion field never starts it.
+    void
+    ensure_mpi ()
+    {
+      int initialised = 0;
+      MPI_Initialized (&initialised);
+      if (initialised)
+        return;
+      static int    argc   = 1;
+      static char   name[] = "cello";
+      static char  *args[] = {name, nullptr};
+      static char **argv   = args;
+      static std::unique_ptr<Utilities::MPI::MPI_InitFinalize> mpi =
+        std::make_unique<Utilities::MPI::MPI_InitFinalize> (argc, argv, 1);
+    }
+
+
+    class Diffusion : public Field
+    {
+    public:
+      static void
+      declare_parameters (SectionSpec &section)
+      {
+        section.declare ("Half width",
+                         "500",
+                         Pattern::real (0),
+                         "µm",
+                         "The substrate domain is the square [−L, L]² around "
+                         "the clump centre.");
+        section.declare ("Refinement",
+                         "6",
+                         Pattern::integer (1, 14),
+                         "",
+                         "Global refinements of the square: 4^N cells.");
+        section.declare ("Degree",
+                         "1",
+                         Pattern::integer (1, 2),
+                         "",
+                         "Polynomial degree of FE_Q.");
+        section.declare (
+          "Time scheme",
+          "Crank-Nicolson",
+          Pattern::selection ({"implicit Euler", "Crank-Nicolson"}),
+          "",
+          "θ = 1 or 1/2; Crank–Nicolson starts with two implicit "
+          "Euler half steps (Rannacher) against the start-up "
+          "oscillations of rough data.");
+        section.declare ("Boundary",
+                         "zero flux",
+                         Pattern::selection ({"zero flux", "zero value"}),
+                         "",
+                         "On the edges of the square: ∂c/∂n = 0 or c = 0.");
+        section.declare ("Preconditioner",
+                         "Jacobi",
+                         Pattern::selection ({"Jacobi", "BoomerAMG"}),
+                         "",
+                         "For CG. Jacobi needs no set-up and wins for D dt/h² "
+                         "up to about 10; BoomerAMG from about 100.");
+        section.declare ("Solver tolerance",
+                         "1e-12",
+                         Pattern::real (0, 1),
+                         "",
+                         "Relative residual of each linear solve.");
+        section.declare ("Source smoothing",
+                         "0",
+                         Pattern::real (0),
+                         "µm",
+                         "Width w of the cosine taper of the clump's edge: the "
+                         "source density is full inside r < a − w/2 and zero "
+                         "beyond a + w/2. 0 means two cells; a width below two "
+                         "cells is refused.");
+        section.declare ("Error annulus",
+                         "50, 400",
+                         Pattern::real_list (2, 2, 0),
+                         "µm",
+                         "Inner and outer radius of the annulus on which the "
+                         "relative L2 distance to the exact steady field of "
+                         "the source in the square, A K0(r/ℓ) summed over the "
+                         "source and its images in the walls, is reported "
+                         "(field_l2_error_vs_steady); must lie outside the "
+                         "source.");
+      }
+
+      explicit Diffusion (const ParameterValues &section)
+        : half_width (section.get_double ("Half width"))
+        , refinement (
+            static_cast<unsigned int> (section.get_integer ("Refinement")))
+        , degree (static_cast<unsigned int> (section.get_integer ("Degree")))
+        , crank_nicolson (section.get ("Time scheme") == "Crank-Nicolson")
+        , zero_value (section.get ("Boundary") == "zero value")
+        , amg (section.get ("Preconditioner") == "BoomerAMG")
+        , tolerance (section.get_double ("Solver tolerance"))
+        , annulus (section.get_reals ("Error annulus"))
+        , section (section)
+      {
+        if (!(half_width > 0))
+          section.fail ("Half width", "must be positive");
+        if (!(annulus[0] < annulus[1]))
+          section.fail ("Error annulus", "give inner < outer radius");
+      }
+
+      void
+      initialize (const Population &, const Chemoattractant &c) override
+      {
+        chemo = c;
+        ensure_mpi ();
+        const double h = 2 * half_width / std::pow (2.0, refinement);
+        smoothing      = section.get_double ("Source smoothing");
+        if (smoothing == 0)
+          smoothing = 2 * h;
+        if (smoothing < 2 * h * (1 - 1e-12))
+          section.fail ("Source smoothing",
+                        "is below two cells (h = " + std::to_string (h) +
+                          " µm); use at least " + std::to_string (2 * h) +
+                          " or 0");
+        if (smoothing > 2 * chemo.source_radius)
+          section.fail ("Source smoothing",
+                        "is wider than the clump (2 a = " +
+                          std::to_string (2 * chemo.source_radius) + " µm)");
+        if (annulus[0] < chemo.source_radius + 0.5 * smoothing)
+          section.fail ("Error annulus",
+                        "must start outside the source, at r >= a + w/2 = " +
+                          std::to_string (chemo.source_radius +
+                                          0.5 * smoothing));
+        communicator = MPI_COMM_WORLD;
+        triangulation =
+          std::make_unique<parallel::distributed::Triangulation<dim>> (
+            communicator);
+        GridGenerator::hyper_cube (*triangulation,
+                                   -half_width,
+                                   half_width,
+                                   /*colorize=*/false);
+        triangulation->refine_global (refinement);
+        fe          = std::make_unique<FE_Q<dim>> (degree);
+        dof_handler = std::make_unique<DoFHandler<dim>> (*triangulation);
+        dof_handler->distribute_dofs (*fe);
+        owned    = dof_handler->locally_owned_dofs ();
+        relevant = DoFTools::extract_locally_relevant_dofs (*dof_handler);
+
+        constraints.clear ();
+        constraints.reinit (relevant);
+        if (zero_value)
+          VectorTools::interpolate_boundary_values (
+            *dof_handler,
+            0,
+            Functions::ZeroFunction<dim> (),
+            constraints);
+        constraints.close ();
+
+        DynamicSparsityPattern dsp (relevant);
+        DoFTools::make_sparsity_pattern (*dof_handler, dsp, constraints, false);
+        SparsityTools::distribute_sparsity_pattern (dsp,
+                                                    owned,
+                                                    communicator,
+                                                    relevant);
+        mass.reinit (owned, owned, dsp, communicator);
+        stiffness.reinit (owned, owned, dsp, communicator);
+        system.reinit (owned, owned, dsp, communicator);
+        solution.reinit (owned, communicator);
+        ghosted.reinit (owned, relevant, communicator);
+        source.reinit (owned, communicator);
+        assemble ();
+        cache =
+          std::make_unique<GridTools::Cache<dim>> (*triangulation, mapping);
+        tabulate_reference ();
+      }
+
+      void
+      advance (const double, const double dt) override
+      {
+        // Rannacher: the first two half steps of Crank–Nicolson are
+        // implicit Euler.
+        if (crank_nicolson && steps < 2)
+          {
+            theta_step (0.5 * dt, 1.0);
+            theta_step (0.5 * dt, 1.0);
+          }
+        else
+          theta_step (dt, crank_nicolson ? 0.5 : 1.0);
+        ++steps;
+        ghosted = solution;
+      }
+
+      void
+      values_and_gradients (const std::vector<Vec3> &points,
+                            std::vector<double>     &values,
+                            std::vector<Vec3>       &gradients) override
+      {
+        values.assign (points.size (), 0.0);
+        gradients.assign (points.size (), Vec3::Zero ());
+        outside = 0;
+        std::vector<types::global_dof_index> dofs (fe->dofs_per_cell);
+        for (std::size_t i = 0; i < points.size (); ++i)
+          {
+            const Point<dim> p (points[i][0] - chemo.centre[0],
+                                points[i][1] - chemo.centre[1]);
+            const auto       found =
+              GridTools::find_active_cell_around_point (*cache, p, hint);
+            if (found.first.state () != IteratorState::valid ||
+                !found.first->is_locally_owned ())
+              {
+                // Outside the domain: zero value and gradient, counted.
+                ++outside;
+                continue;
+              }
+            hint = found.first;
+            const DoFHandler<dim>::active_cell_iterator dof_cell (
+              triangulation.get (),
+              found.first->level (),
+              found.first->index (),
+              dof_handler.get ());
+            dof_cell->get_dof_indices (dofs);
+            // An axis-parallel square cell: the Jacobian is h I.
+            const double   h = found.first->extent_in_direction (0);
+            double         c = 0;
+            Tensor<1, dim> g;
+            for (unsigned int k = 0; k < fe->dofs_per_cell; ++k)
+              {
+                const double u = ghosted[dofs[k]];
+                c += u * fe->shape_value (k, found.second);
+                g += u * fe->shape_grad (k, found.second) / h;
+              }
+            values[i]    = c;
+            gradients[i] = Vec3 (g[0], g[1], 0);
+          }
+      }
+
+      std::string
+      write_output (const std::string &directory,
+                    const unsigned int index,
+                    double) override
+      {
+        DataOut<dim> out;
+        out.attach_dof_handler (*dof_handler);
+        out.add_data_vector (ghosted, "c");
+        out.build_patches (degree);
+        return out.write_vtu_with_pvtu_record (directory + "/",
+                                               "field",
+                                               index,
+                                               communicator,
+                                               5);
+      }
+
+      void
+      report (std::vector<std::pair<std::string, double>> &o) const override
+      {
+        o.emplace_back ("field_total_amount", total_amount ());
+        o.emplace_back ("field_l2_error_vs_steady", l2_error_vs_steady ());
+        o.emplace_back ("field_points_outside", double (outside));
+        o.emplace_back ("field_dofs", double (dof_handler->n_dofs ()));
+      }
+
+    private:
+      // Mass M, stiffness K (∫∇φ·∇ψ) and the source vector of the smoothed
+      // disc, normalised so that its integral is exactly Q.
+      void
+      assemble ()
+      {
+        const QGauss<dim>  quadrature (degree + 2);
+        FEValues<dim>      fe_values (mapping,
+                                 *fe,
+                                 quadrature,
+                                 update_values | update_gradients |
+                                   update_JxW_values |
+                                   update_quadrature_points);
+        const unsigned int n = fe->dofs_per_cell;
+        FullMatrix<double> cell_mass (n, n), cell_stiffness (n, n);
+        Vector<double>     cell_source (n);
+        std::vector<types::global_dof_index> dofs (n);
+        double                               integral = 0;
+        for (const auto &cell : dof_handler->active_cell_iterators ())
+          if (cell->is_locally_owned ())
+            {
+              fe_values.reinit (cell);
+              cell_mass      = 0;
+              cell_stiffness = 0;
+              cell_source    = 0;
+              for (unsigned int q = 0; q < quadrature.size (); ++q)
+                {
+                  const double r = fe_values.quadrature_point (q).norm ();
+                  const double s = source_profile (r);
+                  integral += s * fe_values.JxW (q);
+                  for (unsigned int i = 0; i < n; ++i)
+                    {
+                      for (unsigned int j = 0; j < n; ++j)
+                        {
+                          cell_mass (i, j) += fe_values.shape_value (i, q) *
+                                              fe_values.shape_value (j, q) *
+                                              fe_values.JxW (q);
+                          cell_stiffness (i, j) += fe_values.shape_grad (i, q) *
+                                                   fe_values.shape_grad (j, q) *
+                                                   fe_values.JxW (q);
+                        }
+                      cell_source (i) +=
+                        s * fe_values.shape_value (i, q) * fe_values.JxW (q);
+                    }
+                }
+              cell->get_dof_indices (dofs);
+              constraints.distribute_local_to_global (cell_mass, dofs, mass);
+              constraints.distribute_local_to_global (cell_stiffness,
+                                                      dofs,
+                                                      stiffness);
+              constraints.distribute_local_to_global (cell_source,
+                                                      dofs,
+                                                      source);
+            }
+        mass.compress (VectorOperation::add);
+        stiffness.compress (VectorOperation::add);
+        source.compress (VectorOperation::add);
+        integral = Utilities::MPI::sum (integral, communicator);
+        source *= chemo.source_rate / integral;
+        assembled_dt = -1;
+      }
+
+      // The clump's source density before normalisation: 1 inside, a
+      // cosine taper of width w across r = a, 0 outside (compact support,
+      // continuous first derivative).
+      double
+      source_profile (const double r) const
+      {
+        const double inner = chemo.source_radius - 0.5 * smoothing;
+        if (r <= inner)
+          return 1;
+        if (r >= inner + smoothing)
+          return 0;
+        return 0.5 * (1 + std::cos (M_PI * (r - inner) / smoothing));
+      }
+
+      // Outside the source's support the steady state on the unbounded
+      // plane is A K0(r/ℓ), A = (1/D) ∫ s(r') I0(r'/ℓ) r' dr' for the
+      // normalised density s (∫ s dA = Q). Midpoint rule, converged.
+      double
+      far_field_amplitude () const
+      {
+        const double l      = chemo.decay_length ();
+        const double R      = chemo.source_radius + 0.5 * smoothing;
+        const int    n      = 200000;
+        double       moment = 0, mass = 0;
+        for (int k = 0; k < n; ++k)
+          {
+            const double r = (k + 0.5) * R / n;
+            moment += source_profile (r) * std::cyl_bessel_i (0, r / l) * r;
+            mass += source_profile (r) * r;
+          }
+        // s = Q / (2π mass dr) × profile
+        return chemo.source_rate / (2 * M_PI * chemo.diffusion) * moment / mass;
+      }
+
+      // (M + θ dt (D K + λ M)) c⁺ = (M − (1−θ) dt (D K + λ M)) c + dt f
+      void
+      theta_step (const double dt, const double theta)
+      {
+        if (dt != assembled_dt || theta != assembled_theta)
+          {
+            system.copy_from (mass);
+            system *= 1 + theta * dt * chemo.decay;
+            system.add (theta * dt * chemo.diffusion, stiffness);
+            assembled_dt    = dt;
+            assembled_theta = theta;
+            if (amg)
+              preconditioner_amg =
+                std::make_unique<PETScWrappers::PreconditionBoomerAMG> (system);
+            else
+              preconditioner_jacobi =
+                std::make_unique<PETScWrappers::PreconditionJacobi> (system);
+          }
+        PETScWrappers::MPI::Vector rhs (owned, communicator),
+          tmp (owned, communicator);
+        mass.vmult (rhs, solution);
+        rhs *= 1 - (1 - theta) * dt * chemo.decay;
+        if (theta < 1)
+          {
+            stiffness.vmult (tmp, solution);
+            rhs.add (-(1 - theta) * dt * chemo.diffusion, tmp);
+          }
+        rhs.add (dt, source);
+        SolverControl control (10000, tolerance * rhs.l2_norm () + 1e-300);
+        PETScWrappers::SolverCG cg (control, communicator);
+        if (amg)
+          cg.solve (system, solution, rhs, *preconditioner_amg);
+        else
+          cg.solve (system, solution, rhs, *preconditioner_jacobi);
+        constraints.distribute (solution);
+      }
+
+      double
+      total_amount () const
+      {
+        PETScWrappers::MPI::Vector ones (owned, communicator),
+          m (owned, communicator);
+        ones = 1.0;
+        mass.vmult (m, ones);
+        return m * solution;
+      }
+
+      // The exact steady field at every quadrature point of the annulus
+      // (0 elsewhere), computed once: the points do not move.
+      void
+      tabulate_reference ()
+      {
+        const double      A = far_field_amplitude ();
+        const double      l = chemo.decay_length ();
+        const QGauss<dim> quadrature (degree + 2);
+        FEValues<dim>     fe_values (mapping,
+                                 *fe,
+                                 quadrature,
+                                 update_quadrature_points);
+        reference.clear ();
+        for (const auto &cell : dof_handler->active_cell_iterators ())
+          if (cell->is_locally_owned ())
+            {
+              fe_values.reinit (cell);
+              for (unsigned int q = 0; q < quadrature.size (); ++q)
+                {
+                  const Point<dim> x = fe_values.quadrature_point (q);
+                  const double     r = x.norm ();
+                  double e = std::numeric_limits<double>::quiet_NaN ();
+                  if (r >= annulus[0] && r <= annulus[1])
+                    {
+                      // The source and its images in the walls of the
+                      // square: at (2 L i, 2 L j), of sign 1 for zero flux
+                      // and (−1)^(i+j) for zero value; |i|, |j| <= 3 leaves
+                      // out terms below K0(6 L / ℓ).
+                      e = 0;
+                      for (int i = -3; i <= 3; ++i)
+                        for (int j = -3; j <= 3; ++j)
+                          {
+                            const double sign =
+                              zero_value && (i + j) % 2 != 0 ? -1 : 1;
+                            const double d =
+                              std::hypot (x[0] - 2 * half_width * i,
+                                          x[1] - 2 * half_width * j);
+                            e += sign * A * std::cyl_bessel_k (0, d / l);
+                          }
+                    }
+                  reference.push_back (e);
+                }
+            }
+      }
+
+      double
+      l2_error_vs_steady () const
+      {
+        const QGauss<dim>   quadrature (degree + 2);
+        FEValues<dim>       fe_values (mapping,
+                                 *fe,
+                                 quadrature,
+                                 update_values | update_JxW_values);
+        std::vector<double> c (quadrature.size ());
+        double              error = 0, norm = 0;
+        std::size_t         k = 0;
+        for (const auto &cell : dof_handler->active_cell_iterators ())
+          if (cell->is_locally_owned ())
+            {
+              fe_values.reinit (cell);
+              fe_values.get_function_values (ghosted, c);
+              for (unsigned int q = 0; q < quadrature.size (); ++q, ++k)
+                {
+                  const double e = reference[k];
+                  if (std::isnan (e))
+                    continue;
+                  error += (c[q] - e) * (c[q] - e) * fe_values.JxW (q);
+                  norm += e * e * fe_values.JxW (q);
+                }
+            }
+        error = Utilities::MPI::sum (error, communicator);
+        norm  = Utilities::MPI::sum (norm, communicator);
+        return norm > 0 ? std::sqrt (error / norm) : 0;
+      }
+
+      // First, so that MPI and PETSc run before any PETSc member exists.
+      const bool                mpi_ready = (ensure_mpi (), true);
+      const double              half_width;
+      const unsigned int        refinement, degree;
+      const bool                crank_nicolson, zero_value, amg;
+      const double              tolerance;
+      const std::vector<double> annulus;
+      const ParameterValues     section;
+      double                    smoothing = 0;
+      Chemoattractant           chemo;
+
+      MPI_Comm                                                   communicator;
+      std::unique_ptr<parallel::distributed::Triangulation<dim>> triangulation;
+      std::unique_ptr<FE_Q<dim>>                                 fe;
+      std::unique_ptr<DoFHandler<dim>>                           dof_handler;
+      MappingQ1<dim>                                             mapping;
+      IndexSet                         owned, relevant;
+      AffineConstraints<double>        constraints;
+      PETScWrappers::MPI::SparseMatrix mass, stiffness, system;
+      PETScWrappers::MPI::Vector       solution, ghosted, source;
+      std::unique_ptr<PETScWrappers::PreconditionJacobi> preconditioner_jacobi;
+      std::unique_ptr<PETScWrappers::PreconditionBoomerAMG> preconditioner_amg;
+      std::unique_ptr<GridTools::Cache<dim>>                cache;
+      Triangulation<dim>::active_cell_iterator              hint;
+      std::vector<double>                                   reference;
+      double        assembled_dt = -1, assembled_theta = -1;
+      unsigned long steps   = 0;
+      unsigned long outside = 0;
+    };
+  } // namespace
+
+  CELLO_REGISTER_FIELD (Diffusion,
+                        "diffusion",
+                        "Field/Diffusion",
+                        "finite elements (deal.II) for D Δc − λ c + s on the "
+                        "substrate")
+} // namespace cello
