@@ -115,6 +115,7 @@ set(CELLO_DEAL_II_SOURCES source/base/parameter_handler.cc
                           source/field/diffusion.cc)
 set_source_files_properties(${CELLO_DEAL_II_SOURCES} PROPERTIES
   COMPILE_DEFINITIONS "${DEAL_II_USER_DEFINITIONS}")
+# (MPI's headers come with deal.II's: the simulator asks for its rank.)
 target_include_directories(cello_lib SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
 target_link_libraries(cello_lib PRIVATE
   $<IF:$<CONFIG:Debug>,deal.ii.g,deal.ii>)

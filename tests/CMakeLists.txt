@@ -49,6 +49,20 @@ add_test(NAME scene.field_convergence
           --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-convergence)
 set_tests_properties(scene.field_convergence PROPERTIES LABELS scene)
 
+find_program(CELLO_MPIRUN NAMES mpirun mpiexec)
+if(CELLO_MPIRUN)
+  add_test(NAME mpi.same_field_on_two_ranks
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/mpi_same_field.py
+            --cello ${CELLO_EXE} --mpirun ${CELLO_MPIRUN}
+            --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
+            --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi)
+  set_tests_properties(mpi.same_field_on_two_ranks PROPERTIES LABELS mpi
+    PROCESSORS 2)
+else()
+  message(FATAL_ERROR "cello's MPI test needs mpirun: install the Debian "
+                      "package 'openmpi-bin'")
+endif()
+
 # --- every shipped scene passes --check ----------------------------------
 file(GLOB_RECURSE CELLO_SHIPPED_PRMS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/prms/*.prm)
 foreach(prm ${CELLO_SHIPPED_PRMS})

@@ -226,11 +226,12 @@ namespace cello
 
       RunOptions run_options;
       run_options.output_directory = o.output;
-      run_options.show_progress    = !o.quiet && isatty (STDOUT_FILENO);
+      run_options.show_progress =
+        !o.quiet && isatty (STDOUT_FILENO) && is_output_rank ();
       Simulator  simulator (scene, run_options);
       const auto start = std::chrono::steady_clock::now ();
       simulator.run ();
-      if (!o.quiet)
+      if (!o.quiet && is_output_rank ())
         out << "cello: scene '" << scene.settings.name
             << "' done: " << scene.settings.end_time << " s simulated in "
             << std::fixed << std::setprecision (2)

@@ -296,6 +296,7 @@ namespace cello
       report (std::vector<std::pair<std::string, double>> &o) const override
       {
         o.emplace_back ("field_total_amount", total_amount ());
+        o.emplace_back ("field_l2_norm", l2_norm ());
         o.emplace_back ("field_l2_error_vs_steady", l2_error_vs_steady ());
         o.emplace_back ("field_points_outside", double (outside));
         o.emplace_back ("field_dofs", double (dof_handler->n_dofs ()));
@@ -432,6 +433,15 @@ namespace cello
         else
           cg.solve (system, solution, rhs, *preconditioner_jacobi);
         constraints.distribute (solution);
+      }
+
+      // (∫ c²)^½ = (cᵀ M c)^½
+      double
+      l2_norm () const
+      {
+        PETScWrappers::MPI::Vector m (owned, communicator);
+        mass.vmult (m, solution);
+        return std::sqrt (m * solution);
       }
 
       double

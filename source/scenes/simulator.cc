@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <mpi.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +17,44 @@
 
 namespace cello
 {
+  namespace
+  {
+    // A diffusion field may run on several MPI ranks; every rank then runs
+    // the whole (replicated) population, and rank 0 alone writes files.
+    bool
+    mpi_running ()
+    {
+      int initialised = 0, finalised = 0;
+      MPI_Initialized (&initialised);
+      MPI_Finalized (&finalised);
+      return initialised && !finalised;
+    }
+
+    int
+    mpi_rank ()
+    {
+      int rank = 0;
+      if (mpi_running ())
+        MPI_Comm_rank (MPI_COMM_WORLD, &rank);
+      return rank;
+    }
+
+    void
+    mpi_barrier ()
+    {
+      if (mpi_running ())
+        MPI_Barrier (MPI_COMM_WORLD);
+    }
+  } // namespace
+
+
+  bool
+  is_output_rank ()
+  {
+    return mpi_rank () == 0;
+  }
+
+
   Simulator::Simulator (Scene &scene, const RunOptions &options)
     : scene (scene)
     , directory (options.output_directory.empty ()
@@ -193,6 +233,11 @@ namespace cello
   void
   Simulator::prepare_output_directory ()
   {
+    if (!is_output_rank ())
+      {
+        mpi_barrier (); // until rank 0 has made the directory
+        return;
+      }
     namespace fs = std::filesystem;
     std::error_code error;
     fs::create_directories (fs::path (directory) / "vtk", error);
@@ -213,6 +258,7 @@ namespace cello
     std::ostringstream prm;
     print_parameters (scene.schema, &scene.values, ParameterFormat::prm, prm);
     write_file_atomically (directory + "/parameters.prm", prm.str ());
+    mpi_barrier ();
   }
 
 
@@ -221,28 +267,34 @@ namespace cello
   {
     if (!write_files)
       return;
-    ScopedTimer          timer (timings, output_part);
+    ScopedTimer timer (timings, output_part);
+    // observe() and the field's output are collective over MPI ranks.
+    const bool           lead = is_output_rank ();
     StatisticsTable::Row row{{"time", time}, {"step", double (step)}};
     for (const auto &item : observe ())
       row.push_back (item);
     statistics.add_row (row);
-    statistics.write (directory + "/statistics.csv");
+    if (lead)
+      statistics.write (directory + "/statistics.csv");
 
     if (scene.settings.write_vtk)
       {
         std::ostringstream name;
         name << "vtk/cells_" << std::setw (5) << std::setfill ('0') << n_outputs
              << ".vtp";
-        write_cells_vtp (scene.population, directory + "/" + name.str ());
+        if (lead)
+          write_cells_vtp (scene.population, directory + "/" + name.str ());
         cells_series.add (time, name.str ());
-        cells_series.write (directory + "/cells.pvd");
+        if (lead)
+          cells_series.write (directory + "/cells.pvd");
 
         const std::string field_file =
           scene.field->write_output (directory + "/vtk", n_outputs, time);
         if (!field_file.empty ())
           {
             field_series.add (time, "vtk/" + field_file);
-            field_series.write (directory + "/field.pvd");
+            if (lead)
+              field_series.write (directory + "/field.pvd");
           }
       }
     ++n_outputs;
@@ -285,6 +337,8 @@ namespace cello
     for (const auto &[name, value] : observe ())
       observables[name] = value;
     summary["observables"] = observables;
+    if (!is_output_rank ())
+      return;
     write_file_atomically (directory + "/summary.json",
                            summary.dump (2) + "\n");
   }

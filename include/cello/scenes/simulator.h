@@ -18,6 +18,10 @@
 
 namespace cello
 {
+  /// False on MPI ranks other than 0, which compute but write nothing.
+  bool
+  is_output_rank ();
+
   struct RunOptions
   {
     std::string output_directory; ///< empty: the scene's own
