@@ -15,6 +15,7 @@
 #include <cello/base/exceptions.h>
 #include <cello/field/interface.h>
 
+#include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
@@ -91,11 +92,31 @@ namespace cello
         section.declare (
           "Time scheme",
           "Crank-Nicolson",
-          Pattern::selection ({"implicit Euler", "Crank-Nicolson"}),
+          Pattern::selection ({"implicit Euler", "Crank-Nicolson", "BDF2"}),
           "",
-          "θ = 1 or 1/2; Crank–Nicolson starts with two implicit "
-          "Euler half steps (Rannacher) against the start-up "
-          "oscillations of rough data.");
+          "Implicit Euler (order 1); Crank–Nicolson (order 2), whose first "
+          "step is two implicit Euler half steps (Rannacher) against the "
+          "oscillations of rough data; BDF2 (order 2, L-stable), started by "
+          "one implicit Euler step.");
+        section.declare ("Initial condition",
+                         "zero",
+                         Pattern::selection ({"zero", "gaussian"}),
+                         "",
+                         "c at t = 0: zero, or a Gaussian of amount M and "
+                         "width σ0 at the clump centre (the heat kernel at "
+                         "t0 = σ0²/(2D); with Source rate 0 the field then "
+                         "reports its L2 distance to the exact kernel, "
+                         "field_l2_error_vs_gaussian).");
+        section.declare ("Initial amount",
+                         "1",
+                         Pattern::real (0),
+                         "amount",
+                         "M of the Gaussian initial condition.");
+        section.declare ("Initial width",
+                         "50",
+                         Pattern::real (0),
+                         "µm",
+                         "σ0 of the Gaussian initial condition.");
         section.declare ("Boundary",
                          "zero flux",
                          Pattern::selection ({"zero flux", "zero value"}),
@@ -138,6 +159,10 @@ namespace cello
             static_cast<unsigned int> (section.get_integer ("Refinement")))
         , degree (static_cast<unsigned int> (section.get_integer ("Degree")))
         , crank_nicolson (section.get ("Time scheme") == "Crank-Nicolson")
+        , bdf2 (section.get ("Time scheme") == "BDF2")
+        , gaussian (section.get ("Initial condition") == "gaussian")
+        , initial_amount (section.get_double ("Initial amount"))
+        , initial_width (section.get_double ("Initial width"))
         , zero_value (section.get ("Boundary") == "zero value")
         , amg (section.get ("Preconditioner") == "BoomerAMG")
         , tolerance (section.get_double ("Solver tolerance"))
@@ -165,9 +190,12 @@ namespace cello
                           " µm); use at least " + std::to_string (2 * h) +
                           " or 0");
         if (smoothing > 2 * chemo.source_radius)
-          section.fail ("Source smoothing",
-                        "is wider than the clump (2 a = " +
-                          std::to_string (2 * chemo.source_radius) + " µm)");
+          section.fail (
+            "Source smoothing",
+            "the taper, " + std::to_string (smoothing) +
+              " µm, is wider than the clump (2 a = " +
+              std::to_string (2 * chemo.source_radius) +
+              " µm); refine the mesh or enlarge Field/Source radius");
         if (annulus[0] < chemo.source_radius + 0.5 * smoothing)
           section.fail ("Error annulus",
                         "must start outside the source, at r >= a + w/2 = " +
@@ -210,26 +238,44 @@ namespace cello
         solution.reinit (owned, communicator);
         ghosted.reinit (owned, relevant, communicator);
         source.reinit (owned, communicator);
+        previous.reinit (owned, communicator);
         assemble ();
+        if (gaussian)
+          {
+            VectorTools::interpolate (mapping,
+                                      *dof_handler,
+                                      ScalarFunctionFromFunctionObject<dim> (
+                                        [this] (const Point<dim> &x) {
+                                          return gaussian_kernel (x, 0);
+                                        }),
+                                      solution);
+            constraints.distribute (solution);
+            ghosted = solution;
+          }
         cache =
           std::make_unique<GridTools::Cache<dim>> (*triangulation, mapping);
         tabulate_reference ();
       }
 
       void
-      advance (const double, const double dt) override
+      advance (const double time, const double dt) override
       {
-        // Rannacher: the first two half steps of Crank–Nicolson are
-        // implicit Euler.
-        if (crank_nicolson && steps < 2)
+        if (crank_nicolson && steps == 0)
           {
+            // Rannacher: the first step as two implicit Euler half steps.
             theta_step (0.5 * dt, 1.0);
             theta_step (0.5 * dt, 1.0);
           }
+        else if (crank_nicolson)
+          theta_step (dt, 0.5);
+        else if (bdf2 && steps > 0 && dt == previous_dt)
+          bdf2_step (dt);
         else
-          theta_step (dt, crank_nicolson ? 0.5 : 1.0);
+          theta_step (dt, 1.0);
         ++steps;
-        ghosted = solution;
+        previous_dt  = dt;
+        current_time = time + dt;
+        ghosted      = solution;
       }
 
       void
@@ -298,6 +344,9 @@ namespace cello
         o.emplace_back ("field_total_amount", total_amount ());
         o.emplace_back ("field_l2_norm", l2_norm ());
         o.emplace_back ("field_l2_error_vs_steady", l2_error_vs_steady ());
+        if (gaussian)
+          o.emplace_back ("field_l2_error_vs_gaussian",
+                          l2_error_vs_gaussian ());
         o.emplace_back ("field_points_outside", double (outside));
         o.emplace_back ("field_dofs", double (dof_handler->n_dofs ()));
       }
@@ -361,7 +410,6 @@ namespace cello
         source.compress (VectorOperation::add);
         integral = Utilities::MPI::sum (integral, communicator);
         source *= chemo.source_rate / integral;
-        assembled_dt = -1;
       }
 
       // The clump's source density before normalisation: 1 inside, a
@@ -398,24 +446,45 @@ namespace cello
         return chemo.source_rate / (2 * M_PI * chemo.diffusion) * moment / mass;
       }
 
+      // system = α M + β K, rebuilt (with its preconditioner) only when
+      // α or β change, that is when dt or the scheme does.
+      void
+      prepare_system (const double alpha, const double beta)
+      {
+        if (alpha == assembled_alpha && beta == assembled_beta)
+          return;
+        system.copy_from (mass);
+        system *= alpha;
+        system.add (beta, stiffness);
+        assembled_alpha = alpha;
+        assembled_beta  = beta;
+        if (amg)
+          preconditioner_amg =
+            std::make_unique<PETScWrappers::PreconditionBoomerAMG> (system);
+        else
+          preconditioner_jacobi =
+            std::make_unique<PETScWrappers::PreconditionJacobi> (system);
+      }
+
+      void
+      solve (const PETScWrappers::MPI::Vector &rhs)
+      {
+        previous = solution;
+        SolverControl control (10000, tolerance * rhs.l2_norm () + 1e-300);
+        PETScWrappers::SolverCG cg (control, communicator);
+        if (amg)
+          cg.solve (system, solution, rhs, *preconditioner_amg);
+        else
+          cg.solve (system, solution, rhs, *preconditioner_jacobi);
+        constraints.distribute (solution);
+      }
+
       // (M + θ dt (D K + λ M)) c⁺ = (M − (1−θ) dt (D K + λ M)) c + dt f
       void
       theta_step (const double dt, const double theta)
       {
-        if (dt != assembled_dt || theta != assembled_theta)
-          {
-            system.copy_from (mass);
-            system *= 1 + theta * dt * chemo.decay;
-            system.add (theta * dt * chemo.diffusion, stiffness);
-            assembled_dt    = dt;
-            assembled_theta = theta;
-            if (amg)
-              preconditioner_amg =
-                std::make_unique<PETScWrappers::PreconditionBoomerAMG> (system);
-            else
-              preconditioner_jacobi =
-                std::make_unique<PETScWrappers::PreconditionJacobi> (system);
-          }
+        prepare_system (1 + theta * dt * chemo.decay,
+                        theta * dt * chemo.diffusion);
         PETScWrappers::MPI::Vector rhs (owned, communicator),
           tmp (owned, communicator);
         mass.vmult (rhs, solution);
@@ -426,13 +495,62 @@ namespace cello
             rhs.add (-(1 - theta) * dt * chemo.diffusion, tmp);
           }
         rhs.add (dt, source);
-        SolverControl control (10000, tolerance * rhs.l2_norm () + 1e-300);
-        PETScWrappers::SolverCG cg (control, communicator);
-        if (amg)
-          cg.solve (system, solution, rhs, *preconditioner_amg);
-        else
-          cg.solve (system, solution, rhs, *preconditioner_jacobi);
-        constraints.distribute (solution);
+        solve (rhs);
+      }
+
+      // (3/2 M + dt (D K + λ M)) c⁺ = M (2 c − c⁻/2) + dt f
+      void
+      bdf2_step (const double dt)
+      {
+        prepare_system (1.5 + dt * chemo.decay, dt * chemo.diffusion);
+        PETScWrappers::MPI::Vector combination (solution),
+          rhs (owned, communicator);
+        combination *= 2.0;
+        combination.add (-0.5, previous);
+        mass.vmult (rhs, combination);
+        rhs.add (dt, source);
+        solve (rhs);
+      }
+
+      // The heat kernel with decay, from the Gaussian of width σ0:
+      // M / (4π D (t + t0)) exp(−r² / (4 D (t + t0)) − λ t), t0 = σ0²/(2D).
+      double
+      gaussian_kernel (const Point<dim> &x, const double t) const
+      {
+        const double t0 = initial_width * initial_width / (2 * chemo.diffusion);
+        const double s  = 4 * chemo.diffusion * (t + t0);
+        return initial_amount / (M_PI * s) *
+               std::exp (-x.norm_square () / s - chemo.decay * t);
+      }
+
+      double
+      l2_error_vs_gaussian () const
+      {
+        const QGauss<dim>   quadrature (degree + 2);
+        FEValues<dim>       fe_values (mapping,
+                                 *fe,
+                                 quadrature,
+                                 update_values | update_JxW_values |
+                                   update_quadrature_points);
+        std::vector<double> c (quadrature.size ());
+        double              error = 0, norm = 0;
+        for (const auto &cell : dof_handler->active_cell_iterators ())
+          if (cell->is_locally_owned ())
+            {
+              fe_values.reinit (cell);
+              fe_values.get_function_values (ghosted, c);
+              for (unsigned int q = 0; q < quadrature.size (); ++q)
+                {
+                  const double e =
+                    gaussian_kernel (fe_values.quadrature_point (q),
+                                     current_time);
+                  error += (c[q] - e) * (c[q] - e) * fe_values.JxW (q);
+                  norm += e * e * fe_values.JxW (q);
+                }
+            }
+        error = Utilities::MPI::sum (error, communicator);
+        norm  = Utilities::MPI::sum (norm, communicator);
+        return std::sqrt (error / norm);
       }
 
       // (∫ c²)^½ = (cᵀ M c)^½
@@ -533,7 +651,9 @@ namespace cello
       const bool                mpi_ready = (ensure_mpi (), true);
       const double              half_width;
       const unsigned int        refinement, degree;
-      const bool                crank_nicolson, zero_value, amg;
+      const bool                crank_nicolson, bdf2, gaussian;
+      const double              initial_amount, initial_width;
+      const bool                zero_value, amg;
       const double              tolerance;
       const std::vector<double> annulus;
       const ParameterValues     section;
@@ -554,7 +674,9 @@ namespace cello
       std::unique_ptr<GridTools::Cache<dim>>                cache;
       Triangulation<dim>::active_cell_iterator              hint;
       std::vector<double>                                   reference;
-      double        assembled_dt = -1, assembled_theta = -1;
+      PETScWrappers::MPI::Vector                            previous;
+      double        assembled_alpha = -1, assembled_beta = -1;
+      double        previous_dt = -1, current_time = 0;
       unsigned long steps   = 0;
       unsigned long outside = 0;
     };
