@@ -609,7 +609,9 @@ namespace cello
                             const double d =
                               std::hypot (x[0] - 2 * half_width * i,
                                           x[1] - 2 * half_width * j);
-                            e += sign * A * std::cyl_bessel_k (0, d / l);
+                            // K0(25) / K0(1) < 1e-11: farther images vanish.
+                            if (d < 25 * l)
+                              e += sign * A * std::cyl_bessel_k (0, d / l);
                           }
                     }
                   reference.push_back (e);
