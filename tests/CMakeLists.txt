@@ -55,6 +55,12 @@ add_test(NAME scene.field_time_order
           --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-time-order)
 set_tests_properties(scene.field_time_order PROPERTIES LABELS scene)
 
+add_test(NAME scene.field_positivity_and_balance
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_positivity_and_balance.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-balance)
+set_tests_properties(scene.field_positivity_and_balance PROPERTIES LABELS scene)
+
 find_program(CELLO_MPIRUN NAMES mpirun mpiexec)
 if(CELLO_MPIRUN)
   add_test(NAME mpi.same_field_on_two_ranks

@@ -100,13 +100,22 @@ namespace cello
           "one implicit Euler step.");
         section.declare ("Initial condition",
                          "zero",
-                         Pattern::selection ({"zero", "gaussian"}),
+                         Pattern::selection ({"zero", "gaussian", "box"}),
                          "",
                          "c at t = 0: zero, or a Gaussian of amount M and "
                          "width σ0 at the clump centre (the heat kernel at "
                          "t0 = σ0²/(2D); with Source rate 0 the field then "
                          "reports its L2 distance to the exact kernel, "
-                         "field_l2_error_vs_gaussian).");
+                         "field_l2_error_vs_gaussian), or 'box': M spread "
+                         "evenly over the square |x|, |y| < σ0, a "
+                         "discontinuous state.");
+        section.declare ("Lumped mass",
+                         "false",
+                         Pattern::boolean (),
+                         "",
+                         "Row-sum lumping of the mass matrix: with implicit "
+                         "Euler on these square meshes the system is then an "
+                         "M-matrix and c stays non-negative.");
         section.declare ("Initial amount",
                          "1",
                          Pattern::real (0),
@@ -163,6 +172,8 @@ namespace cello
         , gaussian (section.get ("Initial condition") == "gaussian")
         , initial_amount (section.get_double ("Initial amount"))
         , initial_width (section.get_double ("Initial width"))
+        , box (section.get ("Initial condition") == "box")
+        , lumped (section.get_bool ("Lumped mass"))
         , zero_value (section.get ("Boundary") == "zero value")
         , amg (section.get ("Preconditioner") == "BoomerAMG")
         , tolerance (section.get_double ("Solver tolerance"))
@@ -240,12 +251,19 @@ namespace cello
         source.reinit (owned, communicator);
         previous.reinit (owned, communicator);
         assemble ();
-        if (gaussian)
+        if (gaussian || box)
           {
+            const double w = initial_width;
             VectorTools::interpolate (mapping,
                                       *dof_handler,
                                       ScalarFunctionFromFunctionObject<dim> (
-                                        [this] (const Point<dim> &x) {
+                                        [this, w] (const Point<dim> &x) {
+                                          if (box)
+                                            return std::abs (x[0]) < w &&
+                                                       std::abs (x[1]) < w
+                                                     ? initial_amount /
+                                                         (4 * w * w)
+                                                     : 0.0;
                                           return gaussian_kernel (x, 0);
                                         }),
                                       solution);
@@ -342,6 +360,8 @@ namespace cello
       report (std::vector<std::pair<std::string, double>> &o) const override
       {
         o.emplace_back ("field_total_amount", total_amount ());
+        o.emplace_back ("field_min", solution.min ());
+        o.emplace_back ("field_max", solution.max ());
         o.emplace_back ("field_l2_norm", l2_norm ());
         o.emplace_back ("field_l2_error_vs_steady", l2_error_vs_steady ());
         if (gaussian)
@@ -396,6 +416,17 @@ namespace cello
                         s * fe_values.shape_value (i, q) * fe_values.JxW (q);
                     }
                 }
+              if (lumped)
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    double row = 0;
+                    for (unsigned int j = 0; j < n; ++j)
+                      {
+                        row += cell_mass (i, j);
+                        cell_mass (i, j) = 0;
+                      }
+                    cell_mass (i, i) = row;
+                  }
               cell->get_dof_indices (dofs);
               constraints.distribute_local_to_global (cell_mass, dofs, mass);
               constraints.distribute_local_to_global (cell_stiffness,
@@ -655,6 +686,7 @@ namespace cello
       const unsigned int        refinement, degree;
       const bool                crank_nicolson, bdf2, gaussian;
       const double              initial_amount, initial_width;
+      const bool                box, lumped;
       const bool                zero_value, amg;
       const double              tolerance;
       const std::vector<double> annulus;
