@@ -340,6 +340,36 @@ namespace cello
           }
       }
 
+      // VectorTools::point_value / point_gradient search the whole mesh for
+      // every point: the slow reference of the batched path above.
+      void
+      reference_values_and_gradients (const std::vector<Vec3> &points,
+                                      std::vector<double>     &values,
+                                      std::vector<Vec3> &gradients) override
+      {
+        values.assign (points.size (), 0.0);
+        gradients.assign (points.size (), Vec3::Zero ());
+        for (std::size_t i = 0; i < points.size (); ++i)
+          {
+            const Point<dim> p (points[i][0] - chemo.centre[0],
+                                points[i][1] - chemo.centre[1]);
+            try
+              {
+                values[i] =
+                  VectorTools::point_value (mapping, *dof_handler, ghosted, p);
+                const auto g = VectorTools::point_gradient (mapping,
+                                                            *dof_handler,
+                                                            ghosted,
+                                                            p);
+                gradients[i] = Vec3 (g[0], g[1], 0);
+              }
+            catch (...)
+              {
+                // Outside the domain: zero, as in the batched path.
+              }
+          }
+      }
+
       std::string
       write_output (const std::string &directory,
                     const unsigned int index,
@@ -501,7 +531,17 @@ namespace cello
       solve (const PETScWrappers::MPI::Vector &rhs)
       {
         previous = solution;
-        SolverControl control (10000, tolerance * rhs.l2_norm () + 1e-300);
+        // PETSc's CG tests the preconditioned residual ‖B r‖, so the
+        // tolerance is relative to ‖B rhs‖: relative to ‖rhs‖ it would be
+        // off by the scale of B (1e-11 for Jacobi at dt = 1e8, where CG
+        // then stopped at a tenth of the right answer).
+        PETScWrappers::MPI::Vector preconditioned (owned, communicator);
+        if (amg)
+          preconditioner_amg->vmult (preconditioned, rhs);
+        else
+          preconditioner_jacobi->vmult (preconditioned, rhs);
+        SolverControl           control (10000,
+                               tolerance * preconditioned.l2_norm () + 1e-300);
         PETScWrappers::SolverCG cg (control, communicator);
         if (amg)
           cg.solve (system, solution, rhs, *preconditioner_amg);

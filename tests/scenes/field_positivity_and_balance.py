@@ -41,8 +41,6 @@ for scheme in ["implicit Euler", "Crank-Nicolson", "BDF2"]:
     rows = run(scheme.replace(" ", "_"), [f"Field/Diffusion/Time scheme={scheme}",
                                           "Field/Diffusion/Refinement=6",
                                           "Field/Source radius=20",
-                                          # the balance holds to the accuracy of each solve
-                                          "Field/Diffusion/Solver tolerance=1e-15",
                                           "Scene/End time=5", f"Scene/Time step={dt}",
                                           f"Scene/Output interval={dt}"])
     m = [float(r["field_total_amount"]) for r in rows]

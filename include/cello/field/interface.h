@@ -61,6 +61,20 @@ namespace cello
                           std::vector<Vec3>       &gradients) = 0;
 
     /**
+     * The same as values_and_gradients() by the slowest, most direct route
+     * the field has (for a finite-element field: a mesh search per point),
+     * so that tests can check the fast batched path against it. Fields
+     * without a faster path just call values_and_gradients().
+     */
+    virtual void
+    reference_values_and_gradients (const std::vector<Vec3> &points,
+                                    std::vector<double>     &values,
+                                    std::vector<Vec3>       &gradients)
+    {
+      values_and_gradients (points, values, gradients);
+    }
+
+    /**
      * Writes the field at output number @p index into @p directory and
      * returns the file to list in field.pvd, or "" if the field has
      * nothing to write.
