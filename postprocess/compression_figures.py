@@ -22,6 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from output_files import save_figure  # noqa: E402
 from vtk_surface import closest_output, read_pvd, read_vtp  # noqa: E402
 
 
@@ -90,8 +91,7 @@ def main():
                      loaded, f"{name}: loaded (t = {loaded_time:.3g} s)", bounds)
     fig.tight_layout()
     png = os.path.join(png_dir, "fig2_shapes.png")
-    fig.savefig(png + ".tmp.png", dpi=110)
-    os.replace(png + ".tmp.png", png)
+    save_figure(fig, png, dpi=110)
     print(png)
 
     fig, ax = plt.subplots(figsize=(5.5, 3.6))
@@ -108,8 +108,7 @@ def main():
     ax.legend(fontsize=8)
     fig.tight_layout()
     png = os.path.join(png_dir, "fig3_z_top.png")
-    fig.savefig(png + ".tmp.png", dpi=120)
-    os.replace(png + ".tmp.png", png)
+    save_figure(fig, png)
     print(png)
 
 

@@ -14,12 +14,14 @@ Defaults: build/cello, prms/, output/compression-study.
 """
 import argparse
 import csv
-import json
 import os
 import subprocess
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from output_files import save_figure, write_json  # noqa: E402
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -79,12 +81,9 @@ def main():
     ax.legend(fontsize=8)
     fig.tight_layout()
     png = os.path.join(args.output, "equilibrium_height.png")
-    fig.savefig(png + ".tmp.png", dpi=120)
-    os.replace(png + ".tmp.png", png)
+    save_figure(fig, png)
     path = os.path.join(args.output, "summary.json")
-    with open(path + ".tmp", "w") as f:
-        json.dump(summary, f, indent=2, ensure_ascii=False)
-    os.replace(path + ".tmp", path)
+    write_json(path, summary)
     for cell in CELLS:
         print(f"{cell}: compliance {summary[cell]['compliance dz/dFc, Fc <= 4 pN [µm/pN]']:.4f} µm/pN")
     print(png)

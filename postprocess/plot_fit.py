@@ -8,7 +8,10 @@ import json
 import os
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from output_files import save_figure  # noqa: E402
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -28,6 +31,5 @@ ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
 fig.tight_layout()
 png = os.path.join(directory, "fit.png")
-fig.savefig(png + ".tmp.png", dpi=120)
-os.replace(png + ".tmp.png", png)
+save_figure(fig, png)
 print(png)

@@ -13,7 +13,10 @@ import math
 import os
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from output_files import save_figure  # noqa: E402
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -58,9 +61,7 @@ def main():
         ax.set_xlabel("time [s]")
     fig.tight_layout()
     png = args.png or os.path.join(args.output_dir, "statistics.png")
-    tmp = png + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, png)
+    save_figure(fig, png, dpi=110)
     print(png)
 
 

@@ -14,11 +14,13 @@ against the swept value. Files are written under temporary names and
 renamed. Uses Debian's python3-matplotlib; call it as /usr/bin/python3.
 """
 import argparse
-import csv
 import json
 import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from output_files import save_figure, write_json, write_text  # noqa: E402
 
 
 def run_sweep(args):
@@ -48,12 +50,6 @@ def run_sweep(args):
     return rows, runs
 
 
-def write_atomically(path, text):
-    with open(path + ".tmp", "w") as f:
-        f.write(text)
-    os.replace(path + ".tmp", path)
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cello", required=True)
@@ -73,10 +69,10 @@ def main():
     rows, runs = run_sweep(args)
     columns = ["value"] + args.observables
     lines = [",".join(columns)] + [",".join(repr(r[c]) for c in columns) for r in rows]
-    write_atomically(os.path.join(args.output, "sweep.csv"), "\n".join(lines) + "\n")
-    write_atomically(os.path.join(args.output, "summary.json"), json.dumps({
+    write_text(os.path.join(args.output, "sweep.csv"), "\n".join(lines) + "\n")
+    write_json(os.path.join(args.output, "summary.json"), {
         "scene": args.prm, "entry": args.entry, "template": args.template,
-        "extra settings": args.set or [], "rows": rows, "runs": runs}, indent=2, ensure_ascii=False) + "\n")
+        "extra settings": args.set or [], "rows": rows, "runs": runs})
     if args.png:
         import matplotlib
         matplotlib.use("Agg")
@@ -88,8 +84,7 @@ def main():
         ax.set_ylabel(args.y_label or name)
         ax.grid(alpha=0.3)
         fig.tight_layout()
-        fig.savefig(args.png + ".tmp.png", dpi=120)
-        os.replace(args.png + ".tmp.png", args.png)
+        save_figure(fig, args.png)
 
 
 if __name__ == "__main__":

@@ -15,12 +15,14 @@ OUTPUT_DIR/D_of_F.png. cello is $CELLO, or build/cello of this checkout.
 """
 import argparse
 import csv
-import json
 import os
 import subprocess
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from output_files import save_figure, write_json  # noqa: E402
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -72,9 +74,7 @@ def main():
         "points": [{"Fs [pN]": f, "D [µm]": d} for f, d in zip(F, D)],
     }
     path = os.path.join(args.output_dir, "tweezers.json")
-    with open(path + ".tmp", "w") as f:
-        json.dump(result, f, indent=2, ensure_ascii=False)
-    os.replace(path + ".tmp", path)
+    write_json(path, result)
 
     fig, ax = plt.subplots(figsize=(5.2, 3.8))
     ax.plot(F, D, "o", label="cello, equilibrium D")
@@ -88,8 +88,7 @@ def main():
     ax.legend(fontsize=8)
     fig.tight_layout()
     png = os.path.join(args.output_dir, "D_of_F.png")
-    fig.savefig(png + ".tmp.png", dpi=120)
-    os.replace(png + ".tmp.png", png)
+    save_figure(fig, png)
     print(f"compliance {slope:.5g} µm/pN (max residual {residual:.2g} µm); {png}")
 
 

@@ -9,24 +9,9 @@
 #include <fstream>
 
 using namespace cello;
+using cello::testing_support::input_error_of;
 using cello::testing_support::write_temporary;
 
-namespace
-{
-  std::string
-  error_of (const std::function<void ()> &f)
-  {
-    try
-      {
-        f ();
-      }
-    catch (const InputError &e)
-      {
-        return e.what ();
-      }
-    return "(no error)";
-  }
-} // namespace
 
 TEST (PrmReader, ReadsSectionsEntriesCommentsAndContinuations)
 {
@@ -69,26 +54,26 @@ TEST (PrmReader, SyntaxErrorsNameFileAndLine)
 {
   const auto unbalanced =
     write_temporary ("unbalanced.prm", "set A = 1\nend\n");
-  EXPECT_EQ (error_of ([&] { read_prm_file (unbalanced); }),
+  EXPECT_EQ (input_error_of ([&] { read_prm_file (unbalanced); }),
              unbalanced + ":2: 'end' without a matching 'subsection'");
 
   const auto garbage = write_temporary ("garbage.prm", "\n\nsett A = 1\n");
-  EXPECT_NE (error_of ([&] {
+  EXPECT_NE (input_error_of ([&] {
                read_prm_file (garbage);
              }).find (garbage + ":3: cannot read 'sett A = 1'"),
              std::string::npos);
 
   const auto no_equal = write_temporary ("noequal.prm", "set A 1\n");
-  EXPECT_NE (error_of ([&] {
+  EXPECT_NE (input_error_of ([&] {
                read_prm_file (no_equal);
              }).find (no_equal + ":1: expected 'set <entry> = <value>'"),
              std::string::npos);
 
   const auto open = write_temporary ("open.prm", "subsection X\nset A = 1\n");
-  EXPECT_EQ (error_of ([&] { read_prm_file (open); }),
+  EXPECT_EQ (input_error_of ([&] { read_prm_file (open); }),
              open + ":1: 'subsection X' is never closed with 'end'");
 
-  EXPECT_NE (error_of ([] {
+  EXPECT_NE (input_error_of ([] {
                read_prm_file ("/nonexistent/x.prm");
              }).find ("cannot open parameter file '/nonexistent/x.prm'"),
              std::string::npos);
@@ -107,7 +92,7 @@ TEST (PrmReader, OverridesSplitPathAndValue)
   EXPECT_EQ (parse_override ("Top=").value, "");
   EXPECT_EQ (parse_override ("A/B=x=y").value, "x=y");
   for (const char *bad : {"Scene/End time", "=1", "Scene//E=1", "Scene/=1"})
-    EXPECT_NE (error_of ([&] {
+    EXPECT_NE (input_error_of ([&] {
                  parse_override (bad);
                }).find ("expected \"Section/Subsection/Entry=value\""),
                std::string::npos)

@@ -11,6 +11,7 @@
 #include <fstream>
 
 using namespace cello;
+using cello::testing_support::input_error_of;
 using cello::testing_support::write_temporary;
 
 TEST (Scene, BuildsOnlyTheNamedEffectsAndNotesUnusedSections)
@@ -55,21 +56,13 @@ TEST (Scene, AnUnknownEffectIsRefusedWithEveryKnownName)
                                                    "  set Effects = gravity, gravit\n"
                                                    "end\n");
   std::vector<std::string> notes;
-  try
-    {
-      Scene::load (path, {}, notes);
-      FAIL ();
-    }
-  catch (const InputError &e)
-    {
-      const std::string message = e.what ();
-      EXPECT_NE (message.find (
-                   "unknown effect 'gravit' (did you mean "
-                   "'gravity'?); known effects: " +
-                   quoted_list (EffectRegistry::instance ().names ())),
-                 std::string::npos)
-        << message;
-    }
+  const std::string        message =
+    input_error_of ([&] { Scene::load (path, {}, notes); });
+  EXPECT_NE (message.find ("unknown effect 'gravit' (did you mean "
+                           "'gravity'?); known effects: " +
+                           quoted_list (EffectRegistry::instance ().names ())),
+             std::string::npos)
+    << message;
 }
 
 TEST (Scene, NamingAnEffectTwiceIsRefused)
@@ -79,18 +72,12 @@ TEST (Scene, NamingAnEffectTwiceIsRefused)
                                                    "  set Effects = gravity, gravity\n"
                                                    "end\n");
   std::vector<std::string> notes;
-  try
-    {
-      Scene::load (path, {}, notes);
-      FAIL ();
-    }
-  catch (const InputError &e)
-    {
-      EXPECT_NE (std::string (e.what ()).find (":2: entry 'Scene/Effects': "
-                                               "'gravity' is named twice"),
-                 std::string::npos)
-        << e.what ();
-    }
+  const std::string        message =
+    input_error_of ([&] { Scene::load (path, {}, notes); });
+  EXPECT_NE (message.find (":2: entry 'Scene/Effects': 'gravity' is named "
+                           "twice"),
+             std::string::npos)
+    << message;
 }
 
 TEST (Simulator, WritesOneStatisticsRowPerOutputTimeAndStopsOnTheEndTime)

@@ -104,34 +104,6 @@ TEST (SurfaceMesh, ValidateRefusesEachDefectByName)
              std::string::npos);
 }
 
-TEST (MeshIo, ReadsAnOffFileAndRefusesBrokenOnes)
-{
-  const SurfaceMesh mesh =
-    read_surface_mesh (std::string (CELLO_TEST_DATA) + "/tetrahedron.off");
-  EXPECT_EQ (mesh.vertices.size (), 4u);
-  EXPECT_NEAR (mesh.volume (), 1.0 / 6.0, 1e-15);
-
-  const auto error_of = [] (const std::string &file) {
-    try
-      {
-        read_surface_mesh (file);
-      }
-    catch (const InputError &e)
-      {
-        return std::string (e.what ());
-      }
-    return std::string ("(read)");
-  };
-  EXPECT_NE (error_of (std::string (CELLO_TEST_DATA) + "/open_tetrahedron.off")
-               .find ("open surface"),
-             std::string::npos);
-  EXPECT_NE (error_of ("/nonexistent.off").find ("cannot open mesh file"),
-             std::string::npos);
-  const std::string garbage = testing::TempDir () + "garbage.off";
-  std::ofstream (garbage) << "OFF\n4 4 0\n0 0 zero\n";
-  EXPECT_NE (error_of (garbage).find ("cannot read mesh"), std::string::npos);
-}
-
 namespace
 {
   std::string
@@ -163,6 +135,24 @@ namespace
     return "(read)";
   }
 } // namespace
+
+TEST (MeshIo, ReadsAnOffFileAndRefusesBrokenOnes)
+{
+  const SurfaceMesh mesh =
+    read_surface_mesh (std::string (CELLO_TEST_DATA) + "/tetrahedron.off");
+  EXPECT_EQ (mesh.vertices.size (), 4u);
+  EXPECT_NEAR (mesh.volume (), 1.0 / 6.0, 1e-15);
+
+  EXPECT_NE (read_error (std::string (CELLO_TEST_DATA) +
+                         "/open_tetrahedron.off")
+               .find ("open surface"),
+             std::string::npos);
+  EXPECT_NE (read_error ("/nonexistent.off").find ("cannot open mesh file"),
+             std::string::npos);
+  const std::string garbage = testing::TempDir () + "garbage.off";
+  std::ofstream (garbage) << "OFF\n4 4 0\n0 0 zero\n";
+  EXPECT_NE (read_error (garbage).find ("cannot read mesh"), std::string::npos);
+}
 
 TEST (MeshIo, RefusesSelfIntersectingAndDisconnectedSurfaces)
 {

@@ -1,11 +1,14 @@
 // Helpers shared by the unit tests: files written into the test's
-// temporary directory.
+// temporary directory, and the message of the InputError a call throws.
 #ifndef CELLO_TESTS_TEST_FILES_H
 #define CELLO_TESTS_TEST_FILES_H
+
+#include <cello/base/exceptions.h>
 
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <string>
 
 namespace cello::testing_support
@@ -17,6 +20,21 @@ namespace cello::testing_support
     const std::string path = testing::TempDir () + name;
     std::ofstream (path) << text;
     return path;
+  }
+
+  /// The message of the InputError @p f throws, or "(no error)".
+  inline std::string
+  input_error_of (const std::function<void ()> &f)
+  {
+    try
+      {
+        f ();
+      }
+    catch (const InputError &e)
+      {
+        return e.what ();
+      }
+    return "(no error)";
   }
 } // namespace cello::testing_support
 
