@@ -31,6 +31,15 @@ FORCES = [0, 2, 4, 6, 8, 10, 14, 20, 28, 36, 46, 56]
 LINEAR_LIMIT = 10.0  # pN
 
 
+def equivalent_shear_modulus(compliance):
+    """Shear modulus [pN/µm = µN/m] of an area-incompressible flat disc of
+    two membrane layers whose transverse diameter shrinks by |compliance|
+    per pN of diametral pull: dD/dF = -1/(2 pi mu). Derivation and source
+    (Michell's disc under diametral loads, Timoshenko & Goodier §41) in
+    doc/validation.md, section 3."""
+    return -1.0 / (2.0 * 3.141592653589793 * compliance)
+
+
 def linear_fit(x, y):
     n = len(x)
     mx, my = sum(x) / n, sum(y) / n
@@ -71,6 +80,7 @@ def main():
         "compliance dD/dF [µm/pN]": slope,
         "linear fit intercept [µm]": intercept,
         "largest linear-fit residual [µm]": residual,
+        "equivalent shear modulus, flat two-layer disc [µN/m]": equivalent_shear_modulus(slope),
         "points": [{"Fs [pN]": f, "D [µm]": d} for f, d in zip(F, D)],
     }
     path = os.path.join(args.output_dir, "tweezers.json")
@@ -89,7 +99,8 @@ def main():
     fig.tight_layout()
     png = os.path.join(args.output_dir, "D_of_F.png")
     save_figure(fig, png)
-    print(f"compliance {slope:.5g} µm/pN (max residual {residual:.2g} µm); {png}")
+    print(f"compliance {slope:.5g} µm/pN (max residual {residual:.2g} µm), "
+          f"equivalent mu {equivalent_shear_modulus(slope):.3g} µN/m; {png}")
 
 
 if __name__ == "__main__":
