@@ -72,11 +72,16 @@ add_library(cello_core SHARED
   source/geometry/node_rings.cc
   source/geometry/node_sets.cc
   source/cells/population.cc
+  source/cells/cell_pairs.cc
+  source/effects/adhesion.cc
   source/effects/applied_load.cc
+  source/effects/chemotaxis.cc
+  source/effects/contact.cc
   source/effects/cytoskeleton.cc
   source/effects/fixed_nodes.cc
   source/effects/gravity.cc
   source/effects/incompressibility.cc
+  source/effects/random_motility.cc
   source/effects/shape_memory.cc
   source/effects/substrate.cc
   source/integrators/overdamped.cc
@@ -100,6 +105,7 @@ set_source_files_properties(source/base/version.cc PROPERTIES
 add_library(cello_lib SHARED
   source/base/parameter_handler.cc
   source/field/diffusion.cc
+  source/field/substrate_domain.cc
   source/scenes/population_builder.cc
   source/scenes/fit.cc
   source/scenes/scene.cc
@@ -112,7 +118,8 @@ target_link_libraries(cello_lib PUBLIC cello_core
 
 # deal.II reaches only the translation units that include it.
 set(CELLO_DEAL_II_SOURCES source/base/parameter_handler.cc
-                          source/field/diffusion.cc)
+                          source/field/diffusion.cc
+                          source/field/substrate_domain.cc)
 set_source_files_properties(${CELLO_DEAL_II_SOURCES} PROPERTIES
   COMPILE_DEFINITIONS "${DEAL_II_USER_DEFINITIONS}")
 # (MPI's headers come with deal.II's: the simulator asks for its rank.)

@@ -49,6 +49,20 @@ add_test(NAME scene.field_convergence
           --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-convergence)
 set_tests_properties(scene.field_convergence PROPERTIES LABELS scene)
 
+add_test(NAME scene.field_convergence_disc
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_convergence.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
+          --domain disc
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-convergence-disc)
+set_tests_properties(scene.field_convergence_disc PROPERTIES LABELS scene)
+
+add_test(NAME scene.field_domains
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_domains.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
+          --mesh ${CMAKE_SOURCE_DIR}/meshes/substrate-square.msh
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-domains)
+set_tests_properties(scene.field_domains PROPERTIES LABELS scene)
+
 add_test(NAME scene.field_time_order
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_time_order.py
           --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm

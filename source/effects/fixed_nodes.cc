@@ -7,6 +7,8 @@
 #include <cello/effects/interface.h>
 #include <cello/geometry/node_sets.h>
 
+#include <algorithm>
+
 namespace cello
 {
   namespace
@@ -25,6 +27,12 @@ namespace cello
                          "initial shape: 'all', 'lowest K along x|y|z', "
                          "'highest K along x|y|z', 'nearest K to X, Y, Z', "
                          "'within R of X, Y, Z' or 'nodes I J ...'.");
+        section.declare ("Cell types",
+                         "",
+                         Pattern::text (),
+                         "",
+                         "Comma-separated cell types whose nodes are fixed "
+                         "(Cells/Types, or 'clump'); empty: every cell.");
       }
 
       explicit FixedNodes (const ParameterValues &section)
@@ -37,8 +45,19 @@ namespace cello
         length = largest_cell_size (p);
         nodes.clear ();
         anchors.clear ();
+        const auto types = section.get_list ("Cell types");
+        for (const auto &t : types)
+          if (std::find (p.type_names.begin (), p.type_names.end (), t) ==
+              p.type_names.end ())
+            section.fail ("Cell types",
+                          "names '" + t + "', which is not a cell type of "
+                          "this scene");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
+            if (!types.empty () &&
+                std::find (types.begin (), types.end (), p.type_names[p.type[c]]) ==
+                  types.end ())
+              continue;
             const std::vector<Vec3>   cell (p.positions.begin () +
                                             p.first_node[c],
                                           p.positions.begin () +

@@ -1,5 +1,6 @@
 // The chemoattractant by finite elements (deal.II): ∂c/∂t = D Δc − λ c + s
-// on the substrate, a square [−L, L]² centred on the clump, with the clump
+// on the substrate (a square or disc around the clump, or a gmsh mesh: see
+// substrate_domain.h), with the clump
 // a disc source of radius a and rate Q whose edge is a cosine taper of
 // width w (at least two cells), zero flux
 // or c = 0 on the boundary, FE_Q of degree 1 or 2, and the θ-scheme
@@ -10,10 +11,16 @@
 //
 // Points are located with GridTools::Cache and the cell found for the
 // previous point as a hint, then the FE field is evaluated at the
-// reference point: never VectorTools::point_gradient per node, which
-// searches the whole mesh each call.
+// reference point (directly on the square's axis-parallel cells, through
+// FEPointEvaluation on others): never VectorTools::point_gradient per
+// node, which searches the whole mesh each call. Every rank holds every
+// cell of the population, so each evaluates the points in its own part of
+// the mesh and one MPI sum gives all ranks every value.
 #include <cello/base/exceptions.h>
 #include <cello/field/interface.h>
+
+#include "bessel_k0_table.h"
+#include "substrate_domain.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
@@ -24,6 +31,7 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
@@ -35,6 +43,7 @@
 #include <deal.II/lac/petsc_sparse_matrix.h>
 #include <deal.II/lac/petsc_vector.h>
 #include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/matrix_free/fe_point_evaluation.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
@@ -73,17 +82,7 @@ namespace cello
       static void
       declare_parameters (SectionSpec &section)
       {
-        section.declare ("Half width",
-                         "500",
-                         Pattern::real (0),
-                         "µm",
-                         "The substrate domain is the square [−L, L]² around "
-                         "the clump centre.");
-        section.declare ("Refinement",
-                         "6",
-                         Pattern::integer (1, 14),
-                         "",
-                         "Global refinements of the square: 4^N cells.");
+        SubstrateDomain::declare_parameters (section);
         section.declare ("Degree",
                          "1",
                          Pattern::integer (1, 2),
@@ -130,7 +129,15 @@ namespace cello
                          "zero flux",
                          Pattern::selection ({"zero flux", "zero value"}),
                          "",
-                         "On the edges of the square: ∂c/∂n = 0 or c = 0.");
+                         "On the whole boundary: ∂c/∂n = 0 or c = 0 (but see "
+                         "Zero value boundary ids).");
+        section.declare ("Zero value boundary ids",
+                         "",
+                         Pattern::real_list (0, 256, 0, 255),
+                         "",
+                         "With Boundary = zero flux: the boundary ids (gmsh "
+                         "physical ids for a mesh file; 0 on generated "
+                         "domains) where c = 0 instead.");
         section.declare ("Preconditioner",
                          "Jacobi",
                          Pattern::selection ({"Jacobi", "BoomerAMG"}),
@@ -155,17 +162,16 @@ namespace cello
                          Pattern::real_list (2, 2, 0),
                          "µm",
                          "Inner and outer radius of the annulus on which the "
-                         "relative L2 distance to the exact steady field of "
-                         "the source in the square, A K0(r/ℓ) summed over the "
-                         "source and its images in the walls, is reported "
-                         "(field_l2_error_vs_steady); must lie outside the "
-                         "source.");
+                         "relative L2 distance to the exact steady field is "
+                         "reported (field_l2_error_vs_steady): in the square, "
+                         "A K0(r/ℓ) summed over the source and its images in "
+                         "the walls; in the disc, A K0(r/ℓ) + B I0(r/ℓ) with B "
+                         "from the boundary condition; none for a mesh file. "
+                         "Must lie outside the source (and inside the disc).");
       }
 
       explicit Diffusion (const ParameterValues &section)
-        : half_width (section.get_double ("Half width"))
-        , refinement (
-            static_cast<unsigned int> (section.get_integer ("Refinement")))
+        : domain (section)
         , degree (static_cast<unsigned int> (section.get_integer ("Degree")))
         , crank_nicolson (section.get ("Time scheme") == "Crank-Nicolson")
         , bdf2 (section.get ("Time scheme") == "BDF2")
@@ -175,15 +181,24 @@ namespace cello
         , box (section.get ("Initial condition") == "box")
         , lumped (section.get_bool ("Lumped mass"))
         , zero_value (section.get ("Boundary") == "zero value")
+        , zero_value_ids (section.get_reals ("Zero value boundary ids"))
         , amg (section.get ("Preconditioner") == "BoomerAMG")
         , tolerance (section.get_double ("Solver tolerance"))
         , annulus (section.get_reals ("Error annulus"))
         , section (section)
       {
-        if (!(half_width > 0))
-          section.fail ("Half width", "must be positive");
         if (!(annulus[0] < annulus[1]))
           section.fail ("Error annulus", "give inner < outer radius");
+        for (const double id : zero_value_ids)
+          if (id != std::floor (id))
+            section.fail ("Zero value boundary ids",
+                          "lists " + std::to_string (id) +
+                            "; boundary ids are whole numbers 0-255");
+        if (domain.shape == SubstrateDomain::Shape::disc &&
+            annulus[1] > domain.half_width)
+          section.fail ("Error annulus",
+                        "reaches beyond the disc (radius " +
+                          std::to_string (domain.half_width) + " µm)");
       }
 
       void
@@ -191,15 +206,24 @@ namespace cello
       {
         chemo = c;
         ensure_mpi ();
-        const double h = 2 * half_width / std::pow (2.0, refinement);
+        communicator = MPI_COMM_WORLD;
+        triangulation =
+          std::make_unique<parallel::distributed::Triangulation<dim>> (
+            communicator);
+        domain.build (*triangulation, chemo.centre, chemo.source_radius);
+        if (domain.structured () && degree == 1)
+          mapping = std::make_unique<MappingQ1<dim>> ();
+        else
+          mapping = std::make_unique<MappingQ<dim>> (degree);
+        const double h = mesh_size_at_source ();
         smoothing      = section.get_double ("Source smoothing");
         if (smoothing == 0)
           smoothing = 2 * h;
         if (smoothing < 2 * h * (1 - 1e-12))
           section.fail ("Source smoothing",
                         "is below two cells (h = " + std::to_string (h) +
-                          " µm); use at least " + std::to_string (2 * h) +
-                          " or 0");
+                          " µm at the source); use at least " +
+                          std::to_string (2 * h) + " or 0");
         if (smoothing > 2 * chemo.source_radius)
           section.fail (
             "Source smoothing",
@@ -212,15 +236,6 @@ namespace cello
                         "must start outside the source, at r >= a + w/2 = " +
                           std::to_string (chemo.source_radius +
                                           0.5 * smoothing));
-        communicator = MPI_COMM_WORLD;
-        triangulation =
-          std::make_unique<parallel::distributed::Triangulation<dim>> (
-            communicator);
-        GridGenerator::hyper_cube (*triangulation,
-                                   -half_width,
-                                   half_width,
-                                   /*colorize=*/false);
-        triangulation->refine_global (refinement);
         fe          = std::make_unique<FE_Q<dim>> (degree);
         dof_handler = std::make_unique<DoFHandler<dim>> (*triangulation);
         dof_handler->distribute_dofs (*fe);
@@ -229,12 +244,17 @@ namespace cello
 
         constraints.clear ();
         constraints.reinit (relevant);
-        if (zero_value)
-          VectorTools::interpolate_boundary_values (
-            *dof_handler,
-            0,
-            Functions::ZeroFunction<dim> (),
-            constraints);
+        DoFTools::make_hanging_node_constraints (*dof_handler, constraints);
+        for (const auto id : triangulation->get_boundary_ids ())
+          if (zero_value || std::find (zero_value_ids.begin (),
+                                       zero_value_ids.end (),
+                                       double (id)) != zero_value_ids.end ())
+            VectorTools::interpolate_boundary_values (
+              *mapping,
+              *dof_handler,
+              id,
+              Functions::ZeroFunction<dim> (),
+              constraints);
         constraints.close ();
 
         DynamicSparsityPattern dsp (relevant);
@@ -249,12 +269,13 @@ namespace cello
         solution.reinit (owned, communicator);
         ghosted.reinit (owned, relevant, communicator);
         source.reinit (owned, communicator);
+        weights.reinit (owned, communicator);
         previous.reinit (owned, communicator);
         assemble ();
         if (gaussian || box)
           {
             const double w = initial_width;
-            VectorTools::interpolate (mapping,
+            VectorTools::interpolate (*mapping,
                                       *dof_handler,
                                       ScalarFunctionFromFunctionObject<dim> (
                                         [this, w] (const Point<dim> &x) {
@@ -271,7 +292,9 @@ namespace cello
             ghosted = solution;
           }
         cache =
-          std::make_unique<GridTools::Cache<dim>> (*triangulation, mapping);
+          std::make_unique<GridTools::Cache<dim>> (*triangulation, *mapping);
+        point_evaluation = std::make_unique<FEPointEvaluation<1, dim>> (
+          *mapping, *fe, update_values | update_gradients);
         tabulate_reference ();
       }
 
@@ -301,11 +324,12 @@ namespace cello
                             std::vector<double>     &values,
                             std::vector<Vec3>       &gradients) override
       {
-        values.assign (points.size (), 0.0);
-        gradients.assign (points.size (), Vec3::Zero ());
-        outside = 0;
+        const std::size_t n = points.size ();
+        // One array for the MPI sum: value, gradient x, y, found, per point.
+        evaluation.assign (4 * n, 0.0);
         std::vector<types::global_dof_index> dofs (fe->dofs_per_cell);
-        for (std::size_t i = 0; i < points.size (); ++i)
+        std::vector<double>                  local (fe->dofs_per_cell);
+        for (std::size_t i = 0; i < n; ++i)
           {
             const Point<dim> p (points[i][0] - chemo.centre[0],
                                 points[i][1] - chemo.centre[1]);
@@ -313,30 +337,54 @@ namespace cello
               GridTools::find_active_cell_around_point (*cache, p, hint);
             if (found.first.state () != IteratorState::valid ||
                 !found.first->is_locally_owned ())
-              {
-                // Outside the domain: zero value and gradient, counted.
-                ++outside;
-                continue;
-              }
+              continue; // outside the domain, or another rank's
             hint = found.first;
             const DoFHandler<dim>::active_cell_iterator dof_cell (
               triangulation.get (),
               found.first->level (),
               found.first->index (),
               dof_handler.get ());
-            dof_cell->get_dof_indices (dofs);
-            // An axis-parallel square cell: the Jacobian is h I.
-            const double   h = found.first->extent_in_direction (0);
-            double         c = 0;
+            double        *e = &evaluation[4 * i];
             Tensor<1, dim> g;
-            for (unsigned int k = 0; k < fe->dofs_per_cell; ++k)
+            if (domain.structured ())
               {
-                const double u = ghosted[dofs[k]];
-                c += u * fe->shape_value (k, found.second);
-                g += u * fe->shape_grad (k, found.second) / h;
+                // An axis-parallel square cell: the Jacobian is h I.
+                dof_cell->get_dof_indices (dofs);
+                const double h = found.first->extent_in_direction (0);
+                for (unsigned int k = 0; k < fe->dofs_per_cell; ++k)
+                  {
+                    const double u = ghosted[dofs[k]];
+                    e[0] += u * fe->shape_value (k, found.second);
+                    g += u * fe->shape_grad (k, found.second) / h;
+                  }
               }
-            values[i]    = c;
-            gradients[i] = Vec3 (g[0], g[1], 0);
+            else
+              {
+                dof_cell->get_dof_values (ghosted, local.begin (), local.end ());
+                point_evaluation->reinit (found.first,
+                                          ArrayView<const Point<dim>> (
+                                            &found.second, 1));
+                point_evaluation->evaluate (
+                  ArrayView<const double> (local.data (), local.size ()),
+                  EvaluationFlags::values | EvaluationFlags::gradients);
+                e[0] = point_evaluation->get_value (0);
+                g    = point_evaluation->get_gradient (0);
+              }
+            e[1] = g[0];
+            e[2] = g[1];
+            e[3] = 1;
+          }
+        if (Utilities::MPI::n_mpi_processes (communicator) > 1)
+          Utilities::MPI::sum (evaluation, communicator, evaluation);
+        values.resize (n);
+        gradients.resize (n);
+        outside = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            // Zero value and gradient outside the domain, counted.
+            outside += evaluation[4 * i + 3] == 0;
+            values[i]    = evaluation[4 * i];
+            gradients[i] = Vec3 (evaluation[4 * i + 1], evaluation[4 * i + 2], 0);
           }
       }
 
@@ -356,8 +404,8 @@ namespace cello
             try
               {
                 values[i] =
-                  VectorTools::point_value (mapping, *dof_handler, ghosted, p);
-                const auto g = VectorTools::point_gradient (mapping,
+                  VectorTools::point_value (*mapping, *dof_handler, ghosted, p);
+                const auto g = VectorTools::point_gradient (*mapping,
                                                             *dof_handler,
                                                             ghosted,
                                                             p);
@@ -393,22 +441,38 @@ namespace cello
         o.emplace_back ("field_min", solution.min ());
         o.emplace_back ("field_max", solution.max ());
         o.emplace_back ("field_l2_norm", l2_norm ());
-        o.emplace_back ("field_l2_error_vs_steady", l2_error_vs_steady ());
+        if (domain.shape != SubstrateDomain::Shape::mesh_file)
+          o.emplace_back ("field_l2_error_vs_steady", l2_error_vs_steady ());
         if (gaussian)
           o.emplace_back ("field_l2_error_vs_gaussian",
                           l2_error_vs_gaussian ());
         o.emplace_back ("field_points_outside", double (outside));
+        o.emplace_back ("field_solver_iterations", double (iterations));
         o.emplace_back ("field_dofs", double (dof_handler->n_dofs ()));
       }
 
     private:
+      // The largest cell size among the cells that touch the source disc,
+      // which the taper must span twice.
+      double
+      mesh_size_at_source () const
+      {
+        double h = 0;
+        for (const auto &cell : triangulation->active_cell_iterators ())
+          if (cell->is_locally_owned () &&
+              cell->center ().norm () <
+                chemo.source_radius + cell->diameter ())
+            h = std::max (h, cell->diameter () / std::sqrt (2.0));
+        return Utilities::MPI::max (h, communicator);
+      }
+
       // Mass M, stiffness K (∫∇φ·∇ψ) and the source vector of the smoothed
       // disc, normalised so that its integral is exactly Q.
       void
       assemble ()
       {
         const QGauss<dim>  quadrature (degree + 2);
-        FEValues<dim>      fe_values (mapping,
+        FEValues<dim>      fe_values (*mapping,
                                  *fe,
                                  quadrature,
                                  update_values | update_gradients |
@@ -416,7 +480,7 @@ namespace cello
                                    update_quadrature_points);
         const unsigned int n = fe->dofs_per_cell;
         FullMatrix<double> cell_mass (n, n), cell_stiffness (n, n);
-        Vector<double>     cell_source (n);
+        Vector<double>     cell_source (n), cell_weights (n);
         std::vector<types::global_dof_index> dofs (n);
         double                               integral = 0;
         for (const auto &cell : dof_handler->active_cell_iterators ())
@@ -426,6 +490,7 @@ namespace cello
               cell_mass      = 0;
               cell_stiffness = 0;
               cell_source    = 0;
+              cell_weights   = 0;
               for (unsigned int q = 0; q < quadrature.size (); ++q)
                 {
                   const double r = fe_values.quadrature_point (q).norm ();
@@ -442,6 +507,8 @@ namespace cello
                                                    fe_values.shape_grad (j, q) *
                                                    fe_values.JxW (q);
                         }
+                      cell_weights (i) +=
+                        fe_values.shape_value (i, q) * fe_values.JxW (q);
                       cell_source (i) +=
                         s * fe_values.shape_value (i, q) * fe_values.JxW (q);
                     }
@@ -462,6 +529,9 @@ namespace cello
               constraints.distribute_local_to_global (cell_stiffness,
                                                       dofs,
                                                       stiffness);
+              constraints.distribute_local_to_global (cell_weights,
+                                                      dofs,
+                                                      weights);
               constraints.distribute_local_to_global (cell_source,
                                                       dofs,
                                                       source);
@@ -469,6 +539,7 @@ namespace cello
         mass.compress (VectorOperation::add);
         stiffness.compress (VectorOperation::add);
         source.compress (VectorOperation::add);
+        weights.compress (VectorOperation::add);
         integral = Utilities::MPI::sum (integral, communicator);
         source *= chemo.source_rate / integral;
       }
@@ -547,6 +618,7 @@ namespace cello
           cg.solve (system, solution, rhs, *preconditioner_amg);
         else
           cg.solve (system, solution, rhs, *preconditioner_jacobi);
+        iterations = control.last_step ();
         constraints.distribute (solution);
       }
 
@@ -598,7 +670,7 @@ namespace cello
       l2_error_vs_gaussian () const
       {
         const QGauss<dim>   quadrature (degree + 2);
-        FEValues<dim>       fe_values (mapping,
+        FEValues<dim>       fe_values (*mapping,
                                  *fe,
                                  quadrature,
                                  update_values | update_JxW_values |
@@ -624,23 +696,36 @@ namespace cello
         return std::sqrt (error / norm);
       }
 
-      // (∫ c²)^½ = (cᵀ M c)^½
+      // (∫ c²)^½ by quadrature: cᵀ M c with the condensed M would count
+      // the diagonal that constrained rows keep.
       double
       l2_norm () const
       {
-        PETScWrappers::MPI::Vector m (owned, communicator);
-        mass.vmult (m, solution);
-        return std::sqrt (m * solution);
+        const QGauss<dim>   quadrature (degree + 2);
+        FEValues<dim>       fe_values (*mapping,
+                                 *fe,
+                                 quadrature,
+                                 update_values | update_JxW_values);
+        std::vector<double> c (quadrature.size ());
+        double              norm = 0;
+        for (const auto &cell : dof_handler->active_cell_iterators ())
+          if (cell->is_locally_owned ())
+            {
+              fe_values.reinit (cell);
+              fe_values.get_function_values (ghosted, c);
+              for (unsigned int q = 0; q < quadrature.size (); ++q)
+                norm += c[q] * c[q] * fe_values.JxW (q);
+            }
+        return std::sqrt (Utilities::MPI::sum (norm, communicator));
       }
 
+      // ∫ c = Σ c_i ∫ φ_i, with the weights ∫ φ_i condensed onto the
+      // unconstrained DoFs (exact with hanging nodes and c = 0 boundaries,
+      // where the constrained entries of c are what the constraints say).
       double
       total_amount () const
       {
-        PETScWrappers::MPI::Vector ones (owned, communicator),
-          m (owned, communicator);
-        ones = 1.0;
-        mass.vmult (m, ones);
-        return m * solution;
+        return weights * solution;
       }
 
       // The exact steady field at every quadrature point of the annulus
@@ -648,10 +733,11 @@ namespace cello
       void
       tabulate_reference ()
       {
-        const double      A = far_field_amplitude ();
+        const double        A = far_field_amplitude ();
+        const BesselK0Table k0 (25);
         const double      l = chemo.decay_length ();
         const QGauss<dim> quadrature (degree + 2);
-        FEValues<dim>     fe_values (mapping,
+        FEValues<dim>     fe_values (*mapping,
                                  *fe,
                                  quadrature,
                                  update_quadrature_points);
@@ -665,24 +751,39 @@ namespace cello
                   const Point<dim> x = fe_values.quadrature_point (q);
                   const double     r = x.norm ();
                   double e = std::numeric_limits<double>::quiet_NaN ();
-                  if (r >= annulus[0] && r <= annulus[1])
+                  if (r >= annulus[0] && r <= annulus[1] &&
+                      domain.shape == SubstrateDomain::Shape::disc)
+                    {
+                      // Radially symmetric: A K0(r/ℓ) + B I0(r/ℓ), with
+                      // c'(R) = 0 (B = A K1/I1) or c(R) = 0 (B = −A K0/I0).
+                      const double R = domain.half_width / l;
+                      const double B =
+                        zero_value ?
+                          -A * std::cyl_bessel_k (0, R) /
+                            std::cyl_bessel_i (0, R) :
+                          A * std::cyl_bessel_k (1, R) /
+                            std::cyl_bessel_i (1, R);
+                      e = A * std::cyl_bessel_k (0, r / l) +
+                          B * std::cyl_bessel_i (0, r / l);
+                    }
+                  else if (r >= annulus[0] && r <= annulus[1])
                     {
                       // The source and its images in the walls of the
                       // square: at (2 L i, 2 L j), of sign 1 for zero flux
                       // and (−1)^(i+j) for zero value; |i|, |j| <= 3 leaves
                       // out terms below K0(6 L / ℓ).
-                      e = 0;
+                      e = A * std::cyl_bessel_k (0, r / l);
                       for (int i = -3; i <= 3; ++i)
                         for (int j = -3; j <= 3; ++j)
                           {
                             const double sign =
                               zero_value && (i + j) % 2 != 0 ? -1 : 1;
                             const double d =
-                              std::hypot (x[0] - 2 * half_width * i,
-                                          x[1] - 2 * half_width * j);
+                              std::hypot (x[0] - 2 * domain.half_width * i,
+                                          x[1] - 2 * domain.half_width * j);
                             // K0(25) / K0(1) < 1e-11: farther images vanish.
-                            if (d < 25 * l)
-                              e += sign * A * std::cyl_bessel_k (0, d / l);
+                            if ((i != 0 || j != 0) && d < 25 * l)
+                              e += sign * A * k0 (d / l);
                           }
                     }
                   reference.push_back (e);
@@ -694,7 +795,7 @@ namespace cello
       l2_error_vs_steady () const
       {
         const QGauss<dim>   quadrature (degree + 2);
-        FEValues<dim>       fe_values (mapping,
+        FEValues<dim>       fe_values (*mapping,
                                  *fe,
                                  quadrature,
                                  update_values | update_JxW_values);
@@ -722,12 +823,14 @@ namespace cello
 
       // First, so that MPI and PETSc run before any PETSc member exists.
       const bool                mpi_ready = (ensure_mpi (), true);
-      const double              half_width;
-      const unsigned int        refinement, degree;
+      const SubstrateDomain     domain;
+      const unsigned int        degree;
       const bool                crank_nicolson, bdf2, gaussian;
       const double              initial_amount, initial_width;
       const bool                box, lumped;
-      const bool                zero_value, amg;
+      const bool                zero_value;
+      const std::vector<double> zero_value_ids;
+      const bool                amg;
       const double              tolerance;
       const std::vector<double> annulus;
       const ParameterValues     section;
@@ -738,11 +841,13 @@ namespace cello
       std::unique_ptr<parallel::distributed::Triangulation<dim>> triangulation;
       std::unique_ptr<FE_Q<dim>>                                 fe;
       std::unique_ptr<DoFHandler<dim>>                           dof_handler;
-      MappingQ1<dim>                                             mapping;
+      std::unique_ptr<Mapping<dim>>                              mapping;
+      std::unique_ptr<FEPointEvaluation<1, dim>> point_evaluation;
+      std::vector<double>                        evaluation;
       IndexSet                         owned, relevant;
       AffineConstraints<double>        constraints;
       PETScWrappers::MPI::SparseMatrix mass, stiffness, system;
-      PETScWrappers::MPI::Vector       solution, ghosted, source;
+      PETScWrappers::MPI::Vector       solution, ghosted, source, weights;
       std::unique_ptr<PETScWrappers::PreconditionJacobi> preconditioner_jacobi;
       std::unique_ptr<PETScWrappers::PreconditionBoomerAMG> preconditioner_amg;
       std::unique_ptr<GridTools::Cache<dim>>                cache;
@@ -753,6 +858,7 @@ namespace cello
       double        previous_dt = -1, current_time = 0;
       unsigned long steps   = 0;
       unsigned long outside = 0;
+      unsigned int  iterations = 0; ///< CG iterations of the last solve
     };
   } // namespace
 

@@ -53,6 +53,12 @@ namespace cello
       for (std::size_t f = 0; f < population.facets_of (c).size (); ++f)
         out << population.type[c] << '\n';
     out << "</DataArray>\n"
+        << "<DataArray type=\"Int32\" Name=\"aggregate\" format=\"ascii\">\n";
+    for (unsigned int c = 0; c < population.n_cells (); ++c)
+      for (std::size_t f = 0; f < population.facets_of (c).size (); ++f)
+        out << (c < population.aggregate.size () ? population.aggregate[c] : -1)
+            << '\n';
+    out << "</DataArray>\n"
         << "<DataArray type=\"Float64\" Name=\"volume\" format=\"ascii\">\n";
     for (unsigned int c = 0; c < population.n_cells (); ++c)
       {

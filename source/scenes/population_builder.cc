@@ -2,8 +2,10 @@
 #include <cello/geometry/mesh_io.h>
 #include <cello/scenes/population_builder.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <random>
 
 namespace cello
 {
@@ -29,8 +31,44 @@ namespace cello
                      "1",
                      Pattern::integer (0, 10000000),
                      "",
-                     "How many cells, placed on a square lattice in the "
-                     "plane z = Height, centred on the origin.");
+                     "How many cells (besides the clump), placed as "
+                     "Placement says.");
+    section.declare ("Placement",
+                     "lattice",
+                     Pattern::selection ({"lattice", "scattered"}),
+                     "",
+                     "'lattice': a square lattice of pitch Spacing centred on "
+                     "the origin; 'scattered': uniformly at random (Scene/"
+                     "Random seed) in the annulus Scatter radii around "
+                     "Field/Clump centre, no two centres closer than "
+                     "Spacing.");
+    section.declare ("Scatter radii",
+                     "30, 150",
+                     Pattern::real_list (2, 2, 0),
+                     "µm",
+                     "Inner and outer radius of the annulus of scattered "
+                     "placement.");
+    section.declare ("Types",
+                     "A",
+                     Pattern::text (),
+                     "",
+                     "Comma-separated cell type names; cell i gets type "
+                     "i mod (number of types), so two types are half and "
+                     "half. Per-type entries of the effects list their values "
+                     "in this order (one value serves all types).");
+    section.declare ("Clump cells",
+                     "0",
+                     Pattern::integer (0, 1000),
+                     "",
+                     "Cells of type 'clump' packed hexagonally (pitch Clump "
+                     "spacing) around Field/Clump centre: the fixed central "
+                     "group that releases the chemoattractant (pin them with "
+                     "Fixed nodes/Cell types = clump).");
+    section.declare ("Clump spacing",
+                     "0",
+                     Pattern::real (0),
+                     "µm",
+                     "Distance between clump cell centres; 0 means 2.1 Radius.");
     section.declare ("Spacing",
                      "15",
                      Pattern::real (0),
@@ -85,28 +123,140 @@ namespace cello
   } // namespace
 
 
+  namespace
+  {
+    std::vector<std::string>
+    split_names (const std::string &text)
+    {
+      std::vector<std::string> names;
+      std::string              current;
+      for (const char c : text + ",")
+        if (c == ',')
+          {
+            const auto b = current.find_first_not_of (" \t");
+            const auto e = current.find_last_not_of (" \t");
+            names.push_back (b == std::string::npos ?
+                               "" :
+                               current.substr (b, e - b + 1));
+            current.clear ();
+          }
+        else
+          current += c;
+      return names;
+    }
+
+    // Centres of a hexagonal lattice of pitch a, nearest the origin first.
+    std::vector<Vec3>
+    hexagonal_cluster (const unsigned int n, const double a)
+    {
+      std::vector<Vec3> points;
+      const int         rings = int (std::ceil (std::sqrt (double (n)))) + 2;
+      for (int i = -rings; i <= rings; ++i)
+        for (int j = -rings; j <= rings; ++j)
+          points.emplace_back (a * (i + 0.5 * j), a * std::sqrt (0.75) * j, 0);
+      std::stable_sort (points.begin (),
+                        points.end (),
+                        [] (const Vec3 &p, const Vec3 &q) {
+                          return p.squaredNorm () < q.squaredNorm () - 1e-9;
+                        });
+      points.resize (n);
+      return points;
+    }
+  } // namespace
+
+
   Population
-  build_population (const ParameterValues &section)
+  build_population (const ParameterValues &section,
+                    const unsigned long    seed,
+                    const Vec3            &clump_centre)
   {
     Population population;
+    population.random_seed = seed;
     const auto shape = population.add_shape (make_shape (section));
-
     const double node_mass = section.get_double ("Node mass");
     if (!(node_mass > 0))
       section.fail ("Node mass", "must be positive");
-
     const long   n       = section.get_integer ("Number of cells");
     const double spacing = section.get_double ("Spacing");
     const double height  = section.get_double ("Height");
-    const long columns = static_cast<long> (std::ceil (std::sqrt (double (n))));
-    const double start = -0.5 * spacing * static_cast<double> (columns - 1);
-    population.type_names = {"A"};
+    population.type_names = split_names (section.get ("Types"));
+    for (const auto &name : population.type_names)
+      if (name.empty () || name == "clump" ||
+          std::count (population.type_names.begin (),
+                      population.type_names.end (),
+                      name) > 1)
+        section.fail ("Types",
+                      "give distinct, non-empty names other than 'clump'");
+    const unsigned int n_types =
+      static_cast<unsigned int> (population.type_names.size ());
+
+    const long clump = section.get_integer ("Clump cells");
+    if (clump > 0)
+      {
+        population.type_names.push_back ("clump");
+        double radius = 0;
+        for (const Vec3 &v : population.shapes[shape].vertices)
+          radius = std::max (radius, Vec3 (v[0], v[1], 0).norm ());
+        double       pitch  = section.get_double ("Clump spacing");
+        if (pitch == 0)
+          pitch = 2.1 * radius;
+        for (const Vec3 &p : hexagonal_cluster (clump, pitch))
+          population.add_cell (shape,
+                               clump_centre + p + Vec3 (0, 0, height),
+                               n_types,
+                               node_mass);
+      }
+
+    if (section.get ("Placement") == "lattice")
+      {
+        const long columns =
+          static_cast<long> (std::ceil (std::sqrt (double (n))));
+        const double start = -0.5 * spacing * static_cast<double> (columns - 1);
+        for (long i = 0; i < n; ++i)
+          {
+            const Vec3 offset (start +
+                                 spacing * static_cast<double> (i % columns),
+                               start +
+                                 spacing * static_cast<double> (i / columns),
+                               height);
+            population.add_cell (shape, offset, i % n_types, node_mass);
+          }
+        return population;
+      }
+
+    // Scattered: uniform in area over the annulus, by rejection of centres
+    // closer than Spacing to one already placed (or to the clump's cells).
+    const auto radii = section.get_reals ("Scatter radii");
+    if (!(radii[0] < radii[1]))
+      section.fail ("Scatter radii", "give inner < outer radius");
+    std::mt19937_64                        random (seed);
+    std::uniform_real_distribution<double> uniform (0, 1);
+    std::vector<Vec3>                      placed;
+    for (unsigned int c = 0; c < population.n_cells (); ++c)
+      placed.push_back (population.centroid (c));
+    const double inner2 = radii[0] * radii[0], outer2 = radii[1] * radii[1];
     for (long i = 0; i < n; ++i)
       {
-        const Vec3 offset (start + spacing * static_cast<double> (i % columns),
-                           start + spacing * static_cast<double> (i / columns),
-                           height);
-        population.add_cell (shape, offset, 0, node_mass);
+        Vec3 centre;
+        bool found = false;
+        for (int attempt = 0; attempt < 100000 && !found; ++attempt)
+          {
+            const double r   = std::sqrt (inner2 + uniform (random) * (outer2 - inner2));
+            const double phi = 2 * M_PI * uniform (random);
+            centre = clump_centre + Vec3 (r * std::cos (phi), r * std::sin (phi), 0);
+            centre[2] = height;
+            found = std::none_of (placed.begin (), placed.end (), [&] (const Vec3 &q) {
+              return (Vec3 (q[0], q[1], height) - centre).norm () < spacing;
+            });
+          }
+        if (!found)
+          section.fail ("Number of cells",
+                        "cannot place " + std::to_string (n) +
+                          " cells at least Spacing = " + std::to_string (spacing) +
+                          " µm apart in the annulus; widen Scatter radii or "
+                          "lower Spacing");
+        placed.push_back (centre);
+        population.add_cell (shape, centre, i % n_types, node_mass);
       }
     return population;
   }

@@ -97,6 +97,29 @@ namespace cello
                            "Iterations over the constraints allowed per step "
                            "before the run stops with an error.");
 
+      SectionSpec &coupling = schema.enter ("Coupling");
+      coupling.declare ("Splitting",
+                        "Lie",
+                        Pattern::selection ({"Lie", "Strang"}),
+                        "",
+                        "Lie: the field step, then the cell steps; Strang: "
+                        "half the cell steps, the field step, the other half "
+                        "(Cell steps per field step must then be even).");
+      coupling.declare ("Cell steps per field step",
+                        "1",
+                        Pattern::integer (1, 1000000),
+                        "",
+                        "n_sub: the field advances by dt_field = n_sub × "
+                        "Scene/Time step; Scene/End time must then be a "
+                        "multiple of dt_field.");
+      coupling.declare ("Field evaluation",
+                        "per field step",
+                        Pattern::selection ({"per field step", "per cell step"}),
+                        "",
+                        "When the field is sampled at the node positions for "
+                        "chemotaxis: after each field step (the nodes' "
+                        "positions then), or before every cell step.");
+
       SectionSpec &field = schema.enter ("Field");
       field.declare ("Type",
                      "none",
@@ -245,6 +268,26 @@ namespace cello
       s.integrator_name       = scene.get ("Integrator");
       s.field_name            = values.get ("Field/Type");
       s.drag                  = values.get_double ("Medium/Drag coefficient");
+      s.strang = values.get ("Coupling/Splitting") == "Strang";
+      s.cell_steps_per_field_step = static_cast<unsigned int> (
+        values.get_integer ("Coupling/Cell steps per field step"));
+      s.sample_every_cell_step =
+        values.get ("Coupling/Field evaluation") == "per cell step";
+      if (s.cell_steps_per_field_step > 1 || s.strang)
+        {
+          const double field_step = s.cell_steps_per_field_step * s.time_step;
+          const double steps      = s.end_time / field_step;
+          if (std::abs (steps - std::round (steps)) > 1e-9 * steps)
+            values.fail ("Scene/End time",
+                         "is not a whole number of field steps (dt_field = " +
+                           std::to_string (field_step) +
+                           " s = Coupling/Cell steps per field step × "
+                           "Scene/Time step)");
+        }
+      if (s.strang && s.cell_steps_per_field_step % 2 != 0)
+        values.fail ("Coupling/Cell steps per field step",
+                     "must be even with Splitting = Strang (half the cell "
+                     "steps on each side of the field step)");
       s.constraint_tolerance  = values.get_double ("Constraints/Tolerance");
       s.constraint_iterations = static_cast<unsigned int> (
         values.get_integer ("Constraints/Maximum iterations"));
@@ -320,7 +363,10 @@ namespace cello
                                        notes);
     scene.settings = read_settings (scene.values);
 
-    scene.population = build_population (scene.values.section ("Cells"));
+    scene.population = build_population (
+      scene.values.section ("Cells"),
+      scene.settings.random_seed,
+      to_vec (scene.values.section ("Field").get_point ("Clump centre")));
 
     const auto create = [&] (const auto &registry, const std::string &name) {
       const auto &plugin = registry.get (name, "");

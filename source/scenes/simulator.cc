@@ -86,7 +86,11 @@ namespace cello
           if (p.positions[i][2] > p.positions[top][2])
             top = i;
         apical_node.push_back (top);
+        if (p.type_names[p.type[c]] != "clump")
+          migrating_cells.push_back (c);
       }
+    field_sample.clump_centre =
+      to_vec (scene.values.section ("Field").get_point ("Clump centre"));
   }
 
 
@@ -156,6 +160,16 @@ namespace cello
 
 
   void
+  Simulator::sample_field ()
+  {
+    ScopedTimer timer (timings, field_part);
+    scene.field->values_and_gradients (scene.population.positions,
+                                       field_sample.values,
+                                       field_sample.gradients);
+  }
+
+
+  void
   Simulator::check_finite (const StepContext &context) const
   {
     const Population &p   = scene.population;
@@ -213,6 +227,21 @@ namespace cello
     o.emplace_back ("mean_node_speed", speed / n_nodes);
     o.emplace_back ("kinetic_energy", kinetic);
     o.emplace_back ("total_volume", volume);
+    // Migration: cells outside the clump, in the substrate plane.
+    double distance = 0, cell_speed = 0;
+    for (const unsigned int c : migrating_cells)
+      {
+        Vec3 d = p.centroid (c) - field_sample.clump_centre;
+        d[2]   = 0;
+        distance += d.norm ();
+        Vec3 v = Vec3::Zero ();
+        for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+          v += p.velocities[i];
+        cell_speed += v.norm () / (p.first_node[c + 1] - p.first_node[c]);
+      }
+    const double n_migrating = std::max<std::size_t> (1, migrating_cells.size ());
+    o.emplace_back ("mean_distance_to_clump", distance / n_migrating);
+    o.emplace_back ("mean_cell_speed", cell_speed / n_migrating);
     o.emplace_back ("top_node_z", top);
     double apical = 0;
     for (const unsigned int i : apical_node)
@@ -363,6 +392,7 @@ namespace cello
         : 0;
     double next_output = s.output_interval;
     double time        = 0;
+    sample_field ();
     write_output (0, 0);
 
     ProgressLine  progress (show_progress, s.end_time);
@@ -372,13 +402,30 @@ namespace cello
         for (step = 1; step <= n_steps; ++step)
           {
             StepContext context;
-            context.time = time;
-            context.step = step;
-            context.dt   = (step == n_steps) ? s.end_time - time : dt;
-            {
-              ScopedTimer timer (timings, field_part);
-              scene.field->advance (time, context.dt);
-            }
+            context.time  = time;
+            context.step  = step;
+            context.dt    = (step == n_steps) ? s.end_time - time : dt;
+            context.field = &field_sample;
+            // Operator splitting: cell step k of n_sub in this field step.
+            const unsigned int n_sub = s.cell_steps_per_field_step;
+            const unsigned int k     = (step - 1) % n_sub;
+            bool               fresh = false;
+            if (!s.strang && k == 0)
+              {
+                ScopedTimer timer (timings, field_part);
+                // n_sub = 1 keeps the short last step; otherwise the end
+                // time is a multiple of dt_field (checked on loading).
+                scene.field->advance (time, n_sub == 1 ? context.dt : n_sub * dt);
+                fresh = true;
+              }
+            if (s.strang && k == n_sub / 2)
+              {
+                ScopedTimer timer (timings, field_part);
+                scene.field->advance (time - k * dt, n_sub * dt);
+                fresh = true;
+              }
+            if (fresh || s.sample_every_cell_step)
+              sample_field ();
             step_cells (context);
             time = (step == n_steps) ? s.end_time : step * dt;
 

@@ -58,3 +58,6 @@ cello_bad_input(bad_node_set
 cello_bad_input(time_step_above_stability_limit
   "unstable_time_step.prm:3: entry 'Scene/Time step' = '1e-2': is above the explicit stability limit"
   ${BAD}/unstable_time_step.prm)
+cello_bad_input(broken_substrate_mesh
+  "broken_substrate_mesh.prm:12: entry 'Field/Diffusion/Mesh file' = 'broken_substrate.msh': is not a readable 2D gmsh mesh of quadrilaterals"
+  ${BAD}/broken_substrate_mesh.prm)

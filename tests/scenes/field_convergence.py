@@ -1,16 +1,19 @@
 #!/usr/bin/python3
-"""The diffusion field against the exact steady state of its source in the
-zero-flux square (A K0(r/ℓ) summed over the source and its wall images),
-on the annulus 50 < r < 400 µm, under refinement:
+"""The diffusion field against the exact steady state of its source, on
+the annulus 50 < r < 400 µm, under refinement: in the zero-flux square
+(A K0(r/ℓ) summed over the source and its wall images), or with --domain
+disc in the zero-flux disc of radius 500 µm (A K0(r/ℓ) + B I0(r/ℓ), curved
+cells with a mapping of the element's degree):
 
 - observed L2 order >= 1.8 for Q1 (two ratios) and >= 2.7 for Q2 (one);
 - zero-flux mass balance in the steady state: the total amount is Q/λ to
   1e-6 (relative), since decay alone removes what the clump releases.
 
-The clump is 30 µm in radius with a 32 µm taper, so that the source is
-resolved by at least two cells on every mesh and the same on all of them.
+The clump is 30 µm in radius with a 32 µm taper (36 µm on the disc), so
+that the source is resolved by at least two cells on every mesh and the
+same on all of them.
 
-usage: field_convergence.py --cello EXE --prm SCENE --output DIR
+usage: field_convergence.py --cello EXE --prm SCENE --output DIR [--domain disc]
 """
 import argparse
 import json
@@ -23,7 +26,12 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--cello", required=True)
 parser.add_argument("--prm", required=True)
 parser.add_argument("--output", required=True)
+parser.add_argument("--domain", default="square", choices=["square", "disc"])
 args = parser.parse_args()
+# The disc's cells at level N are as large as the square's at N + 2.
+levels = {"square": [(1, [6, 7, 8], 1.8), (2, [6, 7], 2.7)],
+          "disc": [(1, [4, 5, 6], 1.8), (2, [4, 5], 2.7)]}[args.domain]
+smoothing = {"square": 32, "disc": 36}[args.domain]
 
 
 def run(degree, refinement):
@@ -32,14 +40,15 @@ def run(degree, refinement):
                     "--set", f"Field/Diffusion/Degree={degree}",
                     "--set", f"Field/Diffusion/Refinement={refinement}",
                     "--set", "Field/Source radius=30",
-                    "--set", "Field/Diffusion/Source smoothing=32",
+                    "--set", f"Field/Diffusion/Source smoothing={smoothing}",
+                    "--set", f"Field/Diffusion/Domain={args.domain}",
                     "--set", "Scene/End time=200", "--set", "Scene/Time step=2",
                     "--set", "Output/VTK=false"], check=True)
     return json.load(open(os.path.join(out, "summary.json")))["observables"]
 
 
 problems = []
-for degree, refinements, required in [(1, [6, 7, 8], 1.8), (2, [6, 7], 2.7)]:
+for degree, refinements, required in levels:
     results = [run(degree, r) for r in refinements]
     errors = [o["field_l2_error_vs_steady"] for o in results]
     orders = [math.log2(a / b) for a, b in zip(errors, errors[1:])]

@@ -79,9 +79,15 @@ namespace cello
     std::vector<unsigned int> first_node{0}; ///< n_cells() + 1 offsets
     std::vector<unsigned int> shape;
     std::vector<unsigned int> type;
+    /// The aggregate a cell belongs to (the lowest index of its cells), or
+    /// −1; kept by the adhesion effect, empty without it.
+    std::vector<int> aggregate;
 
     std::vector<SurfaceMesh> shapes;
     std::vector<std::string> type_names;
+
+    /// Scene/Random seed: every random stream of the run derives from it.
+    unsigned long random_seed = 0;
   };
 } // namespace cello
 

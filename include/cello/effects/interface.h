@@ -15,12 +15,25 @@
 
 namespace cello
 {
+  /**
+   * The chemoattractant at the nodes, as the operator splitting last
+   * sampled it (once per field step, or per cell step): value and
+   * gradient per node, in node order, and the clump centre.
+   */
+  struct FieldSample
+  {
+    std::vector<double> values;
+    std::vector<Vec3>   gradients;
+    Vec3                clump_centre = Vec3::Zero ();
+  };
+
   /// Where the time loop is when it calls an effect.
   struct StepContext
   {
-    double        time = 0; ///< at the start of the step, s
-    double        dt   = 0; ///< s
-    unsigned long step = 0;
+    double             time  = 0; ///< at the start of the step, s
+    double             dt    = 0; ///< s
+    unsigned long      step  = 0;
+    const FieldSample *field = nullptr; ///< null when nothing sampled it
   };
 
   /// Named scalar results, in the order they were added.

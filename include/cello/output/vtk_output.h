@@ -13,7 +13,8 @@ namespace cello
 {
   /**
    * Writes all cell surfaces as one .vtp: node data velocity and force,
-   * facet data cell_id, type and volume (of the facet's cell).
+   * facet data cell_id, type, aggregate (−1 for a cell in none) and volume
+   * (of the facet's cell).
    */
   void
   write_cells_vtp (const Population &population, const std::string &path);

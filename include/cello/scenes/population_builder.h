@@ -20,7 +20,9 @@ namespace cello
    * InputError naming the entry when a mesh cannot be made or read.
    */
   Population
-  build_population (const ParameterValues &section);
+  build_population (const ParameterValues &section,
+                    unsigned long          random_seed,
+                    const Vec3            &clump_centre);
 } // namespace cello
 
 #endif

@@ -32,6 +32,9 @@ namespace cello
     std::string              integrator_name;
     std::string              field_name;
     double                   drag                  = 0;
+    bool                     strang                    = false;
+    unsigned int             cell_steps_per_field_step = 1;
+    bool                     sample_every_cell_step    = false;
     double                   constraint_tolerance  = 0;
     unsigned int             constraint_iterations = 0;
     std::string              output_directory;

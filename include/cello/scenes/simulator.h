@@ -70,6 +70,9 @@ namespace cello
                    double             wall_seconds) const;
     void
     check_finite (const StepContext &context) const;
+    /// The field at the current node positions, into field_sample.
+    void
+    sample_field ();
 
     Scene                &scene;
     std::string           directory;
@@ -79,6 +82,9 @@ namespace cello
     /// Per cell, its node that was highest at the start (the apical node).
     std::vector<unsigned int> apical_node;
     std::vector<Vec3>         unconstrained_positions;
+    FieldSample               field_sample;
+    /// Cells outside the clump, for the distance-to-clump statistics.
+    std::vector<unsigned int> migrating_cells;
     Timings                   timings;
     // Timing parts, registered once (timing a step allocates nothing).
     std::size_t              field_part, integration_part, constraints_part;

@@ -1,0 +1,210 @@
+// The diffusion field's two hot paths, set-up excluded:
+// - one Crank–Nicolson step (matrices and preconditioner reused) on the
+//   square [−500, 500]² with 2^N × 2^N Q1 cells (N = 10: 1.05 M DoFs), with
+//   D = 1000, λ = 0.1, dt = 0.01 (D dt/h² ≈ 10), beside a STREAM-like triad
+//   measured in the same run so that the step's achieved bandwidth can be
+//   compared with what the machine delivers;
+// - batched value-and-gradient evaluation at spatially coherent points
+//   (clusters of 12 "nodes" a few µm apart, moved a little between calls)
+//   on a 512² (262k-cell) mesh, and VectorTools::point_gradient per point
+//   (the field's reference path) on the same points for the speed-up.
+// Run under `mpirun -np 2` for two ranks (the triad then runs on both).
+#include <cello/scenes/scene.h>
+
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+
+namespace
+{
+  std::string
+  write_scene (const int refinement,
+               const std::string &preconditioner,
+               const double       tolerance)
+  {
+    const std::string dir = "/tmp/cello-bench-field-" + std::to_string (getpid ());
+    std::system (("mkdir -p " + dir).c_str ());
+    const std::string path = dir + "/field.prm";
+    std::ofstream     prm (path);
+    prm << "subsection Scene\n  set Time step = 0.01\nend\n"
+           "subsection Cells\n  set Number of cells = 0\nend\n"
+           "subsection Field\n  set Type = diffusion\n"
+           "  set Source radius = 10\n"
+           "  set Diffusion coefficient = 1000\n  set Decay rate = 0.1\n"
+           "  subsection Diffusion\n"
+           "    set Refinement = "
+        << refinement << "\n    set Preconditioner = " << preconditioner
+        << "\n    set Solver tolerance = " << tolerance
+        << "\n    set Error annulus = 399, 400\n  end\nend\n";
+    return path;
+  }
+
+  // The scene is built once per configuration: its set-up is not timed.
+  cello::Scene &
+  scene_for (const int refinement, const std::string &pc, const double tol)
+  {
+    static std::map<std::string, std::unique_ptr<cello::Scene>> scenes;
+    const std::string key =
+      std::to_string (refinement) + pc + std::to_string (tol);
+    auto &s = scenes[key];
+    if (!s)
+      {
+        std::vector<std::string> notes;
+        s = std::make_unique<cello::Scene> (
+          cello::Scene::load (write_scene (refinement, pc, tol), {}, notes));
+      }
+    return *s;
+  }
+
+  double
+  observable (const cello::Field &field, const std::string &name)
+  {
+    std::vector<std::pair<std::string, double>> o;
+    field.report (o);
+    for (const auto &[key, value] : o)
+      if (key == name)
+        return value;
+    return 0;
+  }
+
+  const char *preconditioners[] = {"Jacobi", "BoomerAMG"};
+
+  void
+  crank_nicolson_step (benchmark::State &state)
+  {
+    const std::string pc  = preconditioners[state.range (1)];
+    const double      tol = std::pow (10.0, -double (state.range (2)));
+    // Heap in use, small blocks and mmap-ed large ones, around the set-up
+    // (0 when an earlier configuration already built this scene).
+    const auto   in_use      = [] {
+      const auto m = mallinfo2 ();
+      return double (m.uordblks) + double (m.hblkhd);
+    };
+    const double  heap_before = in_use ();
+    cello::Scene &scene       = scene_for (state.range (0), pc, tol);
+    const double  heap        = in_use () - heap_before;
+    cello::Field     &field = *scene.field;
+    double            t     = 0;
+    const double      dt    = 0.01;
+    // The Rannacher start-up (two implicit half steps, another matrix)
+    // and the first full step's set-up of the Crank–Nicolson system.
+    for (int s = 0; s < 3; ++s, t += dt)
+      field.advance (t, dt);
+    for (auto _ : state)
+      {
+        field.advance (t, dt);
+        t += dt;
+      }
+    // report() integrates over the mesh: outside the timed loop. The
+    // iteration count of the last solve stands for all of them (CG needs
+    // about the same each step once the start-up is over).
+    const double iterations =
+      observable (field, "field_solver_iterations") * state.iterations ();
+    const double dofs = observable (field, "field_dofs");
+    state.SetLabel (pc + ", tolerance 1e-" + std::to_string (state.range (2)));
+    state.counters["dofs"]          = dofs;
+    state.counters["cg_iterations"] = iterations / state.iterations ();
+    state.counters["memory_bytes_per_dof"] = heap / dofs;
+    // Bytes a CG iteration moves at least: the matrix (values + column
+    // indices, 9 entries a row for Q1) once, and about 10 vector sweeps
+    // (SpMV in/out, two dot products, three AXPYs, the Jacobi scaling).
+    const double bytes_per_iteration = dofs * (9 * (8 + 4) + 10 * 8);
+    state.counters["bandwidth_GBps"] = benchmark::Counter (
+      iterations * bytes_per_iteration * 1e-9, benchmark::Counter::kIsRate);
+  }
+  BENCHMARK (crank_nicolson_step)
+    ->Args ({10, 0, 8})
+    ->Args ({10, 1, 8})
+    ->Args ({10, 0, 12})
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ();
+
+  // a[i] = b[i] + s c[i] on arrays far larger than the caches.
+  void
+  stream_triad (benchmark::State &state)
+  {
+    const std::size_t   n = std::size_t (1) << 25; // 3 × 256 MiB
+    std::vector<double> a (n, 0.0), b (n, 1.0), c (n, 2.0);
+    for (auto _ : state)
+      {
+        const double s = 3.0;
+        for (std::size_t i = 0; i < n; ++i)
+          a[i] = b[i] + s * c[i];
+        benchmark::DoNotOptimize (a.data ());
+        benchmark::ClobberMemory ();
+      }
+    state.counters["bandwidth_GBps"] = benchmark::Counter (
+      double (state.iterations ()) * 3 * 8 * n * 1e-9,
+      benchmark::Counter::kIsRate);
+  }
+  BENCHMARK (stream_triad)->Unit (benchmark::kMillisecond)->UseRealTime ();
+
+  // 12 nodes per "cell", the cells scattered over the inner half of the
+  // domain, in the order a population stores them.
+  std::vector<cello::Vec3>
+  clustered_points (const std::size_t n_cells, std::mt19937 &random)
+  {
+    std::uniform_real_distribution<double> where (-250, 250), near (-4, 4);
+    std::vector<cello::Vec3>               points;
+    for (std::size_t c = 0; c < n_cells; ++c)
+      {
+        const cello::Vec3 centre (where (random), where (random), 0);
+        for (int k = 0; k < 12; ++k)
+          points.push_back (centre +
+                            cello::Vec3 (near (random), near (random), 0));
+      }
+    return points;
+  }
+
+  void
+  gradient_evaluation (benchmark::State &state)
+  {
+    cello::Scene &scene = scene_for (9, "Jacobi", 1e-8);
+    scene.field->advance (0, 0.01);
+    std::mt19937                           random (7);
+    auto                                   points = clustered_points (10000, random);
+    std::uniform_real_distribution<double> jitter (-0.05, 0.05);
+    std::vector<double>                    c;
+    std::vector<cello::Vec3>               g;
+    for (auto _ : state)
+      {
+        // Cells crawl a little between calls.
+        state.PauseTiming ();
+        for (auto &p : points)
+          p += cello::Vec3 (jitter (random), jitter (random), 0);
+        state.ResumeTiming ();
+        scene.field->values_and_gradients (points, c, g);
+        benchmark::DoNotOptimize (g.data ());
+      }
+    state.SetItemsProcessed (state.iterations () * points.size ());
+    state.counters["cells_of_mesh"] = observable (*scene.field, "field_dofs");
+  }
+  BENCHMARK (gradient_evaluation)->Unit (benchmark::kMillisecond);
+
+  void
+  point_gradient_reference (benchmark::State &state)
+  {
+    cello::Scene &scene = scene_for (9, "Jacobi", 1e-8);
+    std::mt19937  random (7);
+    auto          points = clustered_points (20, random); // 240 points
+    std::vector<double>      c;
+    std::vector<cello::Vec3> g;
+    for (auto _ : state)
+      {
+        scene.field->reference_values_and_gradients (points, c, g);
+        benchmark::DoNotOptimize (g.data ());
+      }
+    state.SetItemsProcessed (state.iterations () * points.size ());
+  }
+  BENCHMARK (point_gradient_reference)->Unit (benchmark::kMillisecond);
+} // namespace
+
+BENCHMARK_MAIN ();

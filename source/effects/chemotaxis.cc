@@ -1,0 +1,139 @@
+// Chemoattraction (§4.1): a LAF of stiffness k_attractant (per cell type)
+// on every node, whose target comes from the chemoattractant: the clump
+// centre itself ('centre', the paper's central field), or a step from the
+// node up the gradient the field reports at the node, with a documented
+// response to the gradient g = ∇c:
+//   linear      P_t = P + χ g                      (force k χ g)
+//   normalised  P_t = P + s g/|g|                  (force k s, any |g| > 0)
+//   saturating  P_t = P + s g/(|g| + g_half)       (linear for |g| ≪ g_half)
+// optionally projected onto the substrate plane. The same response serves
+// both field types, so "fixed central" and "diffusion" differ only by the
+// field (the analytic steady state of the clump, or the FE solution).
+#include <cello/effects/interface.h>
+#include <cello/effects/per_type.h>
+
+#include <cmath>
+
+namespace cello
+{
+  namespace
+  {
+    class Chemotaxis : public Effect
+    {
+    public:
+      static void
+      declare_parameters (SectionSpec &section)
+      {
+        section.declare ("Stiffness",
+                         "0.01",
+                         Pattern::real_list (1, 64, 0),
+                         "pN/µm",
+                         "k_attractant of the LAF on every node, per cell type "
+                         "(Cells/Types order) or one for all.");
+        section.declare (
+          "Response",
+          "saturating",
+          Pattern::selection ({"centre", "linear", "normalised", "saturating"}),
+          "",
+          "Target of the LAF: the clump centre; or P + χ∇c; P + s ∇c/|∇c|; "
+          "P + s ∇c/(|∇c| + g_half) (see the file's header).");
+        section.declare ("Step",
+                         "10",
+                         Pattern::real (0),
+                         "µm",
+                         "s of the normalised and saturating responses.");
+        section.declare ("Sensitivity",
+                         "1",
+                         Pattern::real (0),
+                         "µm²/amount",
+                         "χ of the linear response (concentration in amount "
+                         "per µm²).");
+        section.declare ("Half-saturation gradient",
+                         "1e-7",
+                         Pattern::real (0),
+                         "amount/µm³",
+                         "g_half of the saturating response.");
+        section.declare ("Planar",
+                         "true",
+                         Pattern::boolean (),
+                         "",
+                         "Project the pull onto the substrate plane (z = 0).");
+      }
+
+      explicit Chemotaxis (const ParameterValues &section)
+        : section (section)
+        , response (section.get ("Response"))
+        , step (section.get_double ("Step"))
+        , chi (section.get_double ("Sensitivity"))
+        , g_half (section.get_double ("Half-saturation gradient"))
+        , planar (section.get_bool ("Planar"))
+      {
+        if (response == "saturating" && !(g_half > 0))
+          section.fail ("Half-saturation gradient",
+                        "must be positive for the saturating response");
+      }
+
+      void
+      initialize (Population &p) override
+      {
+        stiffness_of_type = per_type_values (section, "Stiffness", p);
+      }
+
+      void
+      add_forces (Population &p, const StepContext &context) override
+      {
+        const FieldSample *field = context.field;
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            const double k = stiffness_of_type[p.type[c]];
+            if (k == 0)
+              continue;
+            for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+              {
+                Vec3 pull = Vec3::Zero (); // P_t − P
+                if (response == "centre")
+                  pull = (field ? field->clump_centre : Vec3::Zero ()) -
+                         p.positions[i];
+                else if (field)
+                  {
+                    const Vec3  &g    = field->gradients[i];
+                    const double norm = g.norm ();
+                    if (response == "linear")
+                      pull = chi * g;
+                    else if (response == "normalised")
+                      pull = norm > 0 ? Vec3 (step / norm * g) : Vec3::Zero ();
+                    else
+                      pull = step / (norm + g_half) * g;
+                  }
+                if (planar)
+                  pull[2] = 0;
+                p.forces[i] += k * pull;
+              }
+          }
+      }
+
+      double
+      stiffness (const Population &) const override
+      {
+        // Only the 'centre' target depends on the node's own position.
+        double largest = 0;
+        for (const double k : stiffness_of_type)
+          largest = std::max (largest, k);
+        return response == "centre" ? largest : 0;
+      }
+
+    private:
+      const ParameterValues section;
+      const std::string     response;
+      const double          step, chi, g_half;
+      const bool            planar;
+      std::vector<double>   stiffness_of_type;
+    };
+  } // namespace
+
+  CELLO_REGISTER_EFFECT (Chemotaxis,
+                         "chemotaxis",
+                         "Chemotaxis",
+                         "a LAF on every node towards a target set by the "
+                         "chemoattractant field")
+} // namespace cello

@@ -1,0 +1,159 @@
+// Cell–cell contact: cells do not interpenetrate. Broad phase: the pairs
+// of cells whose bounding boxes, grown by the contact distance δ, overlap
+// (CellPairFinder, O(N)). Narrow phase: every node of one cell against
+// every facet of the other; the closest facet gives the signed distance s
+// of the node along that facet's outward normal n (negative inside). A
+// documented repulsion, not a constraint: where s < δ the node is pushed
+// out with F = k_contact (δ − s) n and the facet's nodes take −F in
+// proportion to the barycentric weights of the closest point, so momentum
+// is conserved. Node-against-facet catches what convex, coarse cells
+// (icosahedra) do when they meet; an edge crossing an edge without a node
+// entering is not seen, which is why the effect reports the largest
+// penetration and the largest node step against δ (a node stepping more
+// than δ in one step may jump a facet: shorten the time step then).
+#include <cello/cells/cell_pairs.h>
+#include <cello/effects/interface.h>
+#include <cello/geometry/closest_point.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace cello
+{
+  namespace
+  {
+    class Contact : public Effect
+    {
+    public:
+      static void
+      declare_parameters (SectionSpec &section)
+      {
+        section.declare ("Stiffness",
+                         "50",
+                         Pattern::real (0),
+                         "pN/µm",
+                         "k_contact of the repulsion.");
+        section.declare ("Distance",
+                         "0.5",
+                         Pattern::real (0),
+                         "µm",
+                         "δ: the repulsion starts when a node comes within δ "
+                         "of another cell's surface.");
+      }
+
+      explicit Contact (const ParameterValues &section)
+        : k (section.get_double ("Stiffness"))
+        , delta (section.get_double ("Distance"))
+      {
+        if (!(delta > 0))
+          section.fail ("Distance", "must be positive");
+      }
+
+      void
+      add_forces (Population &p, const StepContext &) override
+      {
+        finder.find (p, delta, pairs);
+        touching = 0;
+        for (const auto &[a, b] : pairs)
+          {
+            bool touch = push_nodes_out (p, a, b);
+            touch      = push_nodes_out (p, b, a) || touch;
+            touching += touch;
+          }
+      }
+
+      void
+      after_step (Population &p, const StepContext &context) override
+      {
+        // The step just taken, per node: the velocity times dt bounds it.
+        for (unsigned int i = 0; i < p.n_nodes (); ++i)
+          largest_step =
+            std::max (largest_step, p.velocities[i].norm () * context.dt);
+      }
+
+      double
+      stiffness (const Population &) const override
+      {
+        // A node against a facet, and a facet node against up to a few
+        // nodes: a Gershgorin bound of a few k.
+        return 4 * k;
+      }
+
+      void
+      report (const Population &, Observables &o) const override
+      {
+        o.emplace_back ("contact_pairs", double (touching));
+        o.emplace_back ("contact_max_penetration", penetration);
+        o.emplace_back ("contact_largest_node_step", largest_step);
+        o.emplace_back ("contact_distance", delta);
+      }
+
+    private:
+      // Nodes of cell a against the facets of cell b; true if any is
+      // within δ.
+      bool
+      push_nodes_out (Population &p, const unsigned int a, const unsigned int b)
+      {
+        const auto        &facets = p.facets_of (b);
+        const unsigned int base   = p.first_node[b];
+        bool               touch  = false;
+        for (unsigned int i = p.first_node[a]; i < p.first_node[a + 1]; ++i)
+          {
+            const Vec3 &x = p.positions[i];
+            // Quick reject: farther than δ from b's box.
+            if (((x.array () < finder.lower[b].array () - delta) ||
+                 (x.array () > finder.upper[b].array () + delta))
+                  .any ())
+              continue;
+            double       best = std::numeric_limits<double>::max ();
+            ClosestPoint closest{Vec3::Zero (), {0, 0, 0}};
+            unsigned int best_facet = 0;
+            for (unsigned int f = 0; f < facets.size (); ++f)
+              {
+                const auto  &t = facets[f];
+                const auto   q = closest_point_on_triangle (x,
+                                                         p.positions[base + t[0]],
+                                                         p.positions[base + t[1]],
+                                                         p.positions[base + t[2]]);
+                const double d = (x - q.point).squaredNorm ();
+                if (d < best)
+                  {
+                    best       = d;
+                    closest    = q;
+                    best_facet = f;
+                  }
+              }
+            const auto &t = facets[best_facet];
+            const Vec3 &A = p.positions[base + t[0]], &B = p.positions[base + t[1]],
+                       &C = p.positions[base + t[2]];
+            const Vec3   n = (B - A).cross (C - A).normalized ();
+            const double s = (x - closest.point).dot (n) >= 0 ? std::sqrt (best) :
+                                                                  -std::sqrt (best);
+            if (s >= delta)
+              continue;
+            touch       = true;
+            penetration = std::max (penetration, -s);
+            const Vec3 F = k * (delta - s) * n;
+            p.forces[i] += F;
+            for (int v = 0; v < 3; ++v)
+              p.forces[base + t[v]] -= closest.weights[v] * F;
+          }
+        return touch;
+      }
+
+      const double                      k, delta;
+      CellPairFinder                    finder;
+      std::vector<CellPairFinder::Pair> pairs;
+      unsigned long                     touching     = 0;
+      double                            penetration  = 0;
+      double                            largest_step = 0;
+    };
+  } // namespace
+
+  CELLO_REGISTER_EFFECT (Contact,
+                         "contact",
+                         "Contact",
+                         "cells repel where a node comes within a contact "
+                         "distance of another cell's surface")
+} // namespace cello
