@@ -12,6 +12,7 @@
 #include <cello/scenes/scene.h>
 
 #include <benchmark/benchmark.h>
+
 #include <malloc.h>
 #include <unistd.h>
 
@@ -26,11 +27,12 @@
 namespace
 {
   std::string
-  write_scene (const int refinement,
+  write_scene (const int          refinement,
                const std::string &preconditioner,
                const double       tolerance)
   {
-    const std::string dir = "/tmp/cello-bench-field-" + std::to_string (getpid ());
+    const std::string dir =
+      "/tmp/cello-bench-field-" + std::to_string (getpid ());
     std::system (("mkdir -p " + dir).c_str ());
     const std::string path = dir + "/field.prm";
     std::ofstream     prm (path);
@@ -52,7 +54,7 @@ namespace
   scene_for (const int refinement, const std::string &pc, const double tol)
   {
     static std::map<std::string, std::unique_ptr<cello::Scene>> scenes;
-    const std::string key =
+    const std::string                                           key =
       std::to_string (refinement) + pc + std::to_string (tol);
     auto &s = scenes[key];
     if (!s)
@@ -84,16 +86,16 @@ namespace
     const double      tol = std::pow (10.0, -double (state.range (2)));
     // Heap in use, small blocks and mmap-ed large ones, around the set-up
     // (0 when an earlier configuration already built this scene).
-    const auto   in_use      = [] {
+    const auto in_use = [] {
       const auto m = mallinfo2 ();
       return double (m.uordblks) + double (m.hblkhd);
     };
     const double  heap_before = in_use ();
     cello::Scene &scene       = scene_for (state.range (0), pc, tol);
     const double  heap        = in_use () - heap_before;
-    cello::Field     &field = *scene.field;
-    double            t     = 0;
-    const double      dt    = 0.01;
+    cello::Field &field       = *scene.field;
+    double        t           = 0;
+    const double  dt          = 0.01;
     // The Rannacher start-up (two implicit half steps, another matrix)
     // and the first full step's set-up of the Crank–Nicolson system.
     for (int s = 0; s < 3; ++s, t += dt)
@@ -110,15 +112,16 @@ namespace
       observable (field, "field_solver_iterations") * state.iterations ();
     const double dofs = observable (field, "field_dofs");
     state.SetLabel (pc + ", tolerance 1e-" + std::to_string (state.range (2)));
-    state.counters["dofs"]          = dofs;
-    state.counters["cg_iterations"] = iterations / state.iterations ();
+    state.counters["dofs"]                 = dofs;
+    state.counters["cg_iterations"]        = iterations / state.iterations ();
     state.counters["memory_bytes_per_dof"] = heap / dofs;
     // Bytes a CG iteration moves at least: the matrix (values + column
     // indices, 9 entries a row for Q1) once, and about 10 vector sweeps
     // (SpMV in/out, two dot products, three AXPYs, the Jacobi scaling).
     const double bytes_per_iteration = dofs * (9 * (8 + 4) + 10 * 8);
-    state.counters["bandwidth_GBps"] = benchmark::Counter (
-      iterations * bytes_per_iteration * 1e-9, benchmark::Counter::kIsRate);
+    state.counters["bandwidth_GBps"] =
+      benchmark::Counter (iterations * bytes_per_iteration * 1e-9,
+                          benchmark::Counter::kIsRate);
   }
   BENCHMARK (crank_nicolson_step)
     ->Args ({10, 0, 8})
@@ -141,9 +144,9 @@ namespace
         benchmark::DoNotOptimize (a.data ());
         benchmark::ClobberMemory ();
       }
-    state.counters["bandwidth_GBps"] = benchmark::Counter (
-      double (state.iterations ()) * 3 * 8 * n * 1e-9,
-      benchmark::Counter::kIsRate);
+    state.counters["bandwidth_GBps"] =
+      benchmark::Counter (double (state.iterations ()) * 3 * 8 * n * 1e-9,
+                          benchmark::Counter::kIsRate);
   }
   BENCHMARK (stream_triad)->Unit (benchmark::kMillisecond)->UseRealTime ();
 
@@ -169,8 +172,8 @@ namespace
   {
     cello::Scene &scene = scene_for (9, "Jacobi", 1e-8);
     scene.field->advance (0, 0.01);
-    std::mt19937                           random (7);
-    auto                                   points = clustered_points (10000, random);
+    std::mt19937 random (7);
+    auto         points = clustered_points (10000, random);
     std::uniform_real_distribution<double> jitter (-0.05, 0.05);
     std::vector<double>                    c;
     std::vector<cello::Vec3>               g;
@@ -192,10 +195,10 @@ namespace
   void
   point_gradient_reference (benchmark::State &state)
   {
-    cello::Scene &scene = scene_for (9, "Jacobi", 1e-8);
-    std::mt19937  random (7);
-    auto          points = clustered_points (20, random); // 240 points
-    std::vector<double>      c;
+    cello::Scene       &scene = scene_for (9, "Jacobi", 1e-8);
+    std::mt19937        random (7);
+    auto                points = clustered_points (20, random); // 240 points
+    std::vector<double> c;
     std::vector<cello::Vec3> g;
     for (auto _ : state)
       {

@@ -63,6 +63,12 @@ add_test(NAME scene.field_domains
           --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-domains)
 set_tests_properties(scene.field_domains PROPERTIES LABELS scene)
 
+add_test(NAME scene.aggregation_properties
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/aggregation_properties.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/aggregation-fixed.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/aggregation)
+set_tests_properties(scene.aggregation_properties PROPERTIES LABELS scene)
+
 add_test(NAME scene.field_time_order
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_time_order.py
           --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm

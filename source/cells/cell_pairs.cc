@@ -20,8 +20,8 @@ namespace cello
 
 
   void
-  CellPairFinder::find (const Population &p,
-                        const double      margin,
+  CellPairFinder::find (const Population  &p,
+                        const double       margin,
                         std::vector<Pair> &pairs)
   {
     pairs.clear ();

@@ -30,8 +30,8 @@ namespace cello
   {
     struct Link
     {
-      unsigned int a, b;                      ///< cells, a < b
-      unsigned int pairs[6][2];               ///< linked nodes (global)
+      unsigned int a, b;        ///< cells, a < b
+      unsigned int pairs[6][2]; ///< linked nodes (global)
       unsigned int n_pairs = 0;
       double       k       = 0;
     };
@@ -99,8 +99,7 @@ namespace cello
               continue;
             if (!(words >> t1 >> t2 >> k) || (words >> extra) || !(k >= 0))
               section.fail ("Stiffness table",
-                            "'" + entry +
-                              "' is not 'TYPE TYPE k' with k >= 0");
+                            "'" + entry + "' is not 'TYPE TYPE k' with k >= 0");
             const auto i = type_index (p, t1), j = type_index (p, t2);
             table[i * n + j] = table[j * n + i] = k;
           }
@@ -117,7 +116,7 @@ namespace cello
           for (unsigned int q = 0; q < link.n_pairs; ++q)
             {
               const unsigned int i = link.pairs[q][0], j = link.pairs[q][1];
-              const Vec3 F = link.k * (p.positions[j] - p.positions[i]);
+              const Vec3         F = link.k * (p.positions[j] - p.positions[i]);
               p.forces[i] += F;
               p.forces[j] -= F;
             }
@@ -132,7 +131,9 @@ namespace cello
         links.erase (std::remove_if (links.begin (),
                                      links.end (),
                                      [&] (const Link &link) {
-                                       for (unsigned int q = 0; q < link.n_pairs; ++q)
+                                       for (unsigned int q = 0;
+                                            q < link.n_pairs;
+                                            ++q)
                                          if ((p.positions[link.pairs[q][0]] -
                                               p.positions[link.pairs[q][1]])
                                                .squaredNorm () > break2)
@@ -151,7 +152,8 @@ namespace cello
         for (const auto &[a, b] : pairs)
           {
             const double k = table[p.type[a] * n_types + p.type[b]];
-            if (k == 0 || std::binary_search (linked.begin (), linked.end (),
+            if (k == 0 || std::binary_search (linked.begin (),
+                                              linked.end (),
                                               CellPairFinder::Pair (a, b)))
               continue;
             Link link;
@@ -194,7 +196,8 @@ namespace cello
         o.emplace_back ("links_made", double (made));
         o.emplace_back ("links_broken", double (broken));
         o.emplace_back ("homotypic_link_fraction",
-                        links.empty () ? 0.0 : double (homotypic) / links.size ());
+                        links.empty () ? 0.0
+                                       : double (homotypic) / links.size ());
         const auto [index, random] = segregation (p);
         o.emplace_back ("segregation_index", index);
         o.emplace_back ("segregation_random", random);
@@ -204,20 +207,24 @@ namespace cello
       unsigned int
       type_index (const Population &p, const std::string &name) const
       {
-        const auto it = std::find (p.type_names.begin (), p.type_names.end (), name);
+        const auto it =
+          std::find (p.type_names.begin (), p.type_names.end (), name);
         if (it == p.type_names.end ())
           {
             std::string known;
             for (const auto &t : p.type_names)
               known += (known.empty () ? "'" : ", '") + t + "'";
             section.fail ("Stiffness table",
-                          "names the type '" + name + "'; the types are " + known);
+                          "names the type '" + name + "'; the types are " +
+                            known);
           }
         return unsigned (it - p.type_names.begin ());
       }
 
       Vec3
-      facet_centroid (const Population &p, const unsigned int c, const Facet &f) const
+      facet_centroid (const Population  &p,
+                      const unsigned int c,
+                      const Facet       &f) const
       {
         const unsigned int base = p.first_node[c];
         return (p.positions[base + f[0]] + p.positions[base + f[1]] +
@@ -229,7 +236,7 @@ namespace cello
       // distance; then each node of either targets the nearest node of the
       // other.
       bool
-      closest_facets (const Population &p,
+      closest_facets (const Population  &p,
                       const unsigned int a,
                       const unsigned int b,
                       Link              &link) const
@@ -242,7 +249,8 @@ namespace cello
             const Vec3 ca = facet_centroid (p, a, fa[i]);
             for (unsigned int j = 0; j < fb.size (); ++j)
               {
-                const double d = (ca - facet_centroid (p, b, fb[j])).squaredNorm ();
+                const double d =
+                  (ca - facet_centroid (p, b, fb[j])).squaredNorm ();
                 if (d < best)
                   {
                     best = d;
@@ -253,9 +261,9 @@ namespace cello
           }
         if (best > link_distance * link_distance)
           return false;
-        link.a        = a;
-        link.b        = b;
-        link.n_pairs  = 0;
+        link.a             = a;
+        link.b             = b;
+        link.n_pairs       = 0;
         const auto nearest = [&] (const unsigned int node,
                                   const unsigned int other,
                                   const Facet       &facet) {
@@ -264,7 +272,8 @@ namespace cello
           for (int v = 0; v < 3; ++v)
             {
               const unsigned int j = p.first_node[other] + facet[v];
-              const double       e = (p.positions[j] - p.positions[node]).squaredNorm ();
+              const double       e =
+                (p.positions[j] - p.positions[node]).squaredNorm ();
               if (e < d)
                 {
                   d      = e;
@@ -275,10 +284,10 @@ namespace cello
         };
         for (int v = 0; v < 3; ++v)
           {
-            const unsigned int i = p.first_node[a] + fa[ia][v];
+            const unsigned int i          = p.first_node[a] + fa[ia][v];
             link.pairs[link.n_pairs][0]   = i;
             link.pairs[link.n_pairs++][1] = nearest (i, b, fb[ib]);
-            const unsigned int j = p.first_node[b] + fb[ib][v];
+            const unsigned int j          = p.first_node[b] + fb[ib][v];
             link.pairs[link.n_pairs][0]   = j;
             link.pairs[link.n_pairs++][1] = nearest (j, a, fa[ia]);
           }
@@ -321,12 +330,12 @@ namespace cello
       segregation (const Population &p) const
       {
         const unsigned int clump =
-          !p.type_names.empty () && p.type_names.back () == "clump" ?
-            unsigned (p.type_names.size () - 1) :
-            unsigned (-1);
-        unsigned long      same = 0, total = 0;
-        std::vector<bool>  involved (p.n_cells (), false);
-        std::vector<Vec3>  centre (p.n_cells ());
+          !p.type_names.empty () && p.type_names.back () == "clump"
+            ? unsigned (p.type_names.size () - 1)
+            : unsigned (-1);
+        unsigned long     same = 0, total = 0;
+        std::vector<bool> involved (p.n_cells (), false);
+        std::vector<Vec3> centre (p.n_cells ());
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           centre[c] = p.centroid (c);
         for (unsigned int a = 0; a < p.n_cells (); ++a)
@@ -354,10 +363,10 @@ namespace cello
         return {double (same) / total, pairs_same / (n * (n - 1))};
       }
 
-      const ParameterValues             section;
-      const double                      link_distance, break_length, neighbour_distance;
-      std::vector<double>               table;
-      std::vector<Link>                 links;
+      const ParameterValues section;
+      const double          link_distance, break_length, neighbour_distance;
+      std::vector<double>   table;
+      std::vector<Link>     links;
       std::vector<CellPairFinder::Pair> pairs, linked;
       CellPairFinder                    finder;
       std::vector<unsigned int>         parent, size;

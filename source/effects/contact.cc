@@ -111,11 +111,12 @@ namespace cello
             unsigned int best_facet = 0;
             for (unsigned int f = 0; f < facets.size (); ++f)
               {
-                const auto  &t = facets[f];
-                const auto   q = closest_point_on_triangle (x,
-                                                         p.positions[base + t[0]],
-                                                         p.positions[base + t[1]],
-                                                         p.positions[base + t[2]]);
+                const auto &t = facets[f];
+                const auto  q =
+                  closest_point_on_triangle (x,
+                                             p.positions[base + t[0]],
+                                             p.positions[base + t[1]],
+                                             p.positions[base + t[2]]);
                 const double d = (x - q.point).squaredNorm ();
                 if (d < best)
                   {
@@ -124,16 +125,18 @@ namespace cello
                     best_facet = f;
                   }
               }
-            const auto &t = facets[best_facet];
-            const Vec3 &A = p.positions[base + t[0]], &B = p.positions[base + t[1]],
-                       &C = p.positions[base + t[2]];
+            const auto &t  = facets[best_facet];
+            const Vec3 &A  = p.positions[base + t[0]],
+                       &B  = p.positions[base + t[1]],
+                       &C  = p.positions[base + t[2]];
             const Vec3   n = (B - A).cross (C - A).normalized ();
-            const double s = (x - closest.point).dot (n) >= 0 ? std::sqrt (best) :
-                                                                  -std::sqrt (best);
+            const double s = (x - closest.point).dot (n) >= 0
+                               ? std::sqrt (best)
+                               : -std::sqrt (best);
             if (s >= delta)
               continue;
-            touch       = true;
-            penetration = std::max (penetration, -s);
+            touch        = true;
+            penetration  = std::max (penetration, -s);
             const Vec3 F = k * (delta - s) * n;
             p.forces[i] += F;
             for (int v = 0; v < 3; ++v)

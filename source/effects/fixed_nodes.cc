@@ -50,13 +50,15 @@ namespace cello
           if (std::find (p.type_names.begin (), p.type_names.end (), t) ==
               p.type_names.end ())
             section.fail ("Cell types",
-                          "names '" + t + "', which is not a cell type of "
-                          "this scene");
+                          "names '" + t +
+                            "', which is not a cell type of "
+                            "this scene");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
             if (!types.empty () &&
-                std::find (types.begin (), types.end (), p.type_names[p.type[c]]) ==
-                  types.end ())
+                std::find (types.begin (),
+                           types.end (),
+                           p.type_names[p.type[c]]) == types.end ())
               continue;
             const std::vector<Vec3>   cell (p.positions.begin () +
                                             p.first_node[c],

@@ -57,7 +57,9 @@ namespace cello
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
             // Stream 1 of cell c (the placement used the scene's stream).
-            std::seed_seq sequence{p.random_seed, 1UL, static_cast<unsigned long> (c)};
+            std::seed_seq sequence{p.random_seed,
+                                   1UL,
+                                   static_cast<unsigned long> (c)};
             generators.emplace_back (sequence);
             draw (c, p);
           }
@@ -70,7 +72,7 @@ namespace cello
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
             const unsigned int n = p.first_node[c + 1] - p.first_node[c];
-            const Vec3 f = force[p.type[c]] / double (n) * direction[c];
+            const Vec3         f = force[p.type[c]] / double (n) * direction[c];
             for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
               p.forces[i] += f;
           }
@@ -104,25 +106,25 @@ namespace cello
       {
         auto                                  &g = generators[c];
         std::uniform_real_distribution<double> uniform (0, 1);
-        const double angle = 2 * M_PI * uniform (g);
+        const double                           angle = 2 * M_PI * uniform (g);
         if (planar)
           direction[c] = Vec3 (std::cos (angle), std::sin (angle), 0);
         else
           {
             const double z = 2 * uniform (g) - 1, s = std::sqrt (1 - z * z);
-            direction[c]   = Vec3 (s * std::cos (angle), s * std::sin (angle), z);
+            direction[c] = Vec3 (s * std::cos (angle), s * std::sin (angle), z);
           }
         // −p log(1 − r), r in [0, 1): never infinite.
         remaining[c] = -persistence[p.type[c]] * std::log1p (-uniform (g));
       }
 
-      const ParameterValues     section;
-      const bool                planar;
-      std::vector<double>       force, persistence;
+      const ParameterValues        section;
+      const bool                   planar;
+      std::vector<double>          force, persistence;
       std::vector<std::mt19937_64> generators;
-      std::vector<Vec3>         direction;
-      std::vector<double>       remaining;
-      unsigned long             changes = 0;
+      std::vector<Vec3>            direction;
+      std::vector<double>          remaining;
+      unsigned long                changes = 0;
     };
   } // namespace
 

@@ -41,11 +41,10 @@ namespace cello
       const double s = (x - x_min) * per_unit;
       const int    k = int (s);
       const double t = s - k, h = 1 / per_unit;
-      const double value =
-        (2 * t * t * t - 3 * t * t + 1) * g[k] +
-        (t * t * t - 2 * t * t + t) * h * slope[k] +
-        (-2 * t * t * t + 3 * t * t) * g[k + 1] +
-        (t * t * t - t * t) * h * slope[k + 1];
+      const double value = (2 * t * t * t - 3 * t * t + 1) * g[k] +
+                           (t * t * t - 2 * t * t + t) * h * slope[k] +
+                           (-2 * t * t * t + 3 * t * t) * g[k + 1] +
+                           (t * t * t - t * t) * h * slope[k + 1];
       return std::exp (value - x) / std::sqrt (x);
     }
 

@@ -19,9 +19,6 @@
 #include <cello/base/exceptions.h>
 #include <cello/field/interface.h>
 
-#include "bessel_k0_table.h"
-#include "substrate_domain.h"
-
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -46,6 +43,9 @@
 #include <deal.II/matrix_free/fe_point_evaluation.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
+
+#include "bessel_k0_table.h"
+#include "substrate_domain.h"
 
 #include <cmath>
 #include <limits>
@@ -293,8 +293,11 @@ namespace cello
           }
         cache =
           std::make_unique<GridTools::Cache<dim>> (*triangulation, *mapping);
-        point_evaluation = std::make_unique<FEPointEvaluation<1, dim>> (
-          *mapping, *fe, update_values | update_gradients);
+        point_evaluation =
+          std::make_unique<FEPointEvaluation<1, dim>> (*mapping,
+                                                       *fe,
+                                                       update_values |
+                                                         update_gradients);
         tabulate_reference ();
       }
 
@@ -360,10 +363,12 @@ namespace cello
               }
             else
               {
-                dof_cell->get_dof_values (ghosted, local.begin (), local.end ());
-                point_evaluation->reinit (found.first,
-                                          ArrayView<const Point<dim>> (
-                                            &found.second, 1));
+                dof_cell->get_dof_values (ghosted,
+                                          local.begin (),
+                                          local.end ());
+                point_evaluation->reinit (
+                  found.first,
+                  ArrayView<const Point<dim>> (&found.second, 1));
                 point_evaluation->evaluate (
                   ArrayView<const double> (local.data (), local.size ()),
                   EvaluationFlags::values | EvaluationFlags::gradients);
@@ -383,8 +388,9 @@ namespace cello
           {
             // Zero value and gradient outside the domain, counted.
             outside += evaluation[4 * i + 3] == 0;
-            values[i]    = evaluation[4 * i];
-            gradients[i] = Vec3 (evaluation[4 * i + 1], evaluation[4 * i + 2], 0);
+            values[i] = evaluation[4 * i];
+            gradients[i] =
+              Vec3 (evaluation[4 * i + 1], evaluation[4 * i + 2], 0);
           }
       }
 
@@ -460,8 +466,7 @@ namespace cello
         double h = 0;
         for (const auto &cell : triangulation->active_cell_iterators ())
           if (cell->is_locally_owned () &&
-              cell->center ().norm () <
-                chemo.source_radius + cell->diameter ())
+              cell->center ().norm () < chemo.source_radius + cell->diameter ())
             h = std::max (h, cell->diameter () / std::sqrt (2.0));
         return Utilities::MPI::max (h, communicator);
       }
@@ -735,9 +740,9 @@ namespace cello
       {
         const double        A = far_field_amplitude ();
         const BesselK0Table k0 (25);
-        const double      l = chemo.decay_length ();
-        const QGauss<dim> quadrature (degree + 2);
-        FEValues<dim>     fe_values (*mapping,
+        const double        l = chemo.decay_length ();
+        const QGauss<dim>   quadrature (degree + 2);
+        FEValues<dim>       fe_values (*mapping,
                                  *fe,
                                  quadrature,
                                  update_quadrature_points);
@@ -757,13 +762,12 @@ namespace cello
                       // Radially symmetric: A K0(r/ℓ) + B I0(r/ℓ), with
                       // c'(R) = 0 (B = A K1/I1) or c(R) = 0 (B = −A K0/I0).
                       const double R = domain.half_width / l;
-                      const double B =
-                        zero_value ?
-                          -A * std::cyl_bessel_k (0, R) /
-                            std::cyl_bessel_i (0, R) :
-                          A * std::cyl_bessel_k (1, R) /
-                            std::cyl_bessel_i (1, R);
-                      e = A * std::cyl_bessel_k (0, r / l) +
+                      const double B = zero_value
+                                         ? -A * std::cyl_bessel_k (0, R) /
+                                             std::cyl_bessel_i (0, R)
+                                         : A * std::cyl_bessel_k (1, R) /
+                                             std::cyl_bessel_i (1, R);
+                      e              = A * std::cyl_bessel_k (0, r / l) +
                           B * std::cyl_bessel_i (0, r / l);
                     }
                   else if (r >= annulus[0] && r <= annulus[1])
@@ -844,10 +848,10 @@ namespace cello
       std::unique_ptr<Mapping<dim>>                              mapping;
       std::unique_ptr<FEPointEvaluation<1, dim>> point_evaluation;
       std::vector<double>                        evaluation;
-      IndexSet                         owned, relevant;
-      AffineConstraints<double>        constraints;
-      PETScWrappers::MPI::SparseMatrix mass, stiffness, system;
-      PETScWrappers::MPI::Vector       solution, ghosted, source, weights;
+      IndexSet                                   owned, relevant;
+      AffineConstraints<double>                  constraints;
+      PETScWrappers::MPI::SparseMatrix           mass, stiffness, system;
+      PETScWrappers::MPI::Vector solution, ghosted, source, weights;
       std::unique_ptr<PETScWrappers::PreconditionJacobi> preconditioner_jacobi;
       std::unique_ptr<PETScWrappers::PreconditionBoomerAMG> preconditioner_amg;
       std::unique_ptr<GridTools::Cache<dim>>                cache;
@@ -856,8 +860,8 @@ namespace cello
       PETScWrappers::MPI::Vector                            previous;
       double        assembled_alpha = -1, assembled_beta = -1;
       double        previous_dt = -1, current_time = 0;
-      unsigned long steps   = 0;
-      unsigned long outside = 0;
+      unsigned long steps      = 0;
+      unsigned long outside    = 0;
       unsigned int  iterations = 0; ///< CG iterations of the last solve
     };
   } // namespace

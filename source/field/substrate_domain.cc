@@ -96,15 +96,16 @@ namespace cello
     , section (s)
   {
     const std::string name = s.get ("Domain");
-    shape = name == "square" ? Shape::square :
-            name == "disc"   ? Shape::disc :
-                               Shape::mesh_file;
+    shape                  = name == "square" ? Shape::square
+                             : name == "disc" ? Shape::disc
+                                              : Shape::mesh_file;
     if (!(half_width > 0))
       s.fail ("Half width", "must be positive");
     if (shape == Shape::mesh_file)
       {
         if (s.get ("Mesh file").empty ())
-          s.fail ("Mesh file", "is empty; Domain = mesh file needs a .msh file");
+          s.fail ("Mesh file",
+                  "is empty; Domain = mesh file needs a .msh file");
         mesh_file = s.get_path ("Mesh file");
         if (!std::ifstream (mesh_file))
           s.fail ("Mesh file", "cannot be read: " + mesh_file);
@@ -114,7 +115,7 @@ namespace cello
 
   void
   SubstrateDomain::build (dealii::parallel::distributed::Triangulation<2> &tria,
-                          const Vec3                                      &centre,
+                          const Vec3  &centre,
                           const double source_radius) const
   {
     using namespace dealii;
@@ -152,9 +153,9 @@ namespace cello
           break;
       }
     tria.refine_global (refinement);
-    const double radius = source_refinement_radius > 0 ?
-                            source_refinement_radius :
-                            2 * source_radius;
+    const double radius = source_refinement_radius > 0
+                            ? source_refinement_radius
+                            : 2 * source_radius;
     for (unsigned int level = 0; level < source_refinement; ++level)
       {
         for (const auto &cell : tria.active_cell_iterators ())

@@ -38,7 +38,7 @@ namespace cello
     void
     build (dealii::parallel::distributed::Triangulation<2> &tria,
            const Vec3                                      &centre,
-           double                                           source_radius) const;
+           double source_radius) const;
 
     /// Axis-parallel square cells everywhere (the fast evaluation path).
     bool

@@ -64,11 +64,12 @@ namespace cello
                      "spacing) around Field/Clump centre: the fixed central "
                      "group that releases the chemoattractant (pin them with "
                      "Fixed nodes/Cell types = clump).");
-    section.declare ("Clump spacing",
-                     "0",
-                     Pattern::real (0),
-                     "µm",
-                     "Distance between clump cell centres; 0 means 2.1 Radius.");
+    section.declare (
+      "Clump spacing",
+      "0",
+      Pattern::real (0),
+      "µm",
+      "Distance between clump cell centres; 0 means 2.1 Radius.");
     section.declare ("Spacing",
                      "15",
                      Pattern::real (0),
@@ -135,9 +136,8 @@ namespace cello
           {
             const auto b = current.find_first_not_of (" \t");
             const auto e = current.find_last_not_of (" \t");
-            names.push_back (b == std::string::npos ?
-                               "" :
-                               current.substr (b, e - b + 1));
+            names.push_back (
+              b == std::string::npos ? "" : current.substr (b, e - b + 1));
             current.clear ();
           }
         else
@@ -172,13 +172,13 @@ namespace cello
   {
     Population population;
     population.random_seed = seed;
-    const auto shape = population.add_shape (make_shape (section));
+    const auto   shape     = population.add_shape (make_shape (section));
     const double node_mass = section.get_double ("Node mass");
     if (!(node_mass > 0))
       section.fail ("Node mass", "must be positive");
-    const long   n       = section.get_integer ("Number of cells");
-    const double spacing = section.get_double ("Spacing");
-    const double height  = section.get_double ("Height");
+    const long   n        = section.get_integer ("Number of cells");
+    const double spacing  = section.get_double ("Spacing");
+    const double height   = section.get_double ("Height");
     population.type_names = split_names (section.get ("Types"));
     for (const auto &name : population.type_names)
       if (name.empty () || name == "clump" ||
@@ -197,7 +197,7 @@ namespace cello
         double radius = 0;
         for (const Vec3 &v : population.shapes[shape].vertices)
           radius = std::max (radius, Vec3 (v[0], v[1], 0).norm ());
-        double       pitch  = section.get_double ("Clump spacing");
+        double pitch = section.get_double ("Clump spacing");
         if (pitch == 0)
           pitch = 2.1 * radius;
         for (const Vec3 &p : hexagonal_cluster (clump, pitch))
@@ -241,18 +241,24 @@ namespace cello
         bool found = false;
         for (int attempt = 0; attempt < 100000 && !found; ++attempt)
           {
-            const double r   = std::sqrt (inner2 + uniform (random) * (outer2 - inner2));
+            const double r =
+              std::sqrt (inner2 + uniform (random) * (outer2 - inner2));
             const double phi = 2 * M_PI * uniform (random);
-            centre = clump_centre + Vec3 (r * std::cos (phi), r * std::sin (phi), 0);
+            centre =
+              clump_centre + Vec3 (r * std::cos (phi), r * std::sin (phi), 0);
             centre[2] = height;
-            found = std::none_of (placed.begin (), placed.end (), [&] (const Vec3 &q) {
-              return (Vec3 (q[0], q[1], height) - centre).norm () < spacing;
-            });
+            found     = std::none_of (
+              placed.begin (),
+              placed.end (),
+              [&] (const Vec3 &q) {
+                return (Vec3 (q[0], q[1], height) - centre).norm () < spacing;
+              });
           }
         if (!found)
           section.fail ("Number of cells",
                         "cannot place " + std::to_string (n) +
-                          " cells at least Spacing = " + std::to_string (spacing) +
+                          " cells at least Spacing = " +
+                          std::to_string (spacing) +
                           " µm apart in the annulus; widen Scatter radii or "
                           "lower Spacing");
         placed.push_back (centre);

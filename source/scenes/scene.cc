@@ -114,7 +114,8 @@ namespace cello
                         "multiple of dt_field.");
       coupling.declare ("Field evaluation",
                         "per field step",
-                        Pattern::selection ({"per field step", "per cell step"}),
+                        Pattern::selection (
+                          {"per field step", "per cell step"}),
                         "",
                         "When the field is sampled at the node positions for "
                         "chemotaxis: after each field step (the nodes' "
@@ -264,11 +265,11 @@ namespace cello
       s.output_interval   = scene.get_double ("Output interval");
       s.random_seed =
         static_cast<unsigned long> (scene.get_integer ("Random seed"));
-      s.effect_names          = scene.get_list ("Effects");
-      s.integrator_name       = scene.get ("Integrator");
-      s.field_name            = values.get ("Field/Type");
-      s.drag                  = values.get_double ("Medium/Drag coefficient");
-      s.strang = values.get ("Coupling/Splitting") == "Strang";
+      s.effect_names    = scene.get_list ("Effects");
+      s.integrator_name = scene.get ("Integrator");
+      s.field_name      = values.get ("Field/Type");
+      s.drag            = values.get_double ("Medium/Drag coefficient");
+      s.strang          = values.get ("Coupling/Splitting") == "Strang";
       s.cell_steps_per_field_step = static_cast<unsigned int> (
         values.get_integer ("Coupling/Cell steps per field step"));
       s.sample_every_cell_step =

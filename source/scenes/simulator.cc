@@ -239,7 +239,8 @@ namespace cello
           v += p.velocities[i];
         cell_speed += v.norm () / (p.first_node[c + 1] - p.first_node[c]);
       }
-    const double n_migrating = std::max<std::size_t> (1, migrating_cells.size ());
+    const double n_migrating =
+      std::max<std::size_t> (1, migrating_cells.size ());
     o.emplace_back ("mean_distance_to_clump", distance / n_migrating);
     o.emplace_back ("mean_cell_speed", cell_speed / n_migrating);
     o.emplace_back ("top_node_z", top);
@@ -415,7 +416,8 @@ namespace cello
                 ScopedTimer timer (timings, field_part);
                 // n_sub = 1 keeps the short last step; otherwise the end
                 // time is a multiple of dt_field (checked on loading).
-                scene.field->advance (time, n_sub == 1 ? context.dt : n_sub * dt);
+                scene.field->advance (time,
+                                      n_sub == 1 ? context.dt : n_sub * dt);
                 fresh = true;
               }
             if (s.strang && k == n_sub / 2)

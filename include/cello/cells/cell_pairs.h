@@ -26,8 +26,8 @@ namespace cello
     std::vector<Vec3> lower, upper;
 
   private:
-    std::vector<int>          head, next;
-    std::vector<long>         key_x, key_y, key_z;
+    std::vector<int>  head, next;
+    std::vector<long> key_x, key_y, key_z;
   };
 } // namespace cello
 

@@ -17,8 +17,9 @@ namespace cello
                    const std::string     &entry,
                    const Population      &p)
   {
-    const auto   given   = section.get_reals (entry);
-    const bool   clump   = !p.type_names.empty () && p.type_names.back () == "clump";
+    const auto given = section.get_reals (entry);
+    const bool clump =
+      !p.type_names.empty () && p.type_names.back () == "clump";
     const size_t n_types = p.type_names.size () - (clump ? 1 : 0);
     if (given.size () != 1 && given.size () != n_types)
       section.fail (entry,

@@ -31,12 +31,12 @@ namespace cello
     std::vector<std::string> effect_names;
     std::string              integrator_name;
     std::string              field_name;
-    double                   drag                  = 0;
+    double                   drag                      = 0;
     bool                     strang                    = false;
     unsigned int             cell_steps_per_field_step = 1;
     bool                     sample_every_cell_step    = false;
-    double                   constraint_tolerance  = 0;
-    unsigned int             constraint_iterations = 0;
+    double                   constraint_tolerance      = 0;
+    unsigned int             constraint_iterations     = 0;
     std::string              output_directory;
     bool                     write_vtk = true;
     std::vector<std::string> postprocess;

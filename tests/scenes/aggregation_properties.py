@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""The aggregation scene (fixed central field, so that each run takes a few
+seconds) against the behaviour §4.2 of the paper describes, over several
+seeds (placements and random motility both change with Scene/Random seed):
+
+- strong central attraction: aggregation is nearly complete at the end
+  (the largest aggregate holds at least 80 % of the cells, clump included)
+  and, over the seeds, the mean segregation index is above the mean of its
+  expectation under a random relabelling of the types;
+- weak attraction with random motion (chemotaxis 100 times weaker): only
+  small aggregates (the largest below a third of the cells);
+- the same seed gives a bit-identical statistics.csv;
+- volumes stay exact (relative error below 1e-10) and no cell passes
+  through another (largest penetration below half the cell radius);
+
+usage: aggregation_properties.py --cello EXE --prm SCENE --output DIR
+"""
+import argparse
+import filecmp
+import json
+import os
+import subprocess
+import sys
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--cello", required=True)
+parser.add_argument("--prm", required=True)
+parser.add_argument("--output", required=True)
+args = parser.parse_args()
+
+
+def run(name, settings):
+    out = os.path.join(args.output, name)
+    command = [args.cello, args.prm, "--quiet", "--output", out,
+               "--set", "Output/VTK=false", "--set", "Output/Postprocess="]
+    for s in settings:
+        command += ["--set", s]
+    subprocess.run(command, check=True)
+    return out, json.load(open(os.path.join(out, "summary.json")))
+
+
+problems = []
+seeds = [1, 2, 3]
+index, random = 0, 0
+for seed in seeds:
+    out, summary = run(f"strong-{seed}", [f"Scene/Random seed={seed}"])
+    o = summary["observables"]
+    cells = summary["cells"]
+    print(f"seed {seed}: largest aggregate {o['largest_aggregate']:.0f}/{cells}, "
+          f"segregation {o['segregation_index']:.3f} (random {o['segregation_random']:.3f}), "
+          f"penetration {o['contact_max_penetration']:.2f} µm, "
+          f"volume error {o['max_relative_volume_error']:.1e}")
+    index += o["segregation_index"] / len(seeds)
+    random += o["segregation_random"] / len(seeds)
+    if o["largest_aggregate"] < 0.8 * cells:
+        problems.append(f"seed {seed}: largest aggregate {o['largest_aggregate']} < 80 % of {cells}")
+    if o["max_relative_volume_error"] > 1e-10:
+        problems.append(f"seed {seed}: volume error {o['max_relative_volume_error']}")
+    if o["contact_max_penetration"] > 2.5:
+        problems.append(f"seed {seed}: a node went {o['contact_max_penetration']} µm into "
+                        "another cell (half the radius)")
+print(f"mean segregation index {index:.3f}, random relabelling {random:.3f}")
+if not index > random:
+    problems.append(f"segregation index {index:.3f} not above its random expectation {random:.3f}")
+
+out_a, _ = run("repeat-a", ["Scene/Random seed=5", "Scene/End time=120"])
+out_b, _ = run("repeat-b", ["Scene/Random seed=5", "Scene/End time=120"])
+if not filecmp.cmp(os.path.join(out_a, "statistics.csv"),
+                   os.path.join(out_b, "statistics.csv"), shallow=False):
+    problems.append("the same seed gave different statistics.csv")
+
+for seed in seeds[:2]:
+    _, summary = run(f"weak-{seed}", [f"Scene/Random seed={seed}",
+                                      "Chemotaxis/Stiffness=0.0002"])
+    o = summary["observables"]
+    print(f"weak, seed {seed}: largest aggregate {o['largest_aggregate']:.0f}, "
+          f"aggregates {o['aggregates']:.0f}, mean distance {o['mean_distance_to_clump']:.0f} µm")
+    if o["largest_aggregate"] >= summary["cells"] / 3:
+        problems.append(f"weak attraction, seed {seed}: an aggregate of "
+                        f"{o['largest_aggregate']} cells formed")
+if problems:
+    sys.exit("FAILED:\n  " + "\n  ".join(problems))
+print("ok")
