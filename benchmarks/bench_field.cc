@@ -53,8 +53,11 @@ namespace
   cello::Scene &
   scene_for (const int refinement, const std::string &pc, const double tol)
   {
-    static std::map<std::string, std::unique_ptr<cello::Scene>> scenes;
-    const std::string                                           key =
+    // Never destroyed: the scenes' PETSc and p4est objects must not
+    // outlive MPI, which ends before static destructors run.
+    static auto &scenes =
+      *new std::map<std::string, std::unique_ptr<cello::Scene>> ();
+    const std::string key =
       std::to_string (refinement) + pc + std::to_string (tol);
     auto &s = scenes[key];
     if (!s)

@@ -8,7 +8,7 @@ include(GoogleTest)
 # --- unit tests (label unit) ---------------------------------------------
 file(GLOB CELLO_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
 add_executable(cello_unit_tests ${CELLO_UNIT_SOURCES})
-target_link_libraries(cello_unit_tests PRIVATE cello_lib GTest::gtest_main)
+target_link_libraries(cello_unit_tests PRIVATE cello_lib CGAL::CGAL GTest::gtest_main)
 target_compile_definitions(cello_unit_tests PRIVATE
   CELLO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(cello_unit_tests

@@ -1,0 +1,72 @@
+// The two geometric pieces of cell contact against independent answers:
+// the closest point on a triangle against CGAL's squared_distance, and the
+// hashed-grid broad phase against the all-pairs bounding-box test.
+#include <cello/cells/cell_pairs.h>
+#include <cello/geometry/closest_point.h>
+#include <cello/geometry/surface_mesh.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+namespace
+{
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+  TEST (ClosestPoint, DistanceMatchesCGAL)
+  {
+    std::mt19937                           random (3);
+    std::uniform_real_distribution<double> u (-2, 2);
+    for (int trial = 0; trial < 20000; ++trial)
+      {
+        const cello::Vec3 a (u (random), u (random), u (random)),
+          b (u (random), u (random), u (random)),
+          c (u (random), u (random), u (random)),
+          p (u (random), u (random), u (random));
+        const auto   q = cello::closest_point_on_triangle (p, a, b, c);
+        const double d = (p - q.point).squaredNorm ();
+        const double e = CGAL::to_double (CGAL::squared_distance (
+          K::Point_3 (p[0], p[1], p[2]),
+          K::Triangle_3 (K::Point_3 (a[0], a[1], a[2]),
+                         K::Point_3 (b[0], b[1], b[2]),
+                         K::Point_3 (c[0], c[1], c[2]))));
+        ASSERT_NEAR (d, e, 1e-10 * (1 + e)) << "trial " << trial;
+        // The weights reproduce the point and sum to one.
+        const cello::Vec3 r =
+          q.weights[0] * a + q.weights[1] * b + q.weights[2] * c;
+        ASSERT_LT ((r - q.point).norm (), 1e-10);
+        ASSERT_NEAR (q.weights[0] + q.weights[1] + q.weights[2], 1, 1e-12);
+      }
+  }
+
+  TEST (CellPairFinder, FindsExactlyTheOverlappingBoxes)
+  {
+    cello::Population p;
+    const auto        shape = p.add_shape (cello::make_icosahedron (5));
+    p.type_names            = {"A"};
+    std::mt19937                           random (5);
+    std::uniform_real_distribution<double> u (-60, 60);
+    for (int c = 0; c < 300; ++c)
+      p.add_cell (shape,
+                  cello::Vec3 (u (random), u (random), 0.1 * u (random)),
+                  0,
+                  1);
+    cello::CellPairFinder                    finder;
+    std::vector<cello::CellPairFinder::Pair> pairs;
+    const double                             margin = 1.5;
+    finder.find (p, margin, pairs);
+    std::vector<cello::CellPairFinder::Pair> brute;
+    for (unsigned int a = 0; a < p.n_cells (); ++a)
+      for (unsigned int b = a + 1; b < p.n_cells (); ++b)
+        if ((finder.lower[a].array () <= finder.upper[b].array () + margin)
+              .all () &&
+            (finder.lower[b].array () <= finder.upper[a].array () + margin)
+              .all ())
+          brute.emplace_back (a, b);
+    std::sort (pairs.begin (), pairs.end ());
+    EXPECT_GT (brute.size (), 50u);
+    EXPECT_EQ (pairs, brute);
+  }
+} // namespace
