@@ -32,6 +32,16 @@ namespace cello
   }
 
 
+  int
+  Population::type_index (const std::string &name) const
+  {
+    for (std::size_t t = 0; t < type_names.size (); ++t)
+      if (type_names[t] == name)
+        return int (t);
+    return -1;
+  }
+
+
   unsigned int
   Population::n_facets () const
   {

@@ -207,9 +207,8 @@ namespace cello
       unsigned int
       type_index (const Population &p, const std::string &name) const
       {
-        const auto it =
-          std::find (p.type_names.begin (), p.type_names.end (), name);
-        if (it == p.type_names.end ())
+        const int t = p.type_index (name);
+        if (t < 0)
           {
             std::string known;
             for (const auto &t : p.type_names)
@@ -218,7 +217,7 @@ namespace cello
                           "names the type '" + name + "'; the types are " +
                             known);
           }
-        return unsigned (it - p.type_names.begin ());
+        return unsigned (t);
       }
 
       Vec3
@@ -329,13 +328,10 @@ namespace cello
       std::pair<double, double>
       segregation (const Population &p) const
       {
-        const unsigned int clump =
-          !p.type_names.empty () && p.type_names.back () == "clump"
-            ? unsigned (p.type_names.size () - 1)
-            : unsigned (-1);
-        unsigned long     same = 0, total = 0;
-        std::vector<bool> involved (p.n_cells (), false);
-        std::vector<Vec3> centre (p.n_cells ());
+        const unsigned int clump = unsigned (p.clump_type ()); // or ~0u
+        unsigned long      same = 0, total = 0;
+        std::vector<bool>  involved (p.n_cells (), false);
+        std::vector<Vec3>  centre (p.n_cells ());
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           centre[c] = p.centroid (c);
         for (unsigned int a = 0; a < p.n_cells (); ++a)

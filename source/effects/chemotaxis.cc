@@ -62,13 +62,13 @@ namespace cello
 
       explicit Chemotaxis (const ParameterValues &section)
         : section (section)
-        , response (section.get ("Response"))
+        , response (response_of (section.get ("Response")))
         , step (section.get_double ("Step"))
         , chi (section.get_double ("Sensitivity"))
         , g_half (section.get_double ("Half-saturation gradient"))
         , planar (section.get_bool ("Planar"))
       {
-        if (response == "saturating" && !(g_half > 0))
+        if (response == Response::saturating && !(g_half > 0))
           section.fail ("Half-saturation gradient",
                         "must be positive for the saturating response");
       }
@@ -91,16 +91,16 @@ namespace cello
             for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
               {
                 Vec3 pull = Vec3::Zero (); // P_t − P
-                if (response == "centre")
+                if (response == Response::centre)
                   pull = (field ? field->clump_centre : Vec3::Zero ()) -
                          p.positions[i];
                 else if (field)
                   {
                     const Vec3  &g    = field->gradients[i];
                     const double norm = g.norm ();
-                    if (response == "linear")
+                    if (response == Response::linear)
                       pull = chi * g;
-                    else if (response == "normalised")
+                    else if (response == Response::normalised)
                       pull = norm > 0 ? Vec3 (step / norm * g) : Vec3::Zero ();
                     else
                       pull = step / (norm + g_half) * g;
@@ -119,12 +119,29 @@ namespace cello
         double largest = 0;
         for (const double k : stiffness_of_type)
           largest = std::max (largest, k);
-        return response == "centre" ? largest : 0;
+        return response == Response::centre ? largest : 0;
       }
 
     private:
+      enum class Response
+      {
+        centre,
+        linear,
+        normalised,
+        saturating
+      };
+
+      static Response
+      response_of (const std::string &name)
+      {
+        return name == "centre"       ? Response::centre
+               : name == "linear"     ? Response::linear
+               : name == "normalised" ? Response::normalised
+                                      : Response::saturating;
+      }
+
       const ParameterValues section;
-      const std::string     response;
+      const Response        response;
       const double          step, chi, g_half;
       const bool            planar;
       std::vector<double>   stiffness_of_type;

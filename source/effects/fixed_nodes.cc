@@ -47,8 +47,7 @@ namespace cello
         anchors.clear ();
         const auto types = section.get_list ("Cell types");
         for (const auto &t : types)
-          if (std::find (p.type_names.begin (), p.type_names.end (), t) ==
-              p.type_names.end ())
+          if (p.type_index (t) < 0)
             section.fail ("Cell types",
                           "names '" + t +
                             "', which is not a cell type of "

@@ -330,8 +330,8 @@ namespace cello
         const std::size_t n = points.size ();
         // One array for the MPI sum: value, gradient x, y, found, per point.
         evaluation.assign (4 * n, 0.0);
-        std::vector<types::global_dof_index> dofs (fe->dofs_per_cell);
-        std::vector<double>                  local (fe->dofs_per_cell);
+        dofs.resize (fe->dofs_per_cell);
+        local.resize (fe->dofs_per_cell);
         for (std::size_t i = 0; i < n; ++i)
           {
             const Point<dim> p (points[i][0] - chemo.centre[0],
@@ -747,6 +747,34 @@ namespace cello
                                  quadrature,
                                  update_quadrature_points);
         reference.clear ();
+        if (domain.shape == SubstrateDomain::Shape::mesh_file)
+          return; // no exact steady state to compare with
+        // In the disc, radially symmetric: A K0(r/ℓ) + B I0(r/ℓ), with
+        // c'(R) = 0 (B = A K1/I1) or c(R) = 0 (B = −A K0/I0).
+        const double R = domain.half_width / l;
+        const double B =
+          zero_value ? -A * std::cyl_bessel_k (0, R) / std::cyl_bessel_i (0, R)
+                     : A * std::cyl_bessel_k (1, R) / std::cyl_bessel_i (1, R);
+        const auto exact = [&] (const Point<dim> &x, const double r) {
+          if (domain.shape == SubstrateDomain::Shape::disc)
+            return A * std::cyl_bessel_k (0, r / l) +
+                   B * std::cyl_bessel_i (0, r / l);
+          // In the square, the source and its images in the walls: at
+          // (2 L i, 2 L j), of sign 1 for zero flux and (−1)^(i+j) for zero
+          // value; |i|, |j| <= 3 leaves out terms below K0(6 L / ℓ).
+          double e = A * std::cyl_bessel_k (0, r / l);
+          for (int i = -3; i <= 3; ++i)
+            for (int j = -3; j <= 3; ++j)
+              {
+                const double sign = zero_value && (i + j) % 2 != 0 ? -1 : 1;
+                const double d = std::hypot (x[0] - 2 * domain.half_width * i,
+                                             x[1] - 2 * domain.half_width * j);
+                // K0(25) / K0(1) < 1e-11: farther images vanish.
+                if ((i != 0 || j != 0) && d < 25 * l)
+                  e += sign * A * k0 (d / l);
+              }
+          return e;
+        };
         for (const auto &cell : dof_handler->active_cell_iterators ())
           if (cell->is_locally_owned ())
             {
@@ -755,42 +783,10 @@ namespace cello
                 {
                   const Point<dim> x = fe_values.quadrature_point (q);
                   const double     r = x.norm ();
-                  double e = std::numeric_limits<double>::quiet_NaN ();
-                  if (r >= annulus[0] && r <= annulus[1] &&
-                      domain.shape == SubstrateDomain::Shape::disc)
-                    {
-                      // Radially symmetric: A K0(r/ℓ) + B I0(r/ℓ), with
-                      // c'(R) = 0 (B = A K1/I1) or c(R) = 0 (B = −A K0/I0).
-                      const double R = domain.half_width / l;
-                      const double B = zero_value
-                                         ? -A * std::cyl_bessel_k (0, R) /
-                                             std::cyl_bessel_i (0, R)
-                                         : A * std::cyl_bessel_k (1, R) /
-                                             std::cyl_bessel_i (1, R);
-                      e              = A * std::cyl_bessel_k (0, r / l) +
-                          B * std::cyl_bessel_i (0, r / l);
-                    }
-                  else if (r >= annulus[0] && r <= annulus[1])
-                    {
-                      // The source and its images in the walls of the
-                      // square: at (2 L i, 2 L j), of sign 1 for zero flux
-                      // and (−1)^(i+j) for zero value; |i|, |j| <= 3 leaves
-                      // out terms below K0(6 L / ℓ).
-                      e = A * std::cyl_bessel_k (0, r / l);
-                      for (int i = -3; i <= 3; ++i)
-                        for (int j = -3; j <= 3; ++j)
-                          {
-                            const double sign =
-                              zero_value && (i + j) % 2 != 0 ? -1 : 1;
-                            const double d =
-                              std::hypot (x[0] - 2 * domain.half_width * i,
-                                          x[1] - 2 * domain.half_width * j);
-                            // K0(25) / K0(1) < 1e-11: farther images vanish.
-                            if ((i != 0 || j != 0) && d < 25 * l)
-                              e += sign * A * k0 (d / l);
-                          }
-                    }
-                  reference.push_back (e);
+                  reference.push_back (
+                    r >= annulus[0] && r <= annulus[1]
+                      ? exact (x, r)
+                      : std::numeric_limits<double>::quiet_NaN ());
                 }
             }
       }
@@ -847,11 +843,13 @@ namespace cello
       std::unique_ptr<DoFHandler<dim>>                           dof_handler;
       std::unique_ptr<Mapping<dim>>                              mapping;
       std::unique_ptr<FEPointEvaluation<1, dim>> point_evaluation;
-      std::vector<double>                        evaluation;
-      IndexSet                                   owned, relevant;
-      AffineConstraints<double>                  constraints;
-      PETScWrappers::MPI::SparseMatrix           mass, stiffness, system;
-      PETScWrappers::MPI::Vector solution, ghosted, source, weights;
+      // Scratch of values_and_gradients(), kept to avoid allocating.
+      std::vector<double>                  evaluation, local;
+      std::vector<types::global_dof_index> dofs;
+      IndexSet                             owned, relevant;
+      AffineConstraints<double>            constraints;
+      PETScWrappers::MPI::SparseMatrix     mass, stiffness, system;
+      PETScWrappers::MPI::Vector           solution, ghosted, source, weights;
       std::unique_ptr<PETScWrappers::PreconditionJacobi> preconditioner_jacobi;
       std::unique_ptr<PETScWrappers::PreconditionBoomerAMG> preconditioner_amg;
       std::unique_ptr<GridTools::Cache<dim>>                cache;

@@ -86,7 +86,7 @@ namespace cello
           if (p.positions[i][2] > p.positions[top][2])
             top = i;
         apical_node.push_back (top);
-        if (p.type_names[p.type[c]] != "clump")
+        if (int (p.type[c]) != p.clump_type ())
           migrating_cells.push_back (c);
       }
     field_sample.clump_centre =

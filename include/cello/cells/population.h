@@ -49,6 +49,16 @@ namespace cello
     unsigned int
     n_facets () const;
 
+    /// The index of the cell type called @p name, or −1.
+    int
+    type_index (const std::string &name) const;
+    /// The index of the type 'clump' (Cells/Clump cells > 0), or −1.
+    int
+    clump_type () const
+    {
+      return type_index ("clump");
+    }
+
     const std::vector<Facet> &
     facets_of (unsigned int cell) const
     {

@@ -18,9 +18,8 @@ namespace cello
                    const Population      &p)
   {
     const auto given = section.get_reals (entry);
-    const bool clump =
-      !p.type_names.empty () && p.type_names.back () == "clump";
-    const size_t n_types = p.type_names.size () - (clump ? 1 : 0);
+    // The clump, when there is one, is the last type.
+    const size_t n_types = p.type_names.size () - (p.clump_type () >= 0);
     if (given.size () != 1 && given.size () != n_types)
       section.fail (entry,
                     "lists " + std::to_string (given.size ()) +
