@@ -37,49 +37,29 @@ add_test(NAME scene.compression_properties
           --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/compression)
 set_tests_properties(scene.compression_properties PROPERTIES LABELS scene)
 
-add_test(NAME scene.tweezers_properties_and_fit
-  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tweezers_properties.py
-          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/optical-tweezers.prm
-          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/tweezers)
-set_tests_properties(scene.tweezers_properties_and_fit PROPERTIES LABELS scene)
-
-add_test(NAME scene.field_convergence
-  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_convergence.py
-          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
-          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-convergence)
-set_tests_properties(scene.field_convergence PROPERTIES LABELS scene)
-
-add_test(NAME scene.field_convergence_disc
-  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_convergence.py
-          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
-          --domain disc
-          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-convergence-disc)
-set_tests_properties(scene.field_convergence_disc PROPERTIES LABELS scene)
-
-add_test(NAME scene.field_domains
-  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_domains.py
-          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
-          --mesh ${CMAKE_SOURCE_DIR}/meshes/substrate-square.msh
-          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-domains)
-set_tests_properties(scene.field_domains PROPERTIES LABELS scene)
-
-add_test(NAME scene.aggregation_properties
-  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/aggregation_properties.py
-          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/aggregation-fixed.prm
-          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/aggregation)
-set_tests_properties(scene.aggregation_properties PROPERTIES LABELS scene)
-
-add_test(NAME scene.field_time_order
-  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_time_order.py
-          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
-          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-time-order)
-set_tests_properties(scene.field_time_order PROPERTIES LABELS scene)
-
-add_test(NAME scene.field_positivity_and_balance
-  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_positivity_and_balance.py
-          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
-          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/field-balance)
-set_tests_properties(scene.field_positivity_and_balance PROPERTIES LABELS scene)
+# cello_scene_property_test(NAME SCRIPT PRM [ARGS...]): scenes/SCRIPT runs
+# cello on prms/PRM (with ARGS) and checks what the physics implies.
+function(cello_scene_property_test name script prm)
+  add_test(NAME scene.${name}
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/${script}
+            --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/${prm}
+            --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/${name} ${ARGN})
+  set_tests_properties(scene.${name} PROPERTIES LABELS scene)
+endfunction()
+cello_scene_property_test(tweezers_properties_and_fit tweezers_properties.py
+  optical-tweezers.prm)
+cello_scene_property_test(field_convergence field_convergence.py
+  field-point-source.prm)
+cello_scene_property_test(field_convergence_disc field_convergence.py
+  field-point-source.prm --domain disc)
+cello_scene_property_test(field_domains field_domains.py field-point-source.prm
+  --mesh ${CMAKE_SOURCE_DIR}/meshes/substrate-square.msh)
+cello_scene_property_test(field_time_order field_time_order.py
+  field-point-source.prm)
+cello_scene_property_test(field_positivity_and_balance
+  field_positivity_and_balance.py field-point-source.prm)
+cello_scene_property_test(aggregation_properties aggregation_properties.py
+  aggregation-fixed.prm)
 
 find_program(CELLO_MPIRUN NAMES mpirun mpiexec)
 if(CELLO_MPIRUN)
