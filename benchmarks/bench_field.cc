@@ -49,22 +49,33 @@ namespace
     return path;
   }
 
-  // The scene is built once per configuration: its set-up is not timed.
+  // The scenes, one per configuration, built once (their set-up is not
+  // timed) and destroyed by main() while MPI, which ends with the static
+  // destructors, is still running.
+  std::map<std::string, std::unique_ptr<cello::Scene>> scenes;
+  /// Heap that building each scene took (small blocks and mmap-ed ones).
+  std::map<const cello::Scene *, double> setup_bytes;
+
+  double
+  heap_in_use ()
+  {
+    const auto m = mallinfo2 ();
+    return double (m.uordblks) + double (m.hblkhd);
+  }
+
   cello::Scene &
   scene_for (const int refinement, const std::string &pc, const double tol)
   {
-    // Never destroyed: the scenes' PETSc and p4est objects must not
-    // outlive MPI, which ends before static destructors run.
-    static auto &scenes =
-      *new std::map<std::string, std::unique_ptr<cello::Scene>> ();
     const std::string key =
       std::to_string (refinement) + pc + std::to_string (tol);
     auto &s = scenes[key];
     if (!s)
       {
         std::vector<std::string> notes;
-        s = std::make_unique<cello::Scene> (
+        const double             before = heap_in_use ();
+        s                               = std::make_unique<cello::Scene> (
           cello::Scene::load (write_scene (refinement, pc, tol), {}, notes));
+        setup_bytes[s.get ()] = heap_in_use () - before;
       }
     return *s;
   }
@@ -85,20 +96,13 @@ namespace
   void
   crank_nicolson_step (benchmark::State &state)
   {
-    const std::string pc  = preconditioners[state.range (1)];
-    const double      tol = std::pow (10.0, -double (state.range (2)));
-    // Heap in use, small blocks and mmap-ed large ones, around the set-up
-    // (0 when an earlier configuration already built this scene).
-    const auto in_use = [] {
-      const auto m = mallinfo2 ();
-      return double (m.uordblks) + double (m.hblkhd);
-    };
-    const double  heap_before = in_use ();
-    cello::Scene &scene       = scene_for (state.range (0), pc, tol);
-    const double  heap        = in_use () - heap_before;
-    cello::Field &field       = *scene.field;
-    double        t           = 0;
-    const double  dt          = 0.01;
+    const std::string pc    = preconditioners[state.range (1)];
+    const double      tol   = std::pow (10.0, -double (state.range (2)));
+    cello::Scene     &scene = scene_for (state.range (0), pc, tol);
+    const double      heap  = setup_bytes[&scene];
+    cello::Field     &field = *scene.field;
+    double            t     = 0;
+    const double      dt    = 0.01;
     // The Rannacher start-up (two implicit half steps, another matrix)
     // and the first full step's set-up of the Crank–Nicolson system.
     for (int s = 0; s < 3; ++s, t += dt)
@@ -130,6 +134,7 @@ namespace
     ->Args ({10, 0, 8})
     ->Args ({10, 1, 8})
     ->Args ({10, 0, 12})
+    ->Iterations (20) // the same 20 steps (4 to 23) in every configuration
     ->Unit (benchmark::kMillisecond)
     ->UseRealTime ();
 
@@ -191,7 +196,7 @@ namespace
         benchmark::DoNotOptimize (g.data ());
       }
     state.SetItemsProcessed (state.iterations () * points.size ());
-    state.counters["cells_of_mesh"] = observable (*scene.field, "field_dofs");
+    state.counters["dofs"] = observable (*scene.field, "field_dofs");
   }
   BENCHMARK (gradient_evaluation)->Unit (benchmark::kMillisecond);
 
@@ -213,4 +218,14 @@ namespace
   BENCHMARK (point_gradient_reference)->Unit (benchmark::kMillisecond);
 } // namespace
 
-BENCHMARK_MAIN ();
+int
+main (int argc, char **argv)
+{
+  benchmark::Initialize (&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments (argc, argv))
+    return 1;
+  benchmark::RunSpecifiedBenchmarks ();
+  scenes.clear ();
+  benchmark::Shutdown ();
+  return 0;
+}

@@ -299,6 +299,8 @@ namespace cello
                                                        update_values |
                                                          update_gradients);
         tabulate_reference ();
+        build_lookup ();
+        copy_relevant_values ();
       }
 
       void
@@ -320,6 +322,7 @@ namespace cello
         previous_dt  = dt;
         current_time = time + dt;
         ghosted      = solution;
+        copy_relevant_values ();
       }
 
       void
@@ -336,7 +339,12 @@ namespace cello
           {
             const Point<dim> p (points[i][0] - chemo.centre[0],
                                 points[i][1] - chemo.centre[1]);
-            const auto       found =
+            if (!lookup_owned.empty ())
+              {
+                evaluate_by_lookup (p, &evaluation[4 * i]);
+                continue;
+              }
+            const auto found =
               GridTools::find_active_cell_around_point (*cache, p, hint);
             if (found.first.state () != IteratorState::valid ||
                 !found.first->is_locally_owned ())
@@ -458,6 +466,95 @@ namespace cello
       }
 
     private:
+      // The uniformly refined square (no local refinement): a point's cell
+      // is found by arithmetic, i = ⌊(x + L)/h⌋, and its DoFs are listed
+      // per cell as positions in relevant_values, a plain copy of the
+      // locally relevant solution made after each step. No search, no
+      // PETSc access per point. Other ranks' cells are marked not owned.
+      void
+      build_lookup ()
+      {
+        lookup_owned.clear ();
+        if (!domain.structured () || domain.source_refinement != 0)
+          return;
+        lookup_n                    = 1u << domain.refinement;
+        lookup_h                    = 2 * domain.half_width / lookup_n;
+        const unsigned int per_cell = fe->dofs_per_cell;
+        lookup_owned.assign (std::size_t (lookup_n) * lookup_n, 0);
+        lookup_dofs.assign (lookup_owned.size () * per_cell, 0);
+        std::vector<types::global_dof_index> cell_dofs (per_cell);
+        for (const auto &cell : dof_handler->active_cell_iterators ())
+          if (cell->is_locally_owned ())
+            {
+              const auto i =
+                unsigned ((cell->center ()[0] + domain.half_width) / lookup_h);
+              const auto j =
+                unsigned ((cell->center ()[1] + domain.half_width) / lookup_h);
+              const std::size_t c = i + std::size_t (lookup_n) * j;
+              lookup_owned[c]     = 1;
+              cell->get_dof_indices (cell_dofs);
+              for (unsigned int k = 0; k < per_cell; ++k)
+                lookup_dofs[c * per_cell + k] =
+                  unsigned (relevant.index_within_set (cell_dofs[k]));
+            }
+      }
+
+      void
+      copy_relevant_values ()
+      {
+        if (lookup_owned.empty ())
+          return;
+        relevant_values.resize (relevant.n_elements ());
+        std::size_t k = 0;
+        for (const auto index : relevant)
+          relevant_values[k++] = ghosted[index];
+      }
+
+      // Value and gradient at p into e[0..3] (e[3] = 1 when found here).
+      void
+      evaluate_by_lookup (const Point<dim> &p, double *e) const
+      {
+        const double u = (p[0] + domain.half_width) / lookup_h,
+                     v = (p[1] + domain.half_width) / lookup_h;
+        if (!(u >= 0 && v >= 0 && u <= lookup_n && v <= lookup_n))
+          return; // outside the square
+        const unsigned int i = std::min (unsigned (u), lookup_n - 1),
+                           j = std::min (unsigned (v), lookup_n - 1);
+        const std::size_t c  = i + std::size_t (lookup_n) * j;
+        if (!lookup_owned[c])
+          return; // another rank's
+        const Point<dim>    unit (u - i, v - j);
+        const unsigned int  per_cell = fe->dofs_per_cell;
+        const unsigned int *cell     = &lookup_dofs[c * per_cell];
+        double              value = 0, gx = 0, gy = 0;
+        if (degree == 1)
+          {
+            // Bilinear, DoFs at the vertices (0,0), (1,0), (0,1), (1,1).
+            const double c0 = relevant_values[cell[0]],
+                         c1 = relevant_values[cell[1]],
+                         c2 = relevant_values[cell[2]],
+                         c3 = relevant_values[cell[3]];
+            const double x = unit[0], y = unit[1];
+            value = c0 * (1 - x) * (1 - y) + c1 * x * (1 - y) +
+                    c2 * (1 - x) * y + c3 * x * y;
+            gx = ((c1 - c0) * (1 - y) + (c3 - c2) * y) / lookup_h;
+            gy = ((c2 - c0) * (1 - x) + (c3 - c1) * x) / lookup_h;
+          }
+        else
+          for (unsigned int k = 0; k < per_cell; ++k)
+            {
+              const double u_k = relevant_values[cell[k]];
+              value += u_k * fe->shape_value (k, unit);
+              const auto g = fe->shape_grad (k, unit);
+              gx += u_k * g[0] / lookup_h;
+              gy += u_k * g[1] / lookup_h;
+            }
+        e[0] = value;
+        e[1] = gx;
+        e[2] = gy;
+        e[3] = 1;
+      }
+
       // The largest cell size among the cells that touch the source disc,
       // which the taper must span twice.
       double
@@ -846,10 +943,16 @@ namespace cello
       // Scratch of values_and_gradients(), kept to avoid allocating.
       std::vector<double>                  evaluation, local;
       std::vector<types::global_dof_index> dofs;
-      IndexSet                             owned, relevant;
-      AffineConstraints<double>            constraints;
-      PETScWrappers::MPI::SparseMatrix     mass, stiffness, system;
-      PETScWrappers::MPI::Vector           solution, ghosted, source, weights;
+      // The direct lookup on the uniform square (see build_lookup()).
+      std::vector<char>                lookup_owned;
+      std::vector<unsigned int>        lookup_dofs;
+      std::vector<double>              relevant_values;
+      unsigned int                     lookup_n = 0;
+      double                           lookup_h = 0;
+      IndexSet                         owned, relevant;
+      AffineConstraints<double>        constraints;
+      PETScWrappers::MPI::SparseMatrix mass, stiffness, system;
+      PETScWrappers::MPI::Vector       solution, ghosted, source, weights;
       std::unique_ptr<PETScWrappers::PreconditionJacobi> preconditioner_jacobi;
       std::unique_ptr<PETScWrappers::PreconditionBoomerAMG> preconditioner_amg;
       std::unique_ptr<GridTools::Cache<dim>>                cache;

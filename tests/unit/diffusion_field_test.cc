@@ -13,8 +13,10 @@ using namespace cello;
 namespace
 {
   std::unique_ptr<Field>
-  steady_diffusion_field (const unsigned int degree,
-                          const unsigned int refinement)
+  steady_diffusion_field (
+    const unsigned int                                      degree,
+    const unsigned int                                      refinement,
+    const std::vector<std::pair<std::string, std::string>> &settings = {})
   {
     ParameterValues values;
     SectionSpec     spec;
@@ -25,6 +27,8 @@ namespace
     values.set ("Degree", std::to_string (degree), {});
     values.set ("Refinement", std::to_string (refinement), {});
     values.set ("Time scheme", "implicit Euler", {});
+    for (const auto &[entry, value] : settings)
+      values.set (entry, value, {});
     auto            field = plugin.create (values);
     Chemoattractant c;
     c.centre        = Vec3 (40, -30, 0);
@@ -52,30 +56,46 @@ namespace
   }
 } // namespace
 
+// Every evaluation path: the direct lookup of the uniform square (Q1's
+// hand-written bilinear form and Q2's generic one), the cell search with a
+// hint on the locally refined square, FEPointEvaluation on the disc's
+// curved cells.
 TEST (DiffusionField, BatchedEvaluationEqualsTheSlowReference)
 {
-  auto                field  = steady_diffusion_field (1, 6);
-  const auto          points = random_points (200, 1);
-  std::vector<double> c, c_ref;
-  std::vector<Vec3>   g, g_ref;
-  field->values_and_gradients (points, c, g);
-  field->reference_values_and_gradients (points, c_ref, g_ref);
-  double scale_c = 0, scale_g = 0;
-  for (std::size_t i = 0; i < points.size (); ++i)
-    {
-      scale_c = std::max (scale_c, std::abs (c_ref[i]));
-      scale_g = std::max (scale_g, g_ref[i].norm ());
-    }
-  for (std::size_t i = 0; i < points.size (); ++i)
-    {
-      EXPECT_NEAR (c[i], c_ref[i], 1e-12 * scale_c) << i;
-      EXPECT_LT ((g[i] - g_ref[i]).norm (), 1e-12 * scale_g) << i;
-    }
-  // A point off the substrate square is outside: zero, and counted.
-  std::vector<Vec3> far = {Vec3 (2000, 0, 0)};
-  field->values_and_gradients (far, c, g);
-  EXPECT_EQ (c[0], 0);
-  EXPECT_EQ (g[0].norm (), 0);
+  const std::vector<std::pair<std::string, std::string>> square,
+    refined = {{"Source refinement", "1"}},
+    disc    = {{"Domain", "disc"}, {"Error annulus", "60, 300"}};
+  for (const unsigned int degree : {1u, 2u})
+    for (const auto &settings : {square, refined, disc})
+      {
+        const bool is_disc = settings == disc;
+        SCOPED_TRACE ("degree " + std::to_string (degree) +
+                      (settings.empty () ? ", square"
+                       : is_disc         ? ", disc"
+                                         : ", refined square"));
+        auto field = steady_diffusion_field (degree, is_disc ? 4 : 6, settings);
+        const auto          points = random_points (200, 1);
+        std::vector<double> c, c_ref;
+        std::vector<Vec3>   g, g_ref;
+        field->values_and_gradients (points, c, g);
+        field->reference_values_and_gradients (points, c_ref, g_ref);
+        double scale_c = 0, scale_g = 0;
+        for (std::size_t i = 0; i < points.size (); ++i)
+          {
+            scale_c = std::max (scale_c, std::abs (c_ref[i]));
+            scale_g = std::max (scale_g, g_ref[i].norm ());
+          }
+        for (std::size_t i = 0; i < points.size (); ++i)
+          {
+            EXPECT_NEAR (c[i], c_ref[i], 1e-12 * scale_c) << i;
+            EXPECT_LT ((g[i] - g_ref[i]).norm (), 1e-12 * scale_g) << i;
+          }
+        // A point off the substrate is outside: zero, and counted.
+        std::vector<Vec3> far = {Vec3 (2000, 0, 0)};
+        field->values_and_gradients (far, c, g);
+        EXPECT_EQ (c[0], 0);
+        EXPECT_EQ (g[0].norm (), 0);
+      }
 }
 
 TEST (DiffusionField, GradientsApproachTheExactSteadyGradientUnderRefinement)
