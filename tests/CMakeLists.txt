@@ -60,6 +60,8 @@ cello_scene_property_test(field_positivity_and_balance
   field_positivity_and_balance.py field-point-source.prm)
 cello_scene_property_test(aggregation_properties aggregation_properties.py
   aggregation-fixed.prm)
+cello_scene_property_test(two_way_coupling two_way_coupling.py
+  field-point-source.prm)
 
 find_program(CELLO_MPIRUN NAMES mpirun mpiexec)
 if(CELLO_MPIRUN)

@@ -269,6 +269,7 @@ namespace cello
         solution.reinit (owned, communicator);
         ghosted.reinit (owned, relevant, communicator);
         source.reinit (owned, communicator);
+        secretion.reinit (owned, communicator);
         weights.reinit (owned, communicator);
         previous.reinit (owned, communicator);
         assemble ();
@@ -323,6 +324,52 @@ namespace cello
         current_time = time + dt;
         ghosted      = solution;
         copy_relevant_values ();
+      }
+
+      bool
+      supports_secretion () const override
+      {
+        return true;
+      }
+
+      // δ sources: ∫ s φ_i = Σ_p rate_p φ_i(x_p), assembled on the rank
+      // that owns x_p's cell. A search per point: there are only the
+      // footprint nodes, a few per cell.
+      void
+      set_secretion (const std::vector<Vec3>   &points,
+                     const std::vector<double> &rates) override
+      {
+        secretion                   = 0;
+        secreting                   = !points.empty ();
+        double             released = 0;
+        const unsigned int n        = fe->dofs_per_cell;
+        Vector<double>     cell_vector (n);
+        dofs.resize (n);
+        for (std::size_t i = 0; i < points.size (); ++i)
+          {
+            const Point<dim> p (points[i][0] - chemo.centre[0],
+                                points[i][1] - chemo.centre[1]);
+            const auto       found =
+              GridTools::find_active_cell_around_point (*cache, p, hint);
+            if (found.first.state () != IteratorState::valid ||
+                !found.first->is_locally_owned ())
+              continue;
+            hint = found.first;
+            const DoFHandler<dim>::active_cell_iterator dof_cell (
+              triangulation.get (),
+              found.first->level (),
+              found.first->index (),
+              dof_handler.get ());
+            dof_cell->get_dof_indices (dofs);
+            for (unsigned int k = 0; k < n; ++k)
+              cell_vector (k) = rates[i] * fe->shape_value (k, found.second);
+            constraints.distribute_local_to_global (cell_vector,
+                                                    dofs,
+                                                    secretion);
+            released += rates[i];
+          }
+        secretion.compress (VectorOperation::add);
+        secretion_rate = Utilities::MPI::sum (released, communicator);
       }
 
       void
@@ -462,6 +509,7 @@ namespace cello
                           l2_error_vs_gaussian ());
         o.emplace_back ("field_points_outside", double (outside));
         o.emplace_back ("field_solver_iterations", double (iterations));
+        o.emplace_back ("field_secretion_rate", secretion_rate);
         o.emplace_back ("field_dofs", double (dof_handler->n_dofs ()));
       }
 
@@ -740,6 +788,8 @@ namespace cello
             rhs.add (-(1 - theta) * dt * chemo.diffusion, tmp);
           }
         rhs.add (dt, source);
+        if (secreting)
+          rhs.add (dt, secretion);
         solve (rhs);
       }
 
@@ -754,6 +804,8 @@ namespace cello
         combination.add (-0.5, previous);
         mass.vmult (rhs, combination);
         rhs.add (dt, source);
+        if (secreting)
+          rhs.add (dt, secretion);
         solve (rhs);
       }
 
@@ -953,6 +1005,9 @@ namespace cello
       AffineConstraints<double>        constraints;
       PETScWrappers::MPI::SparseMatrix mass, stiffness, system;
       PETScWrappers::MPI::Vector       solution, ghosted, source, weights;
+      PETScWrappers::MPI::Vector       secretion; ///< the cells' sources
+      bool                             secreting      = false;
+      double                           secretion_rate = 0; ///< amount/s
       std::unique_ptr<PETScWrappers::PreconditionJacobi> preconditioner_jacobi;
       std::unique_ptr<PETScWrappers::PreconditionBoomerAMG> preconditioner_amg;
       std::unique_ptr<GridTools::Cache<dim>>                cache;

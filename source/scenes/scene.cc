@@ -98,6 +98,25 @@ namespace cello
                            "before the run stops with an error.");
 
       SectionSpec &coupling = schema.enter ("Coupling");
+      coupling.declare ("Type",
+                        "one-way",
+                        Pattern::selection ({"one-way", "two-way"}),
+                        "",
+                        "one-way: the clump is the only source; two-way: "
+                        "every other cell also secretes through its footprint "
+                        "(needs Field/Type = diffusion).");
+      coupling.declare ("Secretion rate",
+                        "0.01",
+                        Pattern::real (0),
+                        "amount/s",
+                        "What each cell releases with two-way coupling, shared "
+                        "equally by its footprint nodes.");
+      coupling.declare ("Footprint height",
+                        "0.5",
+                        Pattern::real (0),
+                        "µm",
+                        "A cell's footprint: its nodes with z at most this; a "
+                        "cell without such nodes secretes nothing.");
       coupling.declare ("Splitting",
                         "Lie",
                         Pattern::selection ({"Lie", "Strang"}),
@@ -265,11 +284,14 @@ namespace cello
       s.output_interval   = scene.get_double ("Output interval");
       s.random_seed =
         static_cast<unsigned long> (scene.get_integer ("Random seed"));
-      s.effect_names    = scene.get_list ("Effects");
-      s.integrator_name = scene.get ("Integrator");
-      s.field_name      = values.get ("Field/Type");
-      s.drag            = values.get_double ("Medium/Drag coefficient");
-      s.strang          = values.get ("Coupling/Splitting") == "Strang";
+      s.effect_names     = scene.get_list ("Effects");
+      s.integrator_name  = scene.get ("Integrator");
+      s.field_name       = values.get ("Field/Type");
+      s.drag             = values.get_double ("Medium/Drag coefficient");
+      s.strang           = values.get ("Coupling/Splitting") == "Strang";
+      s.two_way          = values.get ("Coupling/Type") == "two-way";
+      s.secretion_rate   = values.get_double ("Coupling/Secretion rate");
+      s.footprint_height = values.get_double ("Coupling/Footprint height");
       s.cell_steps_per_field_step = static_cast<unsigned int> (
         values.get_integer ("Coupling/Cell steps per field step"));
       s.sample_every_cell_step =
@@ -411,6 +433,11 @@ namespace cello
                       "not exist on an unbounded substrate)");
       }
     scene.field->initialize (scene.population, chemo);
+    if (scene.settings.two_way && !scene.field->supports_secretion ())
+      scene.values.fail ("Coupling/Type",
+                         "two-way coupling needs a field the cells can "
+                         "secrete into (Field/Type = diffusion), not '" +
+                           scene.settings.field_name + "'");
 
     const double limit = scene.stable_time_step ();
     if (scene.settings.time_step > limit)

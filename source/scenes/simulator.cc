@@ -160,6 +160,38 @@ namespace cello
 
 
   void
+  Simulator::advance_field (const double start, const double dt)
+  {
+    if (scene.settings.two_way)
+      update_secretion ();
+    ScopedTimer timer (timings, field_part);
+    scene.field->advance (start, dt);
+  }
+
+
+  void
+  Simulator::update_secretion ()
+  {
+    const Population &p = scene.population;
+    secretion_points.clear ();
+    secretion_rates.clear ();
+    for (const unsigned int c : migrating_cells)
+      {
+        const std::size_t first = secretion_points.size ();
+        for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+          if (p.positions[i][2] <= scene.settings.footprint_height)
+            secretion_points.push_back (p.positions[i]);
+        const std::size_t n = secretion_points.size () - first;
+        secretion_rates.insert (secretion_rates.end (),
+                                n,
+                                scene.settings.secretion_rate / double (n));
+      }
+    ScopedTimer timer (timings, field_part);
+    scene.field->set_secretion (secretion_points, secretion_rates);
+  }
+
+
+  void
   Simulator::sample_field ()
   {
     ScopedTimer timer (timings, field_part);
@@ -413,17 +445,14 @@ namespace cello
             bool               fresh = false;
             if (!s.strang && k == 0)
               {
-                ScopedTimer timer (timings, field_part);
                 // n_sub = 1 keeps the short last step; otherwise the end
                 // time is a multiple of dt_field (checked on loading).
-                scene.field->advance (time,
-                                      n_sub == 1 ? context.dt : n_sub * dt);
+                advance_field (time, n_sub == 1 ? context.dt : n_sub * dt);
                 fresh = true;
               }
             if (s.strang && k == n_sub / 2)
               {
-                ScopedTimer timer (timings, field_part);
-                scene.field->advance (time - k * dt, n_sub * dt);
+                advance_field (time - k * dt, n_sub * dt);
                 fresh = true;
               }
             if (fresh || s.sample_every_cell_step)

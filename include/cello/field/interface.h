@@ -51,6 +51,23 @@ namespace cello
     virtual void
     advance (double time, double dt) = 0;
 
+    /// Whether set_secretion() is honoured (two-way coupling).
+    virtual bool
+    supports_secretion () const
+    {
+      return false;
+    }
+
+    /**
+     * Point sources of @p rates (amount/s) at @p points, released during
+     * every following advance() until the next call: the cells'
+     * footprints in two-way coupling. Points outside the domain release
+     * nothing.
+     */
+    virtual void
+    set_secretion (const std::vector<Vec3> &, const std::vector<double> &)
+    {}
+
     /**
      * Concentration and gradient at each of @p points (resized to match).
      * Batched: implementations cache point locations between calls.

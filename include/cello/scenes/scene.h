@@ -35,6 +35,9 @@ namespace cello
     bool                     strang                    = false;
     unsigned int             cell_steps_per_field_step = 1;
     bool                     sample_every_cell_step    = false;
+    bool                     two_way                   = false;
+    double                   secretion_rate            = 0; ///< per cell
+    double                   footprint_height          = 0;
     double                   constraint_tolerance      = 0;
     unsigned int             constraint_iterations     = 0;
     std::string              output_directory;

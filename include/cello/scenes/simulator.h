@@ -73,6 +73,12 @@ namespace cello
     /// The field at the current node positions, into field_sample.
     void
     sample_field ();
+    /// Two-way coupling: the footprint nodes' sources, into the field.
+    void
+    update_secretion ();
+    /// The field step of the operator splitting, from @p start.
+    void
+    advance_field (double start, double dt);
 
     Scene                &scene;
     std::string           directory;
@@ -83,6 +89,8 @@ namespace cello
     std::vector<unsigned int> apical_node;
     std::vector<Vec3>         unconstrained_positions;
     FieldSample               field_sample;
+    std::vector<Vec3>         secretion_points;
+    std::vector<double>       secretion_rates;
     /// Cells outside the clump, for the distance-to-clump statistics.
     std::vector<unsigned int> migrating_cells;
     Timings                   timings;

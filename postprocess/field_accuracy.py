@@ -1,0 +1,160 @@
+#!/usr/bin/python3
+"""Convergence tables and plots of the diffusion field, rerunnable by
+anyone: writes DOC/accuracy.md and DOC/figures/field_space_convergence.png,
+DOC/figures/field_time_convergence.png.
+
+usage: field_accuracy.py [--doc DIR] [--cello EXE]   (DIR defaults to doc/)
+
+Space: the steady state of the clump (radius 30 µm, taper 32 µm on the
+square, 36 µm on the disc; D = 1000, λ = 0.1) against the exact steady
+field on the annulus 50 < r < 400 µm (images in the square's walls;
+A K0 + B I0 in the disc), Q1 and Q2 under refinement. Time: a Gaussian
+(σ0 = 50 µm) spreading for 4 s with decay, against the exact heat kernel,
+Q2 on 128² cells, each scheme with dt halved three times; implicit Euler
+also with lumped mass. Each row gives the error, the DoFs, the observed
+order and the wall time of the run (summary.json).
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from output_files import save_figure, write_text  # noqa: E402
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PRM = os.path.join(HERE, "..", "prms", "field-point-source.prm")
+
+
+def run(cello, out, settings):
+    command = [cello, PRM, "--quiet", "--output", out, "--set", "Output/VTK=false",
+               "--set", "Scene/Output interval=0"]
+    for s in settings:
+        command += ["--set", s]
+    subprocess.run(command, check=True)
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    return summary["observables"], summary["wall time"]
+
+
+def orders(errors, ratio=2.0):
+    return [None] + [math.log(a / b) / math.log(ratio) for a, b in zip(errors, errors[1:])]
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--doc", default=os.path.join(HERE, "..", "doc"))
+    parser.add_argument("--cello", default=os.environ.get("CELLO") or
+                        os.path.join(HERE, "..", "build", "cello"))
+    args = parser.parse_args()
+    work = os.path.join(HERE, "..", "output", "field-accuracy")
+    figures = os.path.join(args.doc, "figures")
+    os.makedirs(figures, exist_ok=True)
+
+    space = {}
+    cases = [("square", 1, [6, 7, 8, 9], 32), ("square", 2, [6, 7, 8], 32),
+             ("disc", 1, [4, 5, 6, 7], 36), ("disc", 2, [4, 5, 6], 36)]
+    for domain, degree, levels, taper in cases:
+        rows = []
+        for level in levels:
+            o, wall = run(args.cello, os.path.join(work, f"{domain}-Q{degree}-{level}"),
+                          [f"Field/Diffusion/Domain={domain}",
+                           f"Field/Diffusion/Degree={degree}",
+                           f"Field/Diffusion/Refinement={level}",
+                           "Field/Source radius=30",
+                           f"Field/Diffusion/Source smoothing={taper}",
+                           "Scene/End time=200", "Scene/Time step=2"])
+            rows.append((level, o["field_dofs"], o["field_l2_error_vs_steady"], wall))
+            print(f"{domain} Q{degree} level {level}: {rows[-1]}")
+        space[(domain, degree)] = rows
+
+    time = {}
+    schemes = [("implicit Euler", False), ("implicit Euler", True),
+               ("Crank-Nicolson", False), ("BDF2", False)]
+    for scheme, lumped in schemes:
+        rows = []
+        for steps in [10, 20, 40, 80]:
+            name = f"{scheme.replace(' ', '_')}{'-lumped' if lumped else ''}-{steps}"
+            o, wall = run(args.cello, os.path.join(work, name),
+                          [f"Field/Diffusion/Time scheme={scheme}",
+                           f"Field/Diffusion/Lumped mass={'true' if lumped else 'false'}",
+                           "Field/Diffusion/Initial condition=gaussian",
+                           "Field/Source rate=0", "Field/Diffusion/Degree=2",
+                           "Field/Diffusion/Refinement=7", "Scene/End time=4",
+                           f"Scene/Time step={4 / steps!r}"])
+            rows.append((4 / steps, o["field_l2_error_vs_gaussian"], wall))
+            print(f"{scheme} lumped={lumped} dt {4 / steps}: {rows[-1]}")
+        time[(scheme, lumped)] = rows
+
+    # Figures: error against DoFs, and error against dt, each with wall time.
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for (domain, degree), rows in space.items():
+        label = f"{domain}, Q{degree}"
+        ax.loglog([r[1] for r in rows], [r[2] for r in rows], "o-", label=label)
+        bx.loglog([r[3] for r in rows], [r[2] for r in rows], "o-", label=label)
+    ax.set_xlabel("DoFs")
+    bx.set_xlabel("wall time of the run [s]")
+    for a in (ax, bx):
+        a.set_ylabel("relative L2 error vs exact steady state")
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, os.path.join(figures, "field_space_convergence.png"))
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for (scheme, lumped), rows in time.items():
+        label = scheme + (", lumped" if lumped else "")
+        ax.loglog([r[0] for r in rows], [r[1] for r in rows], "o-", label=label)
+        bx.loglog([r[2] for r in rows], [r[1] for r in rows], "o-", label=label)
+    ax.set_xlabel("dt [s]")
+    bx.set_xlabel("wall time of the run [s]")
+    for a in (ax, bx):
+        a.set_ylabel("relative L2 error vs exact heat kernel")
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, os.path.join(figures, "field_time_convergence.png"))
+
+    text = ["# Accuracy of the diffusion field", "",
+            "Generated by `/usr/bin/python3 postprocess/field_accuracy.py` "
+            "(about three minutes; runs into `output/field-accuracy/`). "
+            "The ctest suite asserts the orders on fewer levels "
+            "(`scene.field_convergence`, `scene.field_convergence_disc`, "
+            "`scene.field_time_order`).", "",
+            "## In space", "", "![space](figures/field_space_convergence.png)", ""]
+    for (domain, degree), rows in space.items():
+        p = orders([r[2] for r in rows])
+        text += [f"**{domain}, Q{degree}**", "",
+                 table(["refinement", "DoFs", "L2 error", "order", "wall time [s]"],
+                       [(str(r[0]), f"{r[1]:.0f}", f"{r[2]:.3e}",
+                         "—" if q is None else f"{q:.2f}", f"{r[3]:.2f}")
+                        for r, q in zip(rows, p)]), ""]
+    text += ["## In time", "", "![time](figures/field_time_convergence.png)", ""]
+    for (scheme, lumped), rows in time.items():
+        p = orders([r[1] for r in rows])
+        text += [f"**{scheme}{', lumped mass' if lumped else ''}**", "",
+                 table(["dt [s]", "L2 error", "order", "wall time [s]"],
+                       [(f"{r[0]:g}", f"{r[1]:.3e}", "—" if q is None else f"{q:.2f}",
+                         f"{r[2]:.2f}") for r, q in zip(rows, p)]), ""]
+    text += ["Lumping the mass matrix keeps c ≥ 0 with implicit Euler "
+             "(`scene.field_positivity_and_balance`) at the price of a larger "
+             "error constant, visible above. The work–precision studies of the "
+             "coupled scenes and the cell mechanics are still to come.", ""]
+    write_text(os.path.join(args.doc, "accuracy.md"), "\n".join(text))
+    print(f"wrote {os.path.join(args.doc, 'accuracy.md')}")
+
+
+if __name__ == "__main__":
+    main()

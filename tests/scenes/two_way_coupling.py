@@ -1,0 +1,79 @@
+#!/usr/bin/python3
+"""Two-way coupling: cells secrete into the diffusion field through their
+footprint. Four icosahedral cells rest still (no effects) with their two
+lowest nodes 0.05 µm above the substrate, in the zero-flux square with the
+clump source Q = 1 and decay λ = 0.1; implicit Euler, dt = 1 s, 100 steps.
+With zero flux the amount obeys the scheme's scalar recurrence
+m⁺ = (m + dt S)/(1 + λ dt) whatever the mesh, so:
+
+- one-way: S = Q, to 1e-10 (relative);
+- two-way: S = Q + 4 q with q = Coupling/Secretion rate, to 1e-10, and
+  field_secretion_rate = 4 q;
+- cells lifted 5 µm above the footprint height have no footprint and
+  release nothing: the one-way amount;
+- two-way coupling with the fixed central field is refused (exit 1, the
+  entry named).
+
+usage: two_way_coupling.py --cello EXE --prm SCENE --output DIR
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--cello", required=True)
+parser.add_argument("--prm", required=True)
+parser.add_argument("--output", required=True)
+args = parser.parse_args()
+Q, q, decay, dt, steps = 1.0, 0.03, 0.1, 1.0, 100
+base = ["Cells/Number of cells=4", "Scene/Effects=", "Scene/Integrator=overdamped",
+        "Medium/Drag coefficient=1", "Field/Diffusion/Time scheme=implicit Euler",
+        "Scene/End time=100", "Scene/Time step=1", "Output/VTK=false",
+        f"Coupling/Secretion rate={q}"]
+
+
+def run(name, settings, check=True):
+    command = [args.cello, args.prm, "--quiet", "--output", os.path.join(args.output, name)]
+    for s in base + settings:
+        command += ["--set", s]
+    result = subprocess.run(command, capture_output=True, text=True)
+    if check and result.returncode != 0:
+        sys.exit(result.stderr)
+    if not check:
+        return result
+    return json.load(open(os.path.join(args.output, name, "summary.json")))["observables"]
+
+
+def recurrence(source):
+    m = 0.0
+    for _ in range(steps):
+        m = (m + dt * source) / (1 + decay * dt)
+    return m
+
+
+problems = []
+one = run("one-way", ["Cells/Height=4.3"])
+two = run("two-way", ["Cells/Height=4.3", "Coupling/Type=two-way"])
+lifted = run("lifted", ["Cells/Height=10", "Coupling/Type=two-way"])
+for name, o, source in [("one-way", one, Q), ("two-way", two, Q + 4 * q),
+                        ("lifted", lifted, Q)]:
+    expected = recurrence(source)
+    error = abs(o["field_total_amount"] - expected) / expected
+    print(f"{name}: amount {o['field_total_amount']:.12g}, expected {expected:.12g} "
+          f"(relative {error:.1e}), secretion {o['field_secretion_rate']:g}")
+    if error > 1e-10:
+        problems.append(f"{name}: the amount is off by {error:.1e} (relative)")
+if abs(two["field_secretion_rate"] - 4 * q) > 1e-14:
+    problems.append(f"two-way: secretion rate {two['field_secretion_rate']} is not 4 q")
+if lifted["field_secretion_rate"] != 0:
+    problems.append("lifted cells secrete")
+refused = run("refused", ["Cells/Height=4.3", "Coupling/Type=two-way",
+                          "Field/Type=fixed central"], check=False)
+if refused.returncode != 1 or "Coupling/Type" not in refused.stderr:
+    problems.append(f"two-way with a fixed central field was not refused: "
+                    f"{refused.returncode} {refused.stderr}")
+if problems:
+    sys.exit("FAILED:\n  " + "\n  ".join(problems))
+print("ok")
