@@ -5,7 +5,8 @@ DOC/figures/field_time_convergence.png.
 
 usage: field_accuracy.py [--doc DIR] [--cello EXE]   (DIR defaults to doc/)
 
-Space: the steady state of the clump (radius 30 µm, taper 32 µm on the
+Space: the steady state (one implicit Euler step of 10^6 s, BoomerAMG) of
+the clump (radius 30 µm, taper 32 µm on the
 square, 36 µm on the disc; D = 1000, λ = 0.1) against the exact steady
 field on the annulus 50 < r < 400 µm (images in the square's walls;
 A K0 + B I0 in the disc), Q1 and Q2 under refinement. Time: a Gaussian
@@ -75,7 +76,11 @@ def main():
                            f"Field/Diffusion/Refinement={level}",
                            "Field/Source radius=30",
                            f"Field/Diffusion/Source smoothing={taper}",
-                           "Scene/End time=200", "Scene/Time step=2"])
+                           # One implicit Euler step of 10^6 s is the steady
+                           # state (the transient decays as e^(−λ t)).
+                           "Field/Diffusion/Time scheme=implicit Euler",
+                           "Field/Diffusion/Preconditioner=BoomerAMG",
+                           "Scene/End time=1e6", "Scene/Time step=1e6"])
             rows.append((level, o["field_dofs"], o["field_l2_error_vs_steady"], wall))
             print(f"{domain} Q{degree} level {level}: {rows[-1]}")
         space[(domain, degree)] = rows

@@ -18,6 +18,7 @@
 // the mesh and one MPI sum gives all ranks every value.
 #include <cello/base/exceptions.h>
 #include <cello/field/interface.h>
+#include <cello/output/atomic_file.h>
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
@@ -48,9 +49,11 @@
 #include "substrate_domain.h"
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <unordered_map>
 
 namespace cello
 {
@@ -477,6 +480,106 @@ namespace cello
                 // Outside the domain: zero, as in the batched path.
               }
           }
+      }
+
+      // The state: time, step count, last dt and, per locally owned cell
+      // (by its CellId, which does not depend on the partition), the DoF
+      // values of the solution and of the previous one (BDF2). One file
+      // per rank, PREFIX.field.RANK, and PREFIX.field with the scalars and
+      // the number of rank files; load() reads every rank file, so the
+      // number of ranks may change between save and load.
+      void
+      save (const std::string &prefix) const override
+      {
+        const unsigned int rank =
+          Utilities::MPI::this_mpi_process (communicator);
+        const unsigned int         n = fe->dofs_per_cell;
+        std::vector<double>        u (n), v (n);
+        PETScWrappers::MPI::Vector previous_ghosted (owned,
+                                                     relevant,
+                                                     communicator);
+        previous_ghosted = previous;
+        std::ostringstream cells;
+        cells.precision (17);
+        for (const auto &cell : dof_handler->active_cell_iterators ())
+          if (cell->is_locally_owned ())
+            {
+              cell->get_dof_values (ghosted, u.begin (), u.end ());
+              cell->get_dof_values (previous_ghosted, v.begin (), v.end ());
+              cells << cell->id ().to_string ();
+              for (unsigned int k = 0; k < n; ++k)
+                cells << ' ' << u[k] << ' ' << v[k];
+              cells << '\n';
+            }
+        write_file_atomically (prefix + ".field." + std::to_string (rank),
+                               cells.str ());
+        if (rank == 0)
+          {
+            std::ostringstream meta;
+            meta.precision (17);
+            meta << "cello diffusion field state\n"
+                 << Utilities::MPI::n_mpi_processes (communicator) << ' '
+                 << fe->dofs_per_cell << ' ' << dof_handler->n_dofs () << ' '
+                 << current_time << ' ' << steps << ' ' << previous_dt << '\n';
+            write_file_atomically (prefix + ".field", meta.str ());
+          }
+      }
+
+      void
+      load (const std::string &prefix) override
+      {
+        std::ifstream meta (prefix + ".field");
+        std::string   title;
+        std::getline (meta, title);
+        unsigned int            files = 0, per_cell = 0;
+        types::global_dof_index n_dofs = 0;
+        if (!(meta >> files >> per_cell >> n_dofs >> current_time >> steps >>
+              previous_dt) ||
+            title != "cello diffusion field state")
+          throw InputError (prefix + ".field: not a saved diffusion field");
+        if (per_cell != fe->dofs_per_cell || n_dofs != dof_handler->n_dofs ())
+          throw InputError (prefix + ".field: saved with " +
+                            std::to_string (n_dofs) +
+                            " DoFs; this scene's field has " +
+                            std::to_string (dof_handler->n_dofs ()) +
+                            " (load it into the scene that saved it)");
+        std::unordered_map<std::string, std::vector<double>> saved;
+        for (unsigned int f = 0; f < files; ++f)
+          {
+            std::ifstream in (prefix + ".field." + std::to_string (f));
+            if (!in)
+              throw InputError ("cannot read " + prefix + ".field." +
+                                std::to_string (f));
+            std::string id;
+            while (in >> id)
+              {
+                std::vector<double> values (2 * per_cell);
+                for (double &x : values)
+                  in >> x;
+                saved.emplace (id, std::move (values));
+              }
+          }
+        std::vector<types::global_dof_index> cell_dofs (per_cell);
+        for (const auto &cell : dof_handler->active_cell_iterators ())
+          if (cell->is_locally_owned ())
+            {
+              const auto it = saved.find (cell->id ().to_string ());
+              if (it == saved.end ())
+                throw InputError (prefix + ": no state for cell " +
+                                  cell->id ().to_string () +
+                                  " (saved from another mesh)");
+              cell->get_dof_indices (cell_dofs);
+              for (unsigned int k = 0; k < per_cell; ++k)
+                if (owned.is_element (cell_dofs[k]))
+                  {
+                    solution (cell_dofs[k]) = it->second[2 * k];
+                    previous (cell_dofs[k]) = it->second[2 * k + 1];
+                  }
+            }
+        solution.compress (VectorOperation::insert);
+        previous.compress (VectorOperation::insert);
+        ghosted = solution;
+        copy_relevant_values ();
       }
 
       std::string

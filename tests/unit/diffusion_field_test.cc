@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <cmath>
 #include <random>
 
@@ -12,11 +14,13 @@ using namespace cello;
 
 namespace
 {
+  using Settings = std::vector<std::pair<std::string, std::string>>;
+
+  // The diffusion field of a clump at (40, −30), initialised, at t = 0.
   std::unique_ptr<Field>
-  steady_diffusion_field (
-    const unsigned int                                      degree,
-    const unsigned int                                      refinement,
-    const std::vector<std::pair<std::string, std::string>> &settings = {})
+  diffusion_field (const unsigned int degree,
+                   const unsigned int refinement,
+                   const Settings    &settings = {})
   {
     ParameterValues values;
     SectionSpec     spec;
@@ -34,6 +38,15 @@ namespace
     c.centre        = Vec3 (40, -30, 0);
     c.source_radius = 30;
     field->initialize (Population (), c);
+    return field;
+  }
+
+  std::unique_ptr<Field>
+  steady_diffusion_field (const unsigned int degree,
+                          const unsigned int refinement,
+                          const Settings    &settings = {})
+  {
+    auto field = diffusion_field (degree, refinement, settings);
     // Implicit Euler with a huge step is the steady state in one solve.
     field->advance (0, 1e8);
     return field;
@@ -129,5 +142,49 @@ TEST (DiffusionField, GradientsApproachTheExactSteadyGradientUnderRefinement)
             << "mean direction error " << mean << " after " << previous_mean;
         }
       previous_mean = mean;
+    }
+}
+
+// save() then load() into a field built from the same scene continues the
+// run exactly: BDF2 needs the previous solution and the step count too.
+TEST (DiffusionField, SaveAndLoadContinueTheRunExactly)
+{
+  for (const char *scheme : {"BDF2", "Crank-Nicolson"})
+    {
+      SCOPED_TRACE (scheme);
+      const Settings settings = {{"Time scheme", scheme}};
+      auto           run      = diffusion_field (2, 6, settings);
+      for (int s = 0; s < 4; ++s)
+        run->advance (s * 2.0, 2.0);
+      const std::string prefix =
+        ::testing::TempDir () + "saved-" + std::string (scheme);
+      run->save (prefix);
+      auto resumed = diffusion_field (2, 6, settings);
+      resumed->load (prefix);
+      for (int s = 4; s < 8; ++s)
+        {
+          run->advance (s * 2.0, 2.0);
+          resumed->advance (s * 2.0, 2.0);
+        }
+      const auto          points = random_points (100, 3);
+      std::vector<double> c, c_resumed;
+      std::vector<Vec3>   g, g_resumed;
+      run->values_and_gradients (points, c, g);
+      resumed->values_and_gradients (points, c_resumed, g_resumed);
+      for (std::size_t i = 0; i < points.size (); ++i)
+        {
+          EXPECT_EQ (c[i], c_resumed[i]) << i;
+          EXPECT_EQ (g[i], g_resumed[i]) << i;
+        }
+      // Into another mesh, or from nothing: refused, saying why.
+      auto finer = diffusion_field (2, 7, settings);
+      EXPECT_NE (cello::testing_support::input_error_of ([&] {
+                   finer->load (prefix);
+                 }).find ("load it into the scene that saved it"),
+                 std::string::npos);
+      EXPECT_NE (cello::testing_support::input_error_of ([&] {
+                   finer->load (prefix + "-missing");
+                 }).find ("not a saved diffusion field"),
+                 std::string::npos);
     }
 }

@@ -102,6 +102,19 @@ namespace cello
       return "";
     }
 
+    /**
+     * Writes the field's state (what advance() needs to go on) to files
+     * starting with @p prefix, and reads it back into a field initialised
+     * from the same scene: load() then advance() continues the run exactly.
+     * Fields without state write nothing.
+     */
+    virtual void
+    save (const std::string &) const
+    {}
+    virtual void
+    load (const std::string &)
+    {}
+
     /// Scalar observables for statistics.csv and summary.json.
     virtual void
     report (std::vector<std::pair<std::string, double>> &) const
