@@ -10,3 +10,7 @@ add_executable(bench_cell_step bench_cell_step.cc)
 target_link_libraries(bench_cell_step PRIVATE cello_lib benchmark::benchmark)
 add_executable(bench_field bench_field.cc)
 target_link_libraries(bench_field PRIVATE cello_lib benchmark::benchmark)
+add_executable(bench_population_step bench_population_step.cc)
+target_link_libraries(bench_population_step PRIVATE cello_lib benchmark::benchmark)
+target_compile_definitions(bench_population_step PRIVATE
+  CELLO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -5,7 +5,7 @@ DOC/figures/field_time_convergence.png.
 
 usage: field_accuracy.py [--doc DIR] [--cello EXE]   (DIR defaults to doc/)
 
-Space: the steady state (one implicit Euler step of 10^6 s, BoomerAMG) of
+Space: the steady state (one implicit Euler step of 10^12 s, BoomerAMG) of
 the clump (radius 30 µm, taper 32 µm on the
 square, 36 µm on the disc; D = 1000, λ = 0.1) against the exact steady
 field on the annulus 50 < r < 400 µm (images in the square's walls;
@@ -13,7 +13,7 @@ A K0 + B I0 in the disc), Q1 and Q2 under refinement. Time: a Gaussian
 (σ0 = 50 µm) spreading for 4 s with decay, against the exact heat kernel,
 Q2 on 128² cells, each scheme with dt halved three times; implicit Euler
 also with lumped mass. Each row gives the error, the DoFs, the observed
-order and the wall time of the run (summary.json).
+order and the wall time of the time loop (summary.json; set-up excluded).
 """
 import argparse
 import json
@@ -76,11 +76,11 @@ def main():
                            f"Field/Diffusion/Refinement={level}",
                            "Field/Source radius=30",
                            f"Field/Diffusion/Source smoothing={taper}",
-                           # One implicit Euler step of 10^6 s is the steady
-                           # state (the transient decays as e^(−λ t)).
+                           # One implicit Euler step of 10^12 s is the steady
+                           # state (to a relative 1/(λ dt) = 1e-11).
                            "Field/Diffusion/Time scheme=implicit Euler",
                            "Field/Diffusion/Preconditioner=BoomerAMG",
-                           "Scene/End time=1e6", "Scene/Time step=1e6"])
+                           "Scene/End time=1e12", "Scene/Time step=1e12"])
             rows.append((level, o["field_dofs"], o["field_l2_error_vs_steady"], wall))
             print(f"{domain} Q{degree} level {level}: {rows[-1]}")
         space[(domain, degree)] = rows
@@ -110,7 +110,7 @@ def main():
         ax.loglog([r[1] for r in rows], [r[2] for r in rows], "o-", label=label)
         bx.loglog([r[3] for r in rows], [r[2] for r in rows], "o-", label=label)
     ax.set_xlabel("DoFs")
-    bx.set_xlabel("wall time of the run [s]")
+    bx.set_xlabel("wall time of the time loop [s] (set-up excluded)")
     for a in (ax, bx):
         a.set_ylabel("relative L2 error vs exact steady state")
         a.grid(alpha=0.3, which="both")
@@ -124,7 +124,7 @@ def main():
         ax.loglog([r[0] for r in rows], [r[1] for r in rows], "o-", label=label)
         bx.loglog([r[2] for r in rows], [r[1] for r in rows], "o-", label=label)
     ax.set_xlabel("dt [s]")
-    bx.set_xlabel("wall time of the run [s]")
+    bx.set_xlabel("wall time of the time loop [s] (set-up excluded)")
     for a in (ax, bx):
         a.set_ylabel("relative L2 error vs exact heat kernel")
         a.grid(alpha=0.3, which="both")
@@ -142,7 +142,7 @@ def main():
     for (domain, degree), rows in space.items():
         p = orders([r[2] for r in rows])
         text += [f"**{domain}, Q{degree}**", "",
-                 table(["refinement", "DoFs", "L2 error", "order", "wall time [s]"],
+                 table(["refinement", "DoFs", "L2 error", "order", "loop time [s]"],
                        [(str(r[0]), f"{r[1]:.0f}", f"{r[2]:.3e}",
                          "—" if q is None else f"{q:.2f}", f"{r[3]:.2f}")
                         for r, q in zip(rows, p)]), ""]
@@ -150,13 +150,17 @@ def main():
     for (scheme, lumped), rows in time.items():
         p = orders([r[1] for r in rows])
         text += [f"**{scheme}{', lumped mass' if lumped else ''}**", "",
-                 table(["dt [s]", "L2 error", "order", "wall time [s]"],
+                 table(["dt [s]", "L2 error", "order", "loop time [s]"],
                        [(f"{r[0]:g}", f"{r[1]:.3e}", "—" if q is None else f"{q:.2f}",
                          f"{r[2]:.2f}") for r, q in zip(rows, p)]), ""]
+    consistent = time[("implicit Euler", False)][-1][1]
+    lumped = time[("implicit Euler", True)][-1][1]
     text += ["Lumping the mass matrix keeps c ≥ 0 with implicit Euler "
-             "(`scene.field_positivity_and_balance`) at the price of a larger "
-             "error constant, visible above. The work–precision studies of the "
-             "coupled scenes and the cell mechanics are still to come.", ""]
+             "(`scene.field_positivity_and_balance`). Here, with Q2 on 128² "
+             "cells, the time error dominates: at the smallest dt lumping "
+             f"changes the implicit Euler error by {100 * (lumped / consistent - 1):+.2f} %. "
+             "The work–precision studies of the coupled scenes and the cell "
+             "mechanics are still to come.", ""]
     write_text(os.path.join(args.doc, "accuracy.md"), "\n".join(text))
     print(f"wrote {os.path.join(args.doc, 'accuracy.md')}")
 

@@ -591,6 +591,12 @@ namespace cello
         out.attach_dof_handler (*dof_handler);
         out.add_data_vector (ghosted, "c");
         out.build_patches (degree);
+        // deal.II compresses best by default: a quarter of the aggregation
+        // scene's wall time went into zlib (output 3.2 s of 10.5). With
+        // best_speed, 0.4 s, and the scene's output grows 5.6 → 5.8 MB.
+        DataOutBase::VtkFlags flags;
+        flags.compression_level = DataOutBase::VtkFlags::best_speed;
+        out.set_flags (flags);
         return out.write_vtu_with_pvtu_record (directory + "/",
                                                "field",
                                                index,
