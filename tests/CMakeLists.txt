@@ -72,6 +72,13 @@ if(CELLO_MPIRUN)
             --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi)
   set_tests_properties(mpi.same_field_on_two_ranks PROPERTIES LABELS mpi
     PROCESSORS 2)
+  add_test(NAME mpi.same_coupled_run_on_two_ranks
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/mpi_same_coupled_run.py
+            --cello ${CELLO_EXE} --mpirun ${CELLO_MPIRUN}
+            --prm ${CMAKE_SOURCE_DIR}/prms/aggregation-diffusion.prm
+            --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi-coupled)
+  set_tests_properties(mpi.same_coupled_run_on_two_ranks PROPERTIES LABELS mpi
+    PROCESSORS 2)
 else()
   message(FATAL_ERROR "cello's MPI test needs mpirun: install the Debian "
                       "package 'openmpi-bin'")
