@@ -1,8 +1,10 @@
 // Cell–cell contact: cells do not interpenetrate. Broad phase: the pairs
 // of cells whose bounding boxes, grown by the contact distance δ, overlap
 // (CellPairFinder, O(N)). Narrow phase: every node of one cell against
-// every facet of the other; the closest facet gives the signed distance s
-// of the node along that facet's outward normal n (negative inside). A
+// every facet of the other; the closest facet gives the distance, and the
+// winding number of the other cell's surface says whether the node is
+// inside (s = −distance) or outside (s = distance); n is the closest
+// facet's outward normal. A
 // documented repulsion, not a constraint: where s < δ the node is pushed
 // out with F = k_contact (δ − s) n and the facet's nodes take −F in
 // proportion to the barycentric weights of the closest point, so momentum
@@ -14,6 +16,7 @@
 #include <cello/cells/cell_pairs.h>
 #include <cello/effects/interface.h>
 #include <cello/geometry/closest_point.h>
+#include <cello/geometry/winding_number.h>
 
 #include <algorithm>
 #include <cmath>
@@ -125,14 +128,27 @@ namespace cello
                     best_facet = f;
                   }
               }
-            const auto &t  = facets[best_facet];
-            const Vec3 &A  = p.positions[base + t[0]],
-                       &B  = p.positions[base + t[1]],
-                       &C  = p.positions[base + t[2]];
-            const Vec3   n = (B - A).cross (C - A).normalized ();
-            const double s = (x - closest.point).dot (n) >= 0
-                               ? std::sqrt (best)
-                               : -std::sqrt (best);
+            const auto &t = facets[best_facet];
+            const Vec3 &A = p.positions[base + t[0]],
+                       &B = p.positions[base + t[1]],
+                       &C = p.positions[base + t[2]];
+            // The side: where the closest point lies inside a facet, x − q
+            // is along that facet's normal and its sign says it, for any
+            // closed surface. On an edge or a vertex the normal of one facet
+            // can lie (edges sharper than 90°): the winding number decides,
+            // needed only inside b's box (outside it a node is outside b).
+            const Vec3 n        = (B - A).cross (C - A).normalized ();
+            const bool on_facet = closest.weights[0] > 0 &&
+                                  closest.weights[1] > 0 &&
+                                  closest.weights[2] > 0;
+            const double distance = std::sqrt (best);
+            bool         inside   = false;
+            if (on_facet)
+              inside = (x - closest.point).dot (n) < 0;
+            else if ((x.array () >= finder.lower[b].array ()).all () &&
+                     (x.array () <= finder.upper[b].array ()).all ())
+              inside = is_inside (x, p.positions, base, facets);
+            const double s = inside ? -distance : distance;
             if (s >= delta)
               continue;
             touch        = true;

@@ -3,15 +3,23 @@
 seconds) against the behaviour §4.2 of the paper describes, over several
 seeds (placements and random motility both change with Scene/Random seed):
 
-- strong central attraction: aggregation is nearly complete at the end
-  (the largest aggregate holds at least 80 % of the cells, clump included)
-  and, over the seeds, the mean segregation index is above the mean of its
+- strong central attraction: aggregation is nearly complete at the end,
+  in the paper's (spatial) sense: the cells have gathered around the clump
+  as closely as they can pack. 43 cells of footprint radius about 5 µm,
+  packed hexagonally (density 0.907), fill a disc of radius
+  R = 5 √(43/0.907) = 34.4 µm, in which the mean distance from the centre
+  is 2R/3 = 22.9 µm; the mean distance to the clump must end below
+  1.25 × that (28.7 µm), from about 105 µm at the start. (The link graph
+  need not be one piece: A/B pairs never link, so the aggregate is made of
+  same-type clumps held together by contact, as the paper describes.)
+  Over the seeds, the mean segregation index is above the mean of its
   expectation under a random relabelling of the types;
 - weak attraction with random motion (chemotaxis 100 times weaker): only
   small aggregates (the largest below a third of the cells);
 - the same seed gives a bit-identical statistics.csv;
-- volumes stay exact (relative error below 1e-10) and no cell passes
-  through another (largest penetration below half the cell radius);
+- volumes stay exact (relative error below 1e-10) and cells do not
+  interpenetrate beyond the contact tolerance: no node ever gets deeper
+  into another cell than the contact distance δ (the repulsion's range);
 
 usage: aggregation_properties.py --cello EXE --prm SCENE --output DIR
 """
@@ -52,13 +60,18 @@ for seed in seeds:
           f"volume error {o['max_relative_volume_error']:.1e}")
     index += o["segregation_index"] / len(seeds)
     random += o["segregation_random"] / len(seeds)
-    if o["largest_aggregate"] < 0.8 * cells:
-        problems.append(f"seed {seed}: largest aggregate {o['largest_aggregate']} < 80 % of {cells}")
+    packed = 2 / 3 * 5 * (cells / 0.907) ** 0.5
+    print(f"  mean distance to the clump {o['mean_distance_to_clump']:.1f} µm "
+          f"(close packing: {packed:.1f} µm), {o['aggregates']:.0f} linked clumps")
+    if o["mean_distance_to_clump"] > 1.25 * packed:
+        problems.append(f"seed {seed}: mean distance to the clump {o['mean_distance_to_clump']:.1f} µm "
+                        f"> 1.25 × the close-packed {packed:.1f} µm")
     if o["max_relative_volume_error"] > 1e-10:
         problems.append(f"seed {seed}: volume error {o['max_relative_volume_error']}")
-    if o["contact_max_penetration"] > 2.5:
+    if o["contact_max_penetration"] > o["contact_distance"]:
         problems.append(f"seed {seed}: a node went {o['contact_max_penetration']} µm into "
-                        "another cell (half the radius)")
+                        f"another cell, deeper than the contact distance "
+                        f"{o['contact_distance']} µm")
 print(f"mean segregation index {index:.3f}, random relabelling {random:.3f}")
 if not index > random:
     problems.append(f"segregation index {index:.3f} not above its random expectation {random:.3f}")

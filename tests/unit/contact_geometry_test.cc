@@ -4,6 +4,7 @@
 #include <cello/cells/cell_pairs.h>
 #include <cello/geometry/closest_point.h>
 #include <cello/geometry/surface_mesh.h>
+#include <cello/geometry/winding_number.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
@@ -39,6 +40,36 @@ namespace
         ASSERT_LT ((r - q.point).norm (), 1e-10);
         ASSERT_NEAR (q.weights[0] + q.weights[1] + q.weights[2], 1, 1e-12);
       }
+  }
+
+  // On a convex mesh, inside means behind every facet's plane: the winding
+  // number must agree, also next to the rim of a flattened cell, whose
+  // edges are sharper than 90° (where the closest facet's normal can lie).
+  TEST (WindingNumber, AgreesWithTheHalfSpacesOfAConvexCell)
+  {
+    auto mesh = cello::make_icosphere (1, 5);
+    for (auto &v : mesh.vertices)
+      v[2] *= 0.25; // flattened: a sharp rim
+    std::mt19937                           random (11);
+    std::uniform_real_distribution<double> u (-6, 6);
+    int                                    inside = 0;
+    for (int trial = 0; trial < 20000; ++trial)
+      {
+        const cello::Vec3 p (u (random), u (random), 0.3 * u (random));
+        bool              behind_all = true;
+        for (const auto &f : mesh.facets)
+          {
+            const cello::Vec3 &a = mesh.vertices[f[0]],
+                              &b = mesh.vertices[f[1]],
+                              &c = mesh.vertices[f[2]];
+            behind_all = behind_all && (p - a).dot ((b - a).cross (c - a)) < 0;
+          }
+        const double w =
+          cello::winding_number (p, mesh.vertices, 0, mesh.facets);
+        ASSERT_NEAR (w, behind_all ? 1.0 : 0.0, 1e-9) << "trial " << trial;
+        inside += behind_all;
+      }
+    EXPECT_GT (inside, 1000); // both sides sampled
   }
 
   TEST (CellPairFinder, FindsExactlyTheOverlappingBoxes)
