@@ -57,9 +57,17 @@ namespace cello
       add_forces (Population &p, const StepContext &) override
       {
         finder.find (p, delta, pairs);
+        // Two pinned cells (the clump) cannot be moved apart: skip them.
+        pinned.resize (p.n_cells ());
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          pinned[c] = std::all_of (p.mobility.begin () + p.first_node[c],
+                                   p.mobility.begin () + p.first_node[c + 1],
+                                   [] (const double m) { return m == 0; });
         touching = 0;
         for (const auto &[a, b] : pairs)
           {
+            if (pinned[a] && pinned[b])
+              continue;
             bool touch = push_nodes_out (p, a, b);
             touch      = push_nodes_out (p, b, a) || touch;
             touching += touch;
@@ -164,6 +172,7 @@ namespace cello
       const double                      k, delta;
       CellPairFinder                    finder;
       std::vector<CellPairFinder::Pair> pairs;
+      std::vector<char>                 pinned;
       unsigned long                     touching     = 0;
       double                            penetration  = 0;
       double                            largest_step = 0;
