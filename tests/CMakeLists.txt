@@ -131,5 +131,15 @@ function(cello_bad_input name fragment)
             -- ${CELLO_EXE} ${ARGN})
   set_tests_properties(bad_input.${name} PROPERTIES LABELS unit)
 endfunction()
+# A run that must stop (exit status 2, summary.json "failed"): a node
+# stepping farther than the contact distance in one step.
+add_test(NAME run_stop.node_step_beyond_contact_distance
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_run_stop.py
+          --fragment "more than Contact/Distance"
+          --output ${CMAKE_CURRENT_BINARY_DIR}/run-stop-output/node-step
+          -- ${CELLO_EXE} ${CMAKE_SOURCE_DIR}/prms/aggregation-fixed.prm
+          --set "Random motility/Force=2000" --set "Scene/End time=1")
+set_tests_properties(run_stop.node_step_beyond_contact_distance PROPERTIES
+  LABELS unit)
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.cmake)

@@ -11,8 +11,9 @@
 // is conserved. Node-against-facet catches what convex, coarse cells
 // (icosahedra) do when they meet; an edge crossing an edge without a node
 // entering is not seen, which is why the effect reports the largest
-// penetration and the largest node step against δ (a node stepping more
-// than δ in one step may jump a facet: shorten the time step then).
+// penetration and the largest node step, and stops the run when a node
+// steps more than δ at once (it may then jump a repulsion layer unseen).
+#include <cello/base/exceptions.h>
 #include <cello/cells/cell_pairs.h>
 #include <cello/effects/interface.h>
 #include <cello/geometry/closest_point.h>
@@ -21,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace cello
 {
@@ -77,10 +79,29 @@ namespace cello
       void
       after_step (Population &p, const StepContext &context) override
       {
-        // The step just taken, per node: the velocity times dt bounds it.
+        // The step just taken, per node (the velocities include the
+        // imposed displacements). A node that moves more than δ in one step
+        // can cross another cell's repulsion layer unseen: stop, saying so.
         for (unsigned int i = 0; i < p.n_nodes (); ++i)
-          largest_step =
-            std::max (largest_step, p.velocities[i].norm () * context.dt);
+          {
+            const double step = p.velocities[i].norm () * context.dt;
+            largest_step      = std::max (largest_step, step);
+            if (step > delta)
+              {
+                const auto cell = std::upper_bound (p.first_node.begin (),
+                                                    p.first_node.end (),
+                                                    i) -
+                                  p.first_node.begin () - 1;
+                std::ostringstream message;
+                message << "step " << context.step << " (t = " << context.time
+                        << " s): node " << i - p.first_node[cell] << " of cell "
+                        << cell << " moved " << step
+                        << " µm, more than Contact/Distance = " << delta
+                        << " µm, so contacts can be missed; shorten Scene/Time "
+                           "step";
+                throw RunError (message.str ());
+              }
+          }
       }
 
       double

@@ -14,6 +14,9 @@ seeds (placements and random motility both change with Scene/Random seed):
   same-type clumps held together by contact, as the paper describes.)
   Over the seeds, the mean segregation index is above the mean of its
   expectation under a random relabelling of the types;
+- sorting, given time to rearrange (random motility 3 pN instead of 1, to
+  2,700 s instead of 900): the segregation index is above its random
+  expectation for every seed, and on average by at least 10 %;
 - weak attraction with random motion (chemotaxis 100 times weaker): only
   small aggregates (the largest below a third of the cells);
 - the same seed gives a bit-identical statistics.csv;
@@ -75,6 +78,27 @@ for seed in seeds:
 print(f"mean segregation index {index:.3f}, random relabelling {random:.3f}")
 if not index > random:
     problems.append(f"segregation index {index:.3f} not above its random expectation {random:.3f}")
+
+sorted_index, sorted_random = [], []
+for seed in seeds:
+    _, summary = run(f"sorting-{seed}", [f"Scene/Random seed={seed}",
+                                         "Random motility/Force=3",
+                                         "Scene/End time=2700",
+                                         "Scene/Output interval=300"])
+    o = summary["observables"]
+    sorted_index.append(o["segregation_index"])
+    sorted_random.append(o["segregation_random"])
+    print(f"sorting, seed {seed}: segregation {o['segregation_index']:.3f} "
+          f"(random {o['segregation_random']:.3f})")
+    if not o["segregation_index"] > o["segregation_random"]:
+        problems.append(f"sorting, seed {seed}: segregation index {o['segregation_index']:.3f} "
+                        f"not above its random expectation {o['segregation_random']:.3f}")
+mean_index = sum(sorted_index) / len(seeds)
+mean_random = sum(sorted_random) / len(seeds)
+print(f"sorting: mean segregation index {mean_index:.3f}, random {mean_random:.3f}")
+if mean_index < 1.1 * mean_random:
+    problems.append(f"sorting: mean segregation index {mean_index:.3f} is not 10 % above "
+                    f"its random expectation {mean_random:.3f}")
 
 out_a, _ = run("repeat-a", ["Scene/Random seed=5", "Scene/End time=120"])
 out_b, _ = run("repeat-b", ["Scene/Random seed=5", "Scene/End time=120"])
