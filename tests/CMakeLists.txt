@@ -112,6 +112,25 @@ add_test(NAME postprocess.plot_statistics
 set_tests_properties(postprocess.plot_statistics PROPERTIES LABELS scene
   FIXTURES_REQUIRED demo_output)
 
+# The default scene of scripts/run: its output contract, and the Fig. 5
+# and time-series figures its postprocess script draws.
+add_test(NAME output_contract.aggregation-diffusion
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_contract.py
+          --cello ${CELLO_EXE}
+          --prm ${CMAKE_SOURCE_DIR}/prms/aggregation-diffusion.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/aggregation-diffusion)
+set_tests_properties(output_contract.aggregation-diffusion PROPERTIES
+  LABELS scene FIXTURES_SETUP aggregation_output)
+foreach(png fig5_top_views aggregation_series)
+  add_test(NAME postprocess.aggregation_figures.${png}
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_png.py
+            ${CMAKE_CURRENT_BINARY_DIR}/contract-output/aggregation-diffusion/${png}.png --
+            ${PY} ${CMAKE_SOURCE_DIR}/postprocess/aggregation_figures.py
+            ${CMAKE_CURRENT_BINARY_DIR}/contract-output/aggregation-diffusion)
+  set_tests_properties(postprocess.aggregation_figures.${png} PROPERTIES
+    LABELS scene FIXTURES_REQUIRED aggregation_output)
+endforeach()
+
 # --- doc/parameters.md is what the program prints ------------------------
 add_test(NAME doc.parameters_md_is_current
   COMMAND ${CMAKE_COMMAND} -DCELLO=${CELLO_EXE}
