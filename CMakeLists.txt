@@ -96,7 +96,10 @@ add_library(cello_core SHARED
   source/output/vtk_output.cc
 )
 target_include_directories(cello_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(cello_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+# Threads for the per-cell loops of the mechanics (cello --threads N).
+find_package(OpenMP REQUIRED)
+target_link_libraries(cello_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+                                 PRIVATE CGAL::CGAL)
 set_source_files_properties(source/base/version.cc PROPERTIES
   COMPILE_DEFINITIONS
   "CELLO_VERSION=\"${PROJECT_VERSION}\";CELLO_GIT_REVISION=\"${CELLO_GIT_REVISION}\"")

@@ -7,12 +7,14 @@
 // contacts) or packed on a square lattice of pitch 8.8 µm, where most
 // cells touch their neighbours (contact and adhesion at work, as in a
 // grown aggregate). Reports node-steps per second; the growth of the cost
-// with N is in doc/performance.md.
+// with N is in doc/performance.md. Third argument: the number of threads
+// (shape memory, incompressibility and chemotaxis run cells in parallel).
 #include <cello/scenes/scene.h>
 #include <cello/scenes/simulator.h>
 
 #include <benchmark/benchmark.h>
 
+#include <omp.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -51,6 +53,7 @@ namespace
   void
   population_step (benchmark::State &state)
   {
+    omp_set_num_threads (int (state.range (2)));
     std::vector<std::string> notes;
     cello::Scene             scene =
       cello::Scene::load (write_scene (state.range (0), state.range (1)),
@@ -71,10 +74,11 @@ namespace
       }
     state.SetItemsProcessed (state.iterations () * scene.population.n_nodes ());
     state.counters["cells"] = scene.population.n_cells ();
-    state.SetLabel (state.range (1) ? "packed" : "scattered");
+    state.SetLabel (std::string (state.range (1) ? "packed" : "scattered") +
+                    ", " + std::to_string (state.range (2)) + " thread(s)");
   }
   BENCHMARK (population_step)
-    ->ArgsProduct ({{100, 1000, 10000}, {0, 1}})
+    ->ArgsProduct ({{100, 1000, 10000}, {0, 1}, {1, 2}})
     ->Unit (benchmark::kMillisecond);
 } // namespace
 

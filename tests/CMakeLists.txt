@@ -62,6 +62,8 @@ cello_scene_property_test(aggregation_properties aggregation_properties.py
   aggregation-fixed.prm)
 cello_scene_property_test(two_way_coupling two_way_coupling.py
   field-point-source.prm)
+cello_scene_property_test(threads_bit_identical threads_bit_identical.py
+  aggregation-fixed.prm)
 
 find_program(CELLO_MPIRUN NAMES mpirun mpiexec)
 if(CELLO_MPIRUN)

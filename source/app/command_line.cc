@@ -12,6 +12,10 @@
 
 #include <unistd.h>
 
+#ifdef _OPENMP
+#  include <omp.h>
+#endif
+
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
@@ -25,7 +29,7 @@ namespace cello
   {
     const char *usage_text =
       "usage: cello SCENE.prm [--set \"Section/Entry=value\"]... "
-      "[--output DIR] [--quiet]\n"
+      "[--output DIR] [--quiet] [--threads N]\n"
       "       cello --check SCENE.prm [--set ...]...\n"
       "       cello --print-output-directory SCENE.prm [--set ...] "
       "[--output DIR]\n"
@@ -43,6 +47,8 @@ namespace cello
       "  --set S/E=V          override entry E of section S (repeatable)\n"
       "  --output DIR         write the output into DIR instead\n"
       "  --quiet              no progress line and no closing report\n"
+      "  --threads N          threads for the per-cell mechanics (default 1);\n"
+      "                       results are bit-identical for any N\n"
       "  --check              read and validate the scene (meshes included),\n"
       "                       run nothing, write nothing\n"
       "  --print-output-directory  where a run of the scene would write\n"
@@ -65,6 +71,7 @@ namespace cello
       bool                     print_directory = false;
       bool                     fit             = false;
       std::string              data_file;
+      int                      threads = 1;
       bool quiet = false, check = false, help = false, version = false,
            print = false;
     };
@@ -75,6 +82,7 @@ namespace cello
       const std::vector<std::string> known = {"--set",
                                               "--output",
                                               "--quiet",
+                                              "--threads",
                                               "--check",
                                               "--print-parameters",
                                               "--print-output-directory",
@@ -100,6 +108,16 @@ namespace cello
             o.output = value_of ("--output");
           else if (arg == "--quiet")
             o.quiet = true;
+          else if (is ("--threads"))
+            {
+              const std::string text = value_of ("--threads");
+              char             *end  = nullptr;
+              const long        n    = std::strtol (text.c_str (), &end, 10);
+              if (text.empty () || *end != '\0' || n < 1 || n > 1024)
+                throw InputError ("--threads " + text +
+                                  ": expected a whole number from 1 to 1024");
+              o.threads = int (n);
+            }
           else if (arg == "--check")
             o.check = true;
           else if (arg == "--print-output-directory")
@@ -182,6 +200,9 @@ namespace cello
     int
     run (const Options &o, std::ostream &out, std::ostream &err)
     {
+#ifdef _OPENMP
+      omp_set_num_threads (o.threads);
+#endif
       if (o.help)
         {
           out << usage_text << help_text;

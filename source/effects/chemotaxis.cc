@@ -82,8 +82,11 @@ namespace cello
       void
       add_forces (Population &p, const StepContext &context) override
       {
-        const FieldSample *field = context.field;
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
+        const FieldSample *field   = context.field;
+        const long         n_cells = long (p.n_cells ());
+        // Cells in parallel, each writing its own nodes.
+#pragma omp parallel for schedule(static)
+        for (long c = 0; c < n_cells; ++c)
           {
             const double k = stiffness_of_type[p.type[c]];
             if (k == 0)

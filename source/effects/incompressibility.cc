@@ -60,12 +60,36 @@ namespace cello
         return 1;
       }
 
+      // Cells in parallel: each projection moves only its own cell's
+      // nodes, and the largest error does not depend on the order. An
+      // error cannot leave a parallel loop: the one of the lowest cell is
+      // thrown after it, the same whatever the number of threads.
       double
       impose (Population &p, const StepContext &context) override
       {
-        double worst = 0;
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          worst = std::max (worst, project (p, c, context));
+        double      worst       = 0;
+        long        failed_cell = -1;
+        std::string failure;
+        const long  n_cells = long (p.n_cells ());
+#pragma omp parallel for schedule(static) reduction(max : worst)
+        for (long c = 0; c < n_cells; ++c)
+          {
+            try
+              {
+                worst = std::max (worst, project (p, unsigned (c), context));
+              }
+            catch (const RunError &e)
+              {
+#pragma omp critical(cello_incompressibility_failure)
+                if (failed_cell < 0 || c < failed_cell)
+                  {
+                    failed_cell = c;
+                    failure     = e.what ();
+                  }
+              }
+          }
+        if (failed_cell >= 0)
+          throw RunError (failure);
         return worst;
       }
 

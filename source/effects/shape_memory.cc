@@ -136,6 +136,18 @@ namespace cello
       void
       add_forces (Population &p, const StepContext &) override
       {
+        // One shape for all cells (the usual case): blocks of four cells
+        // in parallel, each block writing only its own cells' nodes, so
+        // the result does not depend on the number of threads.
+        if (p.shapes.size () == 1)
+          {
+            const long blocks = long (p.n_cells () / 4);
+#pragma omp parallel for schedule(static)
+            for (long b = 0; b < blocks; ++b)
+              add_forces_of_block (p, unsigned (4 * b), 4);
+            add_forces_of_block (p, unsigned (4 * blocks), p.n_cells () % 4);
+            return;
+          }
         unsigned int c = 0;
         while (c < p.n_cells ())
           {
@@ -171,6 +183,43 @@ namespace cello
                                             form);
             c += w;
           }
+      }
+
+      // Cells [c, c + w) of shape 0, w ≤ 4.
+      void
+      add_forces_of_block (Population        &p,
+                           const unsigned int c,
+                           const unsigned int w)
+      {
+        if (w == 0)
+          return;
+        const unsigned int n = p.first_node[c + 1] - p.first_node[c];
+        const Vec3        *x[4];
+        Vec3              *f[4];
+        double             k[4];
+        for (unsigned int l = 0; l < w; ++l)
+          {
+            x[l] = p.positions.data () + p.first_node[c + l];
+            f[l] = p.forces.data () + p.first_node[c + l];
+            k[l] = cell_stiffness[c + l];
+          }
+        if (w == 4)
+          add_forces_of_four_cells (x,
+                                    f,
+                                    k,
+                                    rings[0],
+                                    rest[0].data (),
+                                    n,
+                                    form);
+        else
+          for (unsigned int l = 0; l < w; ++l)
+            add_shape_memory_forces<1> (&x[l],
+                                        &f[l],
+                                        &k[l],
+                                        rings[0],
+                                        rest[0].data (),
+                                        n,
+                                        form);
       }
 
       double

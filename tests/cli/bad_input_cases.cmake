@@ -61,3 +61,6 @@ cello_bad_input(time_step_above_stability_limit
 cello_bad_input(broken_substrate_mesh
   "broken_substrate_mesh.prm:12: entry 'Field/Diffusion/Mesh file' = 'broken_substrate.msh': is not a readable 2D gmsh mesh of quadrilaterals"
   ${BAD}/broken_substrate_mesh.prm)
+cello_bad_input(threads_out_of_range
+  "--threads 0: expected a whole number from 1 to 1024"
+  --threads 0 ${CMAKE_SOURCE_DIR}/prms/demo.prm)
