@@ -148,44 +148,21 @@ namespace cello
             add_forces_of_block (p, unsigned (4 * blocks), p.n_cells () % 4);
             return;
           }
+        // Several shapes: runs of up to four consecutive cells that share
+        // one, serially.
         unsigned int c = 0;
         while (c < p.n_cells ())
           {
-            const unsigned int shape = p.shape[c];
-            const unsigned int n     = p.first_node[c + 1] - p.first_node[c];
-            const Vec3        *x[4];
-            Vec3              *f[4];
-            double             k[4];
-            unsigned int       w = 0;
-            while (w < 4 && c + w < p.n_cells () && p.shape[c + w] == shape)
-              {
-                x[w] = p.positions.data () + p.first_node[c + w];
-                f[w] = p.forces.data () + p.first_node[c + w];
-                k[w] = cell_stiffness[c + w];
-                ++w;
-              }
-            if (w == 4)
-              add_forces_of_four_cells (x,
-                                        f,
-                                        k,
-                                        rings[shape],
-                                        rest[shape].data (),
-                                        n,
-                                        form);
-            else
-              for (unsigned int l = 0; l < w; ++l)
-                add_shape_memory_forces<1> (&x[l],
-                                            &f[l],
-                                            &k[l],
-                                            rings[shape],
-                                            rest[shape].data (),
-                                            n,
-                                            form);
+            unsigned int w = 1;
+            while (w < 4 && c + w < p.n_cells () &&
+                   p.shape[c + w] == p.shape[c])
+              ++w;
+            add_forces_of_block (p, c, w);
             c += w;
           }
       }
 
-      // Cells [c, c + w) of shape 0, w ≤ 4.
+      // Cells [c, c + w), w ≤ 4, all of the shape of cell c.
       void
       add_forces_of_block (Population        &p,
                            const unsigned int c,
@@ -193,7 +170,8 @@ namespace cello
       {
         if (w == 0)
           return;
-        const unsigned int n = p.first_node[c + 1] - p.first_node[c];
+        const unsigned int shape = p.shape[c];
+        const unsigned int n     = p.first_node[c + 1] - p.first_node[c];
         const Vec3        *x[4];
         Vec3              *f[4];
         double             k[4];
@@ -207,8 +185,8 @@ namespace cello
           add_forces_of_four_cells (x,
                                     f,
                                     k,
-                                    rings[0],
-                                    rest[0].data (),
+                                    rings[shape],
+                                    rest[shape].data (),
                                     n,
                                     form);
         else
@@ -216,8 +194,8 @@ namespace cello
             add_shape_memory_forces<1> (&x[l],
                                         &f[l],
                                         &k[l],
-                                        rings[0],
-                                        rest[0].data (),
+                                        rings[shape],
+                                        rest[shape].data (),
                                         n,
                                         form);
       }
