@@ -55,6 +55,23 @@ def table(header, rows):
     return "\n".join(lines)
 
 
+def convergence_figure(curves, knob, error_name, path):
+    """Two panels: the error against the knob (DoFs or dt), and against the
+    wall time of the time loop; curves = {label: [(knob, time, error)]}."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for label, rows in curves.items():
+        ax.loglog([r[0] for r in rows], [r[2] for r in rows], "o-", label=label)
+        bx.loglog([r[1] for r in rows], [r[2] for r in rows], "o-", label=label)
+    ax.set_xlabel(knob)
+    bx.set_xlabel("wall time of the time loop [s] (set-up excluded)")
+    for a in (ax, bx):
+        a.set_ylabel(error_name)
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--doc", default=os.path.join(HERE, "..", "doc"))
@@ -126,33 +143,16 @@ def main():
                 print(f"benchmark Q{degree} level {level} dt {dt}: {bench[(degree, level)][-1]}")
 
     # Figures: error against DoFs, and error against dt, each with wall time.
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
-    for (domain, degree), rows in space.items():
-        label = f"{domain}, Q{degree}"
-        ax.loglog([r[1] for r in rows], [r[2] for r in rows], "o-", label=label)
-        bx.loglog([r[3] for r in rows], [r[2] for r in rows], "o-", label=label)
-    ax.set_xlabel("DoFs")
-    bx.set_xlabel("wall time of the time loop [s] (set-up excluded)")
-    for a in (ax, bx):
-        a.set_ylabel("relative L2 error vs exact steady state")
-        a.grid(alpha=0.3, which="both")
-        a.legend(fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, os.path.join(figures, "field_space_convergence.png"))
-
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
-    for (scheme, lumped), rows in time.items():
-        label = scheme + (", lumped" if lumped else "")
-        ax.loglog([r[0] for r in rows], [r[1] for r in rows], "o-", label=label)
-        bx.loglog([r[2] for r in rows], [r[1] for r in rows], "o-", label=label)
-    ax.set_xlabel("dt [s]")
-    bx.set_xlabel("wall time of the time loop [s] (set-up excluded)")
-    for a in (ax, bx):
-        a.set_ylabel("relative L2 error vs exact heat kernel")
-        a.grid(alpha=0.3, which="both")
-        a.legend(fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, os.path.join(figures, "field_time_convergence.png"))
+    convergence_figure(
+        {f"{domain}, Q{degree}": [(r[1], r[3], r[2]) for r in rows]
+         for (domain, degree), rows in space.items()},
+        "DoFs", "relative L2 error vs exact steady state",
+        os.path.join(figures, "field_space_convergence.png"))
+    convergence_figure(
+        {scheme + (", lumped" if lumped else ""): [(r[0], r[2], r[1]) for r in rows]
+         for (scheme, lumped), rows in time.items()},
+        "dt [s]", "relative L2 error vs exact heat kernel",
+        os.path.join(figures, "field_time_convergence.png"))
 
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     for (degree, level), rows in bench.items():
