@@ -82,8 +82,8 @@ namespace cello
       void
       add_forces (Population &p, const StepContext &context) override
       {
-        // The force over the step, at its midpoint for a ramp.
-        current = total * factor (context.time + 0.5 * context.dt);
+        // At the integrator's force time (the midpoint for Euler schemes).
+        current = total * factor (context.force_time);
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
             const unsigned int first = p.first_node[c];

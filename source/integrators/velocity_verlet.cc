@@ -42,6 +42,12 @@ namespace cello
         previous_dt = dt;
       }
 
+      double
+      force_time (const double time, const double) const override
+      {
+        return time;
+      }
+
       // The undamped limit 2 sqrt(m / k); the drag only damps further.
       double
       stable_time_step (const double stiffness,

@@ -197,6 +197,22 @@ namespace cello
                       "",
                       "Write cell surfaces (and the field) as VTK for "
                       "ParaView at every output time.");
+      output.declare ("Field samples",
+                      "0",
+                      Pattern::integer (0, 4096),
+                      "",
+                      "n > 0: at the end of a completed run, write "
+                      "field_samples.csv, the field c at n × 4n points of "
+                      "the annulus Field sample annulus around Field/Clump "
+                      "centre (midpoints in r and θ) with their area "
+                      "weights r Δr Δθ, so that two runs' fields can be "
+                      "compared in L2 whatever their meshes (the accuracy "
+                      "studies do). 0: none.");
+      output.declare ("Field sample annulus",
+                      "50, 400",
+                      Pattern::real_list (2, 2, 0),
+                      "µm",
+                      "Inner and outer radius of the sampled annulus.");
 
       declare_population_parameters (schema.enter ("Cells"));
       declare_fit_parameters (schema.enter ("Fit"));
@@ -316,7 +332,13 @@ namespace cello
         values.get_integer ("Constraints/Maximum iterations"));
       s.output_directory = values.get ("Output/Directory");
       s.write_vtk        = values.get_bool ("Output/VTK");
-      s.postprocess      = values.get_list ("Output/Postprocess");
+      s.field_samples =
+        static_cast<unsigned int> (values.get_integer ("Output/Field samples"));
+      s.field_sample_annulus = values.get_reals ("Output/Field sample annulus");
+      if (!(s.field_sample_annulus[0] < s.field_sample_annulus[1]))
+        values.fail ("Output/Field sample annulus",
+                     "give inner < outer radius");
+      s.postprocess = values.get_list ("Output/Postprocess");
       for (const auto &script : s.postprocess)
         if (script.empty () || script.find ('/') != std::string::npos ||
             script.size () < 4 || script.substr (script.size () - 3) != ".py")

@@ -95,9 +95,12 @@ namespace cello
 
 
   void
-  Simulator::step_cells (const StepContext &context)
+  Simulator::step_cells (const StepContext &step_context)
   {
-    Population &p = scene.population;
+    Population &p       = scene.population;
+    StepContext context = step_context;
+    context.force_time =
+      scene.integrator->force_time (context.time, context.dt);
     for (auto &f : p.forces)
       f.setZero ();
     for (std::size_t e = 0; e < scene.effects.size (); ++e)
@@ -198,6 +201,46 @@ namespace cello
     scene.field->values_and_gradients (scene.population.positions,
                                        field_sample.values,
                                        field_sample.gradients);
+  }
+
+
+  // A polar midpoint grid on the sample annulus: n radii × 4n angles. The
+  // field's own evaluation is collective (MPI), so every rank takes part;
+  // rank 0 writes.
+  void
+  Simulator::write_field_samples () const
+  {
+    if (!write_files)
+      return;
+    const unsigned int  n      = scene.settings.field_samples;
+    const double        r0     = scene.settings.field_sample_annulus[0];
+    const double        r1     = scene.settings.field_sample_annulus[1];
+    const double        dr     = (r1 - r0) / n;
+    const double        dtheta = 2 * M_PI / (4 * n);
+    std::vector<Vec3>   points;
+    std::vector<double> weights;
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < 4 * n; ++j)
+        {
+          const double r = r0 + (i + 0.5) * dr, theta = (j + 0.5) * dtheta;
+          points.push_back (
+            field_sample.clump_centre +
+            Vec3 (r * std::cos (theta), r * std::sin (theta), 0));
+          points.back ()[2] = 0;
+          weights.push_back (r * dr * dtheta);
+        }
+    std::vector<double> values;
+    std::vector<Vec3>   gradients;
+    scene.field->values_and_gradients (points, values, gradients);
+    if (!is_output_rank ())
+      return;
+    std::ostringstream csv;
+    csv.precision (17);
+    csv << "x,y,weight,c\n";
+    for (std::size_t k = 0; k < points.size (); ++k)
+      csv << points[k][0] << ',' << points[k][1] << ',' << weights[k] << ','
+          << values[k] << '\n';
+    write_file_atomically (directory + "/field_samples.csv", csv.str ());
   }
 
 
@@ -314,7 +357,8 @@ namespace cello
         if (name.rfind ("cells_", 0) == 0 || name.rfind ("field_", 0) == 0)
           fs::remove (entry.path ());
       }
-    for (const char *stale : {"cells.pvd", "field.pvd", "summary.json"})
+    for (const char *stale :
+         {"cells.pvd", "field.pvd", "summary.json", "field_samples.csv"})
       fs::remove (fs::path (directory) / stale, error);
 
     std::ostringstream prm;
@@ -484,6 +528,8 @@ namespace cello
         throw;
       }
     progress.finish ();
+    if (s.field_samples > 0)
+      write_field_samples ();
     write_summary (
       "completed",
       "",

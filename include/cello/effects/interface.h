@@ -34,6 +34,9 @@ namespace cello
     double             dt    = 0; ///< s
     unsigned long      step  = 0;
     const FieldSample *field = nullptr; ///< null when nothing sampled it
+    /// When time-dependent forces (a load ramp) are taken, s: the
+    /// integrator's choice (Integrator::force_time).
+    double force_time = 0;
   };
 
   /// Named scalar results, in the order they were added.

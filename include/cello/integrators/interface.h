@@ -31,6 +31,21 @@ namespace cello
     virtual double
     stable_time_step (double stiffness, double mass, double drag) const = 0;
 
+    /**
+     * The time at which the forces of the step from @p time to @p time +
+     * @p dt are taken. One-force-per-step schemes (Euler) take the
+     * midpoint, exact for the impulse of a linear ramp; velocity Verlet
+     * overrides it with the step's start, since its kicks are the
+     * trapezoidal rule on F(t_n), F(t_n+1): a midpoint there shifts a ramp
+     * by dt/2 and makes the scheme first order (the integrator study in
+     * doc/accuracy.md found it).
+     */
+    virtual double
+    force_time (const double time, const double dt) const
+    {
+      return time + 0.5 * dt;
+    }
+
     /// True for schemes that divide by the drag (the overdamped limit).
     virtual bool
     needs_drag () const

@@ -41,7 +41,9 @@ namespace cello
     double                   constraint_tolerance      = 0;
     unsigned int             constraint_iterations     = 0;
     std::string              output_directory;
-    bool                     write_vtk = true;
+    bool                     write_vtk     = true;
+    unsigned int             field_samples = 0;
+    std::vector<double>      field_sample_annulus{50, 400};
     std::vector<std::string> postprocess;
   };
 

@@ -73,6 +73,8 @@ namespace cello
     /// The field at the current node positions, into field_sample.
     void
     sample_field ();
+    void
+    write_field_samples () const;
     /// Two-way coupling: the footprint nodes' sources, into the field.
     void
     update_secretion ();

@@ -1,0 +1,393 @@
+#!/usr/bin/python3
+"""Work–precision studies: what each knob's accuracy costs in time.
+
+usage: study.py STUDY.prm [STUDY.prm ...] [--quick] [--check]
+                [--cello EXE] [--output DIR] [--doc DIR]
+
+A study (prms/studies/*.prm) names a base scene, fixed settings, curves
+(one per scheme or resolution, each a set of --set overrides), a knob swept
+along every curve, the error measure and, unless the scene reports its own
+error against an analytic solution, the settings of a fine reference run
+(applied on top of each curve's; identical reference runs are made once).
+For every run the script records the error, the wall time of the time loop
+and its per-phase timings (summary.json); it writes DIR/NAME/study.csv,
+DIR/NAME/study.json (observed orders, the cheapest run within the study's
+tolerance) and DIR/NAME/work_precision.png (error against the knob's step
+size and against wall time, log–log, one curve each).
+
+--quick uses the study's Quick subsection (fewer, cheaper runs: the ctest
+label 'study'); --check then asserts, per curve, that the error falls as
+the cost rises and that the fitted order lies within Order tolerance of
+Expected orders. --doc DIR writes DIR/figures/study_NAME.png and
+DIR/accuracy.md from all the studies given (accuracy_report.py), each
+section's text from the study's Description.
+
+Error measures (Error):
+  observable NAME   the scene's own observable (an analytic error), final
+  final NAME        |x − x_ref| of a final observable
+  series COLUMN     max over output times of |x(t) − x_ref(t)| (statistics.csv)
+  field samples     relative L2 distance of the final fields, from
+                    field_samples.csv (Output/Field samples)
+  node positions    RMS distance of the final node positions [µm], from
+                    the last cells .vtp
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from output_files import save_figure, write_json, write_text  # noqa: E402
+from vtk_surface import read_pvd, read_vtp  # noqa: E402
+
+ENTRIES = {
+    "Title": "", "Description": "", "Base scene": None, "Settings": "",
+    "Curves": "", "Knob": None, "Knob template": "{}", "Knob values": None,
+    "Knob size": "value", "Knob label": "", "Error": None,
+    "Error label": "", "Reference settings": "", "Expected orders": "",
+    "Order tolerance": "0.25", "Tolerance": "", "Shipped scene": "",
+    "Shipped setting": "",
+}
+QUICK_ENTRIES = {"Knob values", "Reference settings", "Settings", "Curves"}
+
+
+class StudyError(Exception):
+    pass
+
+
+def read_study(path):
+    """The entries of subsection Study (and of its subsection Quick)."""
+    values, quick, stack = {}, {}, []
+    with open(path) as f:
+        for number, raw in enumerate(f, 1):
+            line = raw.split("#", 1)[0].strip()
+            where = f"{path}:{number}"
+            if not line:
+                continue
+            words = line.split(None, 1)
+            if words[0] == "subsection":
+                name = words[1].strip() if len(words) > 1 else ""
+                allowed = ["Study"] if not stack else ["Quick"] if stack == ["Study"] else []
+                if name not in allowed:
+                    raise StudyError(f"{where}: subsection '{name}' not allowed here "
+                                     f"(allowed: {', '.join(allowed) or 'none'})")
+                stack.append(name)
+            elif words[0] == "end":
+                if not stack:
+                    raise StudyError(f"{where}: 'end' without a subsection")
+                stack.pop()
+            elif words[0] == "set" and len(words) > 1 and "=" in words[1]:
+                key, value = (s.strip() for s in words[1].split("=", 1))
+                if not stack:
+                    raise StudyError(f"{where}: 'set' outside subsection Study")
+                target, allowed = (quick, QUICK_ENTRIES) if stack[-1] == "Quick" \
+                    else (values, set(ENTRIES))
+                if key not in allowed:
+                    raise StudyError(f"{where}: unknown entry '{key}'; allowed: "
+                                     f"{', '.join(sorted(allowed))}")
+                target[key] = value
+            else:
+                raise StudyError(f"{where}: expected 'subsection', 'set A = B' or 'end'")
+    if stack:
+        raise StudyError(f"{path}: subsection '{stack[-1]}' is not closed")
+    for key, default in ENTRIES.items():
+        if default is None and key not in values:
+            raise StudyError(f"{path}: Study/{key} is required")
+        values.setdefault(key, default)
+    values["name"] = os.path.splitext(os.path.basename(path))[0]
+    values["directory"] = os.path.dirname(os.path.abspath(path))
+    return values, quick
+
+
+def settings_list(text):
+    return [s.strip() for s in text.split(";") if s.strip()]
+
+
+def parse_curves(text):
+    """[(label, [settings])]: 'label: A=1; B=2 | label2: ...'."""
+    if not text.strip():
+        return [("", [])]
+    curves = []
+    for part in text.split("|"):
+        label, _, rest = part.partition(":")
+        curves.append((label.strip(), settings_list(rest)))
+    return curves
+
+
+def parse_orders(text, where):
+    orders = {}
+    for part in text.split("|"):
+        if part.strip():
+            label, _, value = part.rpartition(":")
+            value = value.strip()
+            at_least = value.startswith(">=")
+            try:
+                orders[label.strip()] = (float(value[2:] if at_least else value), at_least)
+            except ValueError:
+                raise StudyError(f"{where}: Expected orders: '{part}' is not "
+                                 "'label: order' or 'label: >= order'")
+    return orders
+
+
+def step_size(rule, value):
+    v = float(value)
+    return {"value": v, "2^-value": 2.0 ** -v, "1/value": 1.0 / v}[rule]
+
+
+class Runner:
+    def __init__(self, cello, work):
+        self.cello, self.work, self.done = cello, work, {}
+
+    def run(self, scene, settings):
+        """Runs cello once per distinct settings list; returns the result."""
+        key = (scene, tuple(settings))
+        if key in self.done:
+            return self.done[key]
+        out = os.path.join(self.work, f"run_{len(self.done):03d}")
+        command = [self.cello, scene, "--quiet", "--output", out]
+        for s in settings:
+            command += ["--set", s]
+        result = subprocess.run(command, capture_output=True, text=True)
+        if result.returncode != 0 and "explicit stability limit" in result.stderr:
+            # A time step the integrator cannot take is a result, not a
+            # failure of the study: that curve stops short there.
+            self.done[key] = None
+            return None
+        if result.returncode != 0:
+            raise StudyError("run failed: " + " ".join(f"'{c}'" for c in command) +
+                             "\n" + result.stderr.strip())
+        summary = json.load(open(os.path.join(out, "summary.json")))
+        self.done[key] = {"output": out, "summary": summary, "settings": settings}
+        return self.done[key]
+
+
+def read_statistics(output):
+    with open(os.path.join(output, "statistics.csv")) as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+def read_samples(output):
+    path = os.path.join(output, "field_samples.csv")
+    if not os.path.exists(path):
+        raise StudyError(f"{path} missing: the study needs Output/Field samples > 0")
+    with open(path) as f:
+        return [(float(r["weight"]), float(r["c"])) for r in csv.DictReader(f)]
+
+
+def final_positions(output):
+    series = read_pvd(os.path.join(output, "cells.pvd"))
+    return read_vtp(series[-1][1])[0]
+
+
+def measure(kind, run, reference):
+    """The error of @p run against @p reference (or its own observable)."""
+    words = kind.split(None, 1)
+    what, name = words[0], (words[1] if len(words) > 1 else "")
+    observables = run["summary"]["observables"]
+    if what == "observable":
+        if name not in observables:
+            raise StudyError(f"observable '{name}' not in {run['output']}/summary.json")
+        return observables[name]
+    if reference is None:
+        raise StudyError(f"Error = {kind} needs Reference settings")
+    if what == "final":
+        return abs(observables[name] - reference["summary"]["observables"][name])
+    if what == "series":
+        a, b = read_statistics(run["output"]), read_statistics(reference["output"])
+        ref = {round(float(r["time"]), 9): float(r[name]) for r in b}
+        common = [(float(r[name]), ref[round(float(r["time"]), 9)]) for r in a
+                  if round(float(r["time"]), 9) in ref]
+        if len(common) < 2:
+            raise StudyError(f"{run['output']}: fewer than two output times shared "
+                             "with the reference run")
+        return max(abs(x - y) for x, y in common)
+    if what == "field":
+        a, b = read_samples(run["output"]), read_samples(reference["output"])
+        if len(a) != len(b):
+            raise StudyError("field samples differ in number between a run and its reference")
+        difference = sum(w * (ca - cb) ** 2 for (w, ca), (_, cb) in zip(a, b))
+        norm = sum(w * y ** 2 for w, y in b)
+        return math.sqrt(difference / norm)
+    if what == "node":
+        a, b = final_positions(run["output"]), final_positions(reference["output"])
+        if len(a) != len(b):
+            raise StudyError("node counts differ between a run and its reference")
+        return math.sqrt(sum((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 + (p[2] - q[2]) ** 2
+                             for p, q in zip(a, b)) / len(a))
+    raise StudyError(f"unknown Error '{kind}': use observable NAME, final NAME, "
+                     "series COLUMN, field samples or node positions")
+
+
+def fitted_order(points):
+    """Least-squares slope of log error against log step size."""
+    xs = [math.log(h) for h, e in points if e > 0]
+    ys = [math.log(e) for h, e in points if e > 0]
+    if len(xs) < 2:
+        return None
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else None
+
+
+def run_study(path, args):
+    study, quick = read_study(path)
+    if args.quick:
+        study.update(quick)
+    name = study["name"]
+    scene = os.path.normpath(os.path.join(study["directory"], study["Base scene"]))
+    if not os.path.exists(scene):
+        raise StudyError(f"{path}: Base scene '{study['Base scene']}' not found ({scene})")
+    work = os.path.join(args.output, name + ("-quick" if args.quick else ""))
+    if os.path.isdir(work):
+        shutil.rmtree(work)
+    os.makedirs(work)
+    runner = Runner(args.cello, work)
+    base = settings_list(study["Settings"])
+    reference_settings = settings_list(study["Reference settings"])
+    values = [v.strip() for v in study["Knob values"].split("|")]
+    if study["Knob size"] not in ("value", "2^-value", "1/value"):
+        raise StudyError(f"{path}: Knob size must be value, 2^-value or 1/value")
+
+    rows, curves, refused = [], {}, []
+    for label, curve in parse_curves(study["Curves"]):
+        reference = None
+        if reference_settings:
+            reference = runner.run(scene, base + curve + reference_settings)
+        for value in values:
+            knob = f"{study['Knob']}={study['Knob template'].format(value)}"
+            result = runner.run(scene, base + curve + [knob])
+            if result is None:
+                print(f"{name}: {label or 'run'} {study['Knob']} = {value}: refused, "
+                      "above the explicit stability limit", flush=True)
+                refused.append((label, value))
+                continue
+            error = measure(study["Error"], result, reference)
+            s = result["summary"]
+            row = {"curve": label, "knob": value,
+                   "step size": step_size(study["Knob size"], value),
+                   "error": error, "wall time": s["wall time"],
+                   "steps": s["steps"], "output": result["output"]}
+            row.update({"time/" + k: v for k, v in s["timings"].items()})
+            rows.append(row)
+            curves.setdefault(label, []).append(row)
+            print(f"{name}: {label or 'run'} {study['Knob']} = {value}: error "
+                  f"{error:.3e}, {s['wall time']:.3f} s", flush=True)
+
+    result = {"study": name, "title": study["Title"], "quick": args.quick,
+              "error": study["Error"], "knob": study["Knob"], "curves": {},
+              "refused (above the stability limit)": refused}
+    for label, points in curves.items():
+        pairs = [math.log(a["error"] / b["error"]) / math.log(a["step size"] / b["step size"])
+                 if a["error"] > 0 and b["error"] > 0 else None
+                 for a, b in zip(points, points[1:])]
+        result["curves"][label] = {
+            "fitted order": fitted_order([(p["step size"], p["error"]) for p in points]),
+            "pairwise orders": pairs}
+    if study["Tolerance"]:
+        tolerance = float(study["Tolerance"])
+        within = [r for r in rows if r["error"] <= tolerance]
+        finest = max(rows, key=lambda r: r["wall time"])
+        result["tolerance"] = tolerance
+        if within:
+            best = min(within, key=lambda r: r["wall time"])
+            result["cheapest within tolerance"] = {k: best[k] for k in
+                                                   ("curve", "knob", "error", "wall time")}
+            result["most expensive run"] = {k: finest[k] for k in
+                                            ("curve", "knob", "error", "wall time")}
+
+    keys = list(rows[0].keys())
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    lines = [",".join(keys)] + [",".join(str(r.get(k, "")) for k in keys) for r in rows]
+    write_text(os.path.join(work, "study.csv"), "\n".join(lines) + "\n")
+    write_json(os.path.join(work, "study.json"), result)
+    figure = os.path.join(work, "work_precision.png")
+    plot(study, curves, figure)
+    failures = check(study, curves, result) if args.check else []
+    return study, rows, curves, result, figure, failures
+
+
+def plot(study, curves, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for label, points in curves.items():
+        ax.loglog([p["step size"] for p in points], [p["error"] for p in points], "o-",
+                  label=label or "run")
+        bx.loglog([p["wall time"] for p in points], [p["error"] for p in points], "o-",
+                  label=label or "run")
+    if study["Tolerance"]:
+        for a in (ax, bx):
+            a.axhline(float(study["Tolerance"]), color="0.5", lw=0.8, ls="--")
+    ax.set_xlabel(study["Knob label"] or study["Knob"])
+    bx.set_xlabel("wall time of the run [s] (set-up excluded)")
+    for a in (ax, bx):
+        a.set_ylabel(study["Error label"] or study["Error"])
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8)
+    fig.suptitle(study["Title"], fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def check(study, curves, result):
+    """The quick study's assertions: the error falls as the cost rises, and
+    the observed order is the expected one."""
+    failures = []
+    expected = parse_orders(study["Expected orders"], study["name"])
+    tolerance = float(study["Order tolerance"])
+    for label, points in curves.items():
+        errors = [p["error"] for p in points]
+        if not all(b < a for a, b in zip(errors, errors[1:])):
+            failures.append(f"{label}: the error does not fall along the knob: {errors}")
+        if not points[-1]["wall time"] > points[0]["wall time"]:
+            failures.append(f"{label}: the finest run ({points[-1]['wall time']:.3f} s) is "
+                            f"not dearer than the coarsest ({points[0]['wall time']:.3f} s)")
+        if label in expected:
+            order = result["curves"][label]["fitted order"]
+            target, at_least = expected[label]
+            if order is None or (order < target - tolerance if at_least
+                                 else abs(order - target) > tolerance):
+                failures.append(f"{label}: observed order {order} is not "
+                                f"{'>= ' if at_least else ''}{target} ± {tolerance}")
+    return failures
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("studies", nargs="+")
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--check", action="store_true")
+    parser.add_argument("--cello", default=os.environ.get("CELLO") or
+                        os.path.join(HERE, "..", "build", "cello"))
+    parser.add_argument("--output", default=os.path.join(HERE, "..", "output", "studies"))
+    parser.add_argument("--doc")
+    args = parser.parse_args()
+    done, failures = [], []
+    try:
+        for path in args.studies:
+            outcome = run_study(path, args)
+            done.append(outcome)
+            failures += [f"{outcome[0]['name']}: {f}" for f in outcome[5]]
+            for label, c in outcome[3]["curves"].items():
+                order = c["fitted order"]
+                print(f"{outcome[0]['name']}: {label or 'run'}: fitted order "
+                      f"{'—' if order is None else f'{order:.2f}'}")
+    except StudyError as e:
+        sys.exit(f"study.py: {e}")
+    if args.doc:
+        from accuracy_report import write_report
+        write_report(done, args.doc)
+    if failures:
+        sys.exit("study.py: checks failed:\n  " + "\n  ".join(failures))
+
+
+if __name__ == "__main__":
+    main()
