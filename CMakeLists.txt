@@ -61,6 +61,7 @@ endif()
 # --- libcello_core: the cell module, no deal.II --------------------------
 add_library(cello_core SHARED
   source/base/exceptions.cc
+  source/base/input_file.cc
   source/base/spelling.cc
   source/base/parameter_schema.cc
   source/base/parameter_values.cc
@@ -69,6 +70,7 @@ add_library(cello_core SHARED
   source/base/version.cc
   source/geometry/surface_mesh.cc
   source/geometry/mesh_io.cc
+  source/geometry/text_mesh_readers.cc
   source/geometry/node_rings.cc
   source/geometry/node_sets.cc
   source/cells/population.cc
@@ -79,6 +81,7 @@ add_library(cello_core SHARED
   source/effects/contact.cc
   source/effects/cytoskeleton.cc
   source/effects/fixed_nodes.cc
+  source/effects/fault_injection.cc
   source/effects/gravity.cc
   source/effects/incompressibility.cc
   source/effects/random_motility.cc
@@ -113,6 +116,7 @@ add_library(cello_lib SHARED
   source/scenes/fit.cc
   source/scenes/scene.cc
   source/scenes/simulator.cc
+  source/scenes/step_guard.cc
   source/app/command_line.cc
 )
 set_target_properties(cello_lib PROPERTIES OUTPUT_NAME cello)

@@ -51,7 +51,7 @@ ENTRIES = {
     "Knob size": "value", "Knob label": "", "Error": None,
     "Error label": "", "Reference settings": "", "Expected orders": "",
     "Order tolerance": "0.25", "Tolerance": "", "Shipped scene": "",
-    "Shipped setting": "",
+    "Shipped setting": "", "Cost": "wall time",
 }
 QUICK_ENTRIES = {"Knob values", "Reference settings", "Settings", "Curves"}
 
@@ -235,6 +235,37 @@ def fitted_order(points):
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else None
 
 
+def validate_study(path, args):
+    """Checks a study without running it: its entries, and every scene it
+    would run (base + settings + each curve with the first knob value, and
+    its reference) through cello --check."""
+    study, quick = read_study(path)
+    cost_key(study)
+    parse_orders(study["Expected orders"], study["name"])
+    scene = os.path.normpath(os.path.join(study["directory"], study["Base scene"]))
+    if not os.path.exists(scene):
+        raise StudyError(f"{path}: Base scene '{study['Base scene']}' not found ({scene})")
+    for variant in (study, dict(study, **quick)):
+        base = settings_list(variant["Settings"])
+        values = [v.strip() for v in variant["Knob values"].split("|")]
+        for label, curve in parse_curves(variant["Curves"]):
+            # The coarsest knob value: the checks are the same for all, and
+            # a --check of the finest would build its whole mesh.
+            runs = [[f"{study['Knob']}={study['Knob template'].format(values[0])}"]]
+            if variant["Reference settings"]:
+                runs.append(settings_list(variant["Reference settings"]))
+            for extra in runs:
+                command = [args.cello, "--check", "--quiet", scene]
+                for s in base + curve + extra:
+                    command += ["--set", s]
+                result = subprocess.run(command, capture_output=True, text=True)
+                # A knob value above the stability limit is a result.
+                if result.returncode != 0 and "explicit stability limit" not in result.stderr:
+                    raise StudyError(f"{path}: curve '{label}' with {extra}: "
+                                     + result.stderr.strip())
+    print(f"{study['name']}: valid")
+
+
 def run_study(path, args):
     study, quick = read_study(path)
     if args.quick:
@@ -279,6 +310,8 @@ def run_study(path, args):
             print(f"{name}: {label or 'run'} {study['Knob']} = {value}: error "
                   f"{error:.3e}, {s['wall time']:.3f} s", flush=True)
 
+    for points in curves.values():  # coarse to fine, whatever the knob
+        points.sort(key=lambda p: -p["step size"])
     result = {"study": name, "title": study["Title"], "quick": args.quick,
               "error": study["Error"], "knob": study["Knob"], "curves": {},
               "refused (above the stability limit)": refused}
@@ -337,6 +370,17 @@ def plot(study, curves, path):
     save_figure(fig, path)
 
 
+def cost_key(study):
+    """The row key of Study/Cost: 'wall time', 'steps' or 'timing PART'."""
+    cost = study["Cost"]
+    if cost in ("wall time", "steps"):
+        return cost
+    if cost.startswith("timing "):
+        return "time/" + cost[len("timing "):]
+    raise StudyError(f"{study['name']}: Cost must be 'wall time', 'steps' or "
+                     f"'timing PART' (a summary.json timing), not '{cost}'")
+
+
 def check(study, curves, result):
     """The quick study's assertions: the error falls as the cost rises, and
     the observed order is the expected one."""
@@ -347,9 +391,12 @@ def check(study, curves, result):
         errors = [p["error"] for p in points]
         if not all(b < a for a, b in zip(errors, errors[1:])):
             failures.append(f"{label}: the error does not fall along the knob: {errors}")
-        if not points[-1]["wall time"] > points[0]["wall time"]:
-            failures.append(f"{label}: the finest run ({points[-1]['wall time']:.3f} s) is "
-                            f"not dearer than the coarsest ({points[0]['wall time']:.3f} s)")
+        cost = cost_key(study)
+        if cost not in points[0]:
+            failures.append(f"{label}: no cost '{study['Cost']}' in the runs' summary.json")
+        elif not points[-1][cost] > points[0][cost]:
+            failures.append(f"{label}: the finest run ({study['Cost']} {points[-1][cost]:.3f}) "
+                            f"is not dearer than the coarsest ({points[0][cost]:.3f})")
         if label in expected:
             order = result["curves"][label]["fitted order"]
             target, at_least = expected[label]
@@ -369,10 +416,15 @@ def main():
                         os.path.join(HERE, "..", "build", "cello"))
     parser.add_argument("--output", default=os.path.join(HERE, "..", "output", "studies"))
     parser.add_argument("--doc")
+    parser.add_argument("--validate", action="store_true",
+                        help="check the study files and their scenes; run nothing")
     args = parser.parse_args()
     done, failures = [], []
     try:
         for path in args.studies:
+            if args.validate:
+                validate_study(path, args)
+                continue
             outcome = run_study(path, args)
             done.append(outcome)
             failures += [f"{outcome[0]['name']}: {f}" for f in outcome[5]]

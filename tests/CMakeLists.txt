@@ -65,6 +65,63 @@ cello_scene_property_test(two_way_coupling two_way_coupling.py
 cello_scene_property_test(threads_bit_identical threads_bit_identical.py
   aggregation-fixed.prm)
 
+# --- quick work-precision studies (prms/studies/, postprocess/study.py):
+# the error falls as the cost rises, the observed orders are the expected
+foreach(study integrators-free-cell compression-cell1-integrators field-time
+        coupling-splitting tweezers-resolution)
+  add_test(NAME study.${study}
+    COMMAND ${PY} ${CMAKE_SOURCE_DIR}/postprocess/study.py --quick --check
+            --cello ${CELLO_EXE}
+            --output ${CMAKE_CURRENT_BINARY_DIR}/study-output
+            ${CMAKE_SOURCE_DIR}/prms/studies/${study}.prm)
+  set_tests_properties(study.${study} PROPERTIES LABELS study)
+endforeach()
+# --- the stability suite: hard cases, each with a broken variant that the
+# same check must reject (tests/stability/stability_cases.py)
+foreach(case time_step_limit stiff volume energy contact field nan_injection
+        long_aggregation)
+  add_test(NAME stability.${case}
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/stability/stability_cases.py
+            --cello ${CELLO_EXE} --prms ${CMAKE_SOURCE_DIR}/prms
+            --output ${CMAKE_CURRENT_BINARY_DIR}/stability-output ${case})
+  set_tests_properties(stability.${case} PROPERTIES LABELS stability)
+endforeach()
+
+# --- fuzzed readers: libFuzzer harnesses built with clang, ASan and UBSan
+# (tests/fuzz, an external project), each run for 20,000 inputs
+find_program(CELLO_CLANGXX NAMES clang++ clang++-14)
+if(CELLO_CLANGXX)
+  include(ExternalProject)
+  find_program(CELLO_CCACHE ccache)
+  ExternalProject_Add(cello_fuzzers
+    SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${CMAKE_BINARY_DIR}/fuzz
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${CELLO_CLANGXX}
+               -DCMAKE_BUILD_TYPE=Release -DDEAL_II_DIR=${DEAL_II_DIR}
+               -DCMAKE_CXX_COMPILER_LAUNCHER=${CELLO_CCACHE}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON)
+  foreach(target prm mesh node_sets)
+    add_test(NAME fuzz.${target}
+      COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.py
+              ${CMAKE_BINARY_DIR}/fuzz/fuzz_${target}
+              ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target}
+              ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${target}
+              ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work/${target} 20000)
+    set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz)
+  endforeach()
+else()
+  message(STATUS "clang++ not found: no fuzz tests (scripts/install-dependencies installs it)")
+endif()
+
+# A study file with a misspelled entry is refused with its file and line.
+add_test(NAME bad_input.study_misspelled_entry
+  COMMAND ${PY} ${CMAKE_SOURCE_DIR}/postprocess/study.py --cello ${CELLO_EXE}
+          --output ${CMAKE_CURRENT_BINARY_DIR}/study-output
+          ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad/misspelled_study.prm)
+set_tests_properties(bad_input.study_misspelled_entry PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "misspelled_study.prm:4: unknown entry 'Knob value'")
+
 find_program(CELLO_MPIRUN NAMES mpirun mpiexec)
 if(CELLO_MPIRUN)
   add_test(NAME mpi.same_field_on_two_ranks
@@ -88,6 +145,17 @@ endif()
 
 # --- every shipped scene passes --check ----------------------------------
 file(GLOB_RECURSE CELLO_SHIPPED_PRMS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/prms/*.prm)
+# Study files are not scenes: study.py --validate checks them and every
+# scene they would run.
+list(FILTER CELLO_SHIPPED_PRMS EXCLUDE REGEX "/prms/studies/")
+file(GLOB CELLO_STUDIES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/prms/studies/*.prm)
+foreach(study ${CELLO_STUDIES})
+  get_filename_component(name ${study} NAME)
+  add_test(NAME check.studies/${name}
+    COMMAND ${PY} ${CMAKE_SOURCE_DIR}/postprocess/study.py --validate
+            --cello ${CELLO_EXE} ${study})
+  set_tests_properties(check.studies/${name} PROPERTIES LABELS scene)
+endforeach()
 foreach(prm ${CELLO_SHIPPED_PRMS})
   file(RELATIVE_PATH name ${CMAKE_SOURCE_DIR}/prms ${prm})
   add_test(NAME check.prms/${name} COMMAND ${CELLO_EXE} --check --quiet ${prm})

@@ -1,4 +1,5 @@
 #include <cello/base/exceptions.h>
+#include <cello/base/input_file.h>
 #include <cello/base/prm_reader.h>
 
 #include <cerrno>
@@ -13,7 +14,7 @@ namespace cello
   {
     // Larger files are certainly not scenes; refusing them keeps a stray
     // binary from being read line by line.
-    constexpr std::streamoff max_prm_bytes = 16 << 20;
+    constexpr std::uintmax_t max_prm_bytes = 16 << 20;
 
     std::string
     trim (const std::string &text)
@@ -51,15 +52,8 @@ namespace cello
         throw InputError (location_prefix (filename) +
                           "'include' nested more than 8 deep (a cycle?)");
 
+      check_input_file (filename, "parameter", max_prm_bytes);
       std::ifstream in (filename, std::ios::binary);
-      if (!in)
-        throw InputError ("cannot open parameter file '" + filename +
-                          "': " + std::strerror (errno));
-      in.seekg (0, std::ios::end);
-      if (in.tellg () > max_prm_bytes)
-        throw InputError (location_prefix (filename) +
-                          "too large for a parameter file (over 16 MiB)");
-      in.seekg (0, std::ios::beg);
 
       const std::size_t outer_depth = sections.size ();
       std::string       raw;

@@ -6,6 +6,7 @@
 // The links file lists one link a line, "i j" (rest length = the distance
 // in the initial shape) or "i j L"; '#' starts a comment.
 #include <cello/base/exceptions.h>
+#include <cello/base/input_file.h>
 #include <cello/cells/laf.h>
 #include <cello/effects/interface.h>
 
@@ -30,10 +31,8 @@ namespace cello
     std::vector<Link>
     read_links (const std::string &filename)
     {
-      std::ifstream in (filename);
-      if (!in)
-        throw InputError ("cannot open links file '" + filename +
-                          "': " + std::strerror (errno));
+      check_input_file (filename, "links", std::uintmax_t (64) << 20);
+      std::ifstream     in (filename);
       std::vector<Link> links;
       std::string       line;
       unsigned int      number = 0;

@@ -11,6 +11,7 @@
 #include <cello/base/exceptions.h>
 #include <cello/effects/interface.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -71,12 +72,14 @@ namespace cello
         long        failed_cell = -1;
         std::string failure;
         const long  n_cells = long (p.n_cells ());
+        cell_error.assign (p.n_cells (), 0.0);
 #pragma omp parallel for schedule(static) reduction(max : worst)
         for (long c = 0; c < n_cells; ++c)
           {
             try
               {
-                worst = std::max (worst, project (p, unsigned (c), context));
+                cell_error[c] = project (p, unsigned (c), context);
+                worst         = std::max (worst, cell_error[c]);
               }
             catch (const RunError &e)
               {
@@ -93,6 +96,19 @@ namespace cello
         return worst;
       }
 
+      std::string
+      worst_place () const override
+      {
+        const auto worst =
+          std::max_element (cell_error.begin (), cell_error.end ());
+        if (worst == cell_error.end ())
+          return "";
+        std::ostringstream place;
+        place << "cell " << worst - cell_error.begin ()
+              << ", relative volume error " << *worst;
+        return place.str ();
+      }
+
       void
       report (const Population &p, Observables &o) const override
       {
@@ -105,6 +121,8 @@ namespace cello
       }
 
     private:
+      std::vector<double> cell_error; ///< of the last pass, per cell
+
       // ∇_i V = (1/6) Σ over the facets (i, j, k) around i of
       // (x_j − o) × (x_k − o), for any fixed point o (Σ_i ∇_i V = 0); o is
       // a node of the cell, against cancellation far from the origin.

@@ -213,11 +213,19 @@ namespace cello
       void
       report (const Population &p, Observables &o) const override
       {
-        Vec3 net_force = Vec3::Zero (), net_torque = Vec3::Zero ();
+        Vec3   net_force = Vec3::Zero (), net_torque = Vec3::Zero ();
+        double energy = 0;
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
             const unsigned int n = p.first_node[c + 1] - p.first_node[c];
             const Vec3        *x = p.positions.data () + p.first_node[c];
+            const NodeRings   &r = rings[p.shape[c]];
+            for (unsigned int i = 0; i < n; ++i)
+              energy +=
+                0.5 * cell_stiffness[c] *
+                (x[i] - local_frame (x, &r.neighbours[r.offset[i]], r.size (i))
+                          .point (rest[p.shape[c]][i]))
+                  .squaredNorm ();
             scratch.assign (n, Vec3::Zero ());
             add_cell_forces (x,
                              n,
@@ -235,6 +243,9 @@ namespace cello
           }
         o.emplace_back ("elastic_net_force", net_force.norm ());
         o.emplace_back ("elastic_net_torque", net_torque.norm ());
+        // ½ k Σ |P − T|²: the potential of the 'energy' form (for the
+        // other forms only a measure of the deformation), pN·µm.
+        o.emplace_back ("elastic_energy", energy);
       }
 
     private:

@@ -101,6 +101,14 @@ namespace cello
           "step is two implicit Euler half steps (Rannacher) against the "
           "oscillations of rough data; BDF2 (order 2, L-stable), started by "
           "one implicit Euler step.");
+        section.declare ("Rannacher start",
+                         "true",
+                         Pattern::boolean (),
+                         "",
+                         "Crank–Nicolson only: the first step as two implicit "
+                         "Euler half steps, which damps the oscillations CN "
+                         "leaves on discontinuous data (the stability suite "
+                         "shows them with false).");
         section.declare ("Initial condition",
                          "zero",
                          Pattern::selection ({"zero", "gaussian", "box"}),
@@ -189,6 +197,7 @@ namespace cello
         , amg (section.get ("Preconditioner") == "BoomerAMG")
         , tolerance (section.get_double ("Solver tolerance"))
         , annulus (section.get_reals ("Error annulus"))
+        , rannacher (section.get_bool ("Rannacher start"))
         , section (section)
       {
         if (!(annulus[0] < annulus[1]))
@@ -313,7 +322,7 @@ namespace cello
       void
       advance (const double time, const double dt) override
       {
-        if (crank_nicolson && steps == 0)
+        if (crank_nicolson && steps == 0 && rannacher)
           {
             // Rannacher: the first step as two implicit Euler half steps.
             theta_step (0.5 * dt, 1.0);
@@ -1102,6 +1111,7 @@ namespace cello
       const bool                amg;
       const double              tolerance;
       const std::vector<double> annulus;
+      const bool                rannacher;
       const ParameterValues     section;
       double                    smoothing = 0;
       Chemoattractant           chemo;

@@ -1,6 +1,7 @@
 #include "substrate_domain.h"
 
 #include <cello/base/exceptions.h>
+#include <cello/base/input_file.h>
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
@@ -107,8 +108,16 @@ namespace cello
           s.fail ("Mesh file",
                   "is empty; Domain = mesh file needs a .msh file");
         mesh_file = s.get_path ("Mesh file");
-        if (!std::ifstream (mesh_file))
-          s.fail ("Mesh file", "cannot be read: " + mesh_file);
+        try
+          {
+            check_input_file (mesh_file,
+                              "substrate mesh",
+                              std::uintmax_t (1) << 30);
+          }
+        catch (const InputError &e)
+          {
+            s.fail ("Mesh file", e.what ());
+          }
       }
   }
 

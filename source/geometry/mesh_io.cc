@@ -1,4 +1,5 @@
 #include <cello/base/exceptions.h>
+#include <cello/base/input_file.h>
 #include <cello/geometry/mesh_io.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -8,51 +9,150 @@
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 
+#include "text_mesh_readers.h"
+
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 namespace cello
 {
+  namespace
+  {
+    bool
+    ends_with (const std::string &text, const std::string &tail)
+    {
+      return text.size () >= tail.size () &&
+             text.compare (text.size () - tail.size (), tail.size (), tail) ==
+               0;
+    }
+
+    // CGAL's PLY reader trusts the header: a property before any element,
+    // or x, y, z of an integer type, make it dereference null pointers
+    // (found by tests/fuzz/fuzz_mesh). So cello reads the PLY that cell
+    // surfaces need, checked here first: 'ply', a format line, an element
+    // 'vertex' with float or double x, y, z only, an element 'face' with
+    // one list property vertex_indices (or vertex_index), 'end_header'.
+    void
+    check_ply_header (const std::string &filename)
+    {
+      std::ifstream in (filename, std::ios::binary);
+      std::string   line;
+      if (!std::getline (in, line) || line.rfind ("ply", 0) != 0)
+        throw InputError (filename + ": not a PLY file (no 'ply' line)");
+      const auto fail = [&] (const unsigned int number,
+                             const std::string &why) {
+        throw InputError (filename + ":" + std::to_string (number) + ": " +
+                          why +
+                          " (cello reads PLY with an element vertex of float "
+                          "or double x, y, z and an element face of "
+                          "vertex_indices lists)");
+      };
+      std::string  element;
+      unsigned int number = 1, coordinates = 0, lists = 0;
+      bool         format = false;
+      while (std::getline (in, line) && number < 10000)
+        {
+          ++number;
+          std::istringstream words (line);
+          std::string        keyword, a, b, c, d;
+          words >> keyword >> a >> b >> c >> d;
+          if (keyword == "end_header")
+            {
+              if (!format || coordinates != 3 || lists != 1)
+                fail (number, "incomplete header");
+              return;
+            }
+          if (keyword == "comment" || keyword == "obj_info" || keyword.empty ())
+            continue;
+          if (keyword == "format")
+            format = (a == "ascii" || a == "binary_little_endian" ||
+                      a == "binary_big_endian");
+          else if (keyword == "element")
+            {
+              if (a != "vertex" && a != "face")
+                fail (number, "element '" + a + "'");
+              element = a;
+            }
+          else if (keyword != "property")
+            fail (number, "unknown header line '" + keyword + "'");
+          else if (element == "vertex")
+            {
+              const bool real = a == "float" || a == "float32" ||
+                                a == "double" || a == "float64";
+              if (!real || (b != "x" && b != "y" && b != "z"))
+                fail (number, "vertex property '" + a + " " + b + "'");
+              ++coordinates;
+            }
+          else if (element == "face")
+            {
+              const bool integer =
+                c == "int" || c == "int32" || c == "uint" || c == "uint32";
+              if (a != "list" ||
+                  (b != "uchar" && b != "uint8" && b != "int" && b != "int32" &&
+                   b != "uint" && b != "uint32") ||
+                  !integer || (d != "vertex_indices" && d != "vertex_index"))
+                fail (number, "face property '" + line + "'");
+              ++lists;
+            }
+          else
+            fail (number, "a property before any element");
+        }
+      throw InputError (filename + ": PLY header without 'end_header'");
+    }
+  } // namespace
+
+
   SurfaceMesh
   read_surface_mesh (const std::string &filename)
   {
-    {
-      std::ifstream probe (filename);
-      if (!probe)
-        throw InputError ("cannot open mesh file '" + filename +
-                          "': " + std::strerror (errno));
-    }
-    using Point = CGAL::Simple_cartesian<double>::Point_3;
-    std::vector<Point>                    points;
-    std::vector<std::vector<std::size_t>> polygons;
-    bool                                  ok = false;
-    try
+    // 1 GiB: some millions of facets, far beyond a cell's surface.
+    check_input_file (filename, "mesh", std::uintmax_t (1) << 30);
+    PolygonSoup soup;
+    if (ends_with (filename, ".off"))
+      soup = read_off (filename);
+    else if (ends_with (filename, ".obj"))
+      soup = read_obj (filename);
+    else
       {
-        ok = CGAL::IO::read_polygon_soup (filename,
-                                          points,
-                                          polygons,
-                                          CGAL::parameters::verbose (false));
+        if (ends_with (filename, ".ply"))
+          check_ply_header (filename);
+        using Point = CGAL::Simple_cartesian<double>::Point_3;
+        std::vector<Point> points;
+        bool               ok = false;
+        try
+          {
+            ok =
+              CGAL::IO::read_polygon_soup (filename,
+                                           points,
+                                           soup.polygons,
+                                           CGAL::parameters::verbose (false));
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError (filename + ": cannot read mesh (" + e.what () +
+                              ")");
+          }
+        if (!ok)
+          throw InputError (filename +
+                            ": cannot read mesh (not a valid OFF, OBJ, PLY or "
+                            "STL file, or an unknown extension)");
+        for (const auto &p : points)
+          soup.points.emplace_back (p.x (), p.y (), p.z ());
       }
-    catch (const std::exception &e)
-      {
-        throw InputError (filename + ": cannot read mesh (" + e.what () + ")");
-      }
-    if (!ok)
-      throw InputError (filename +
-                        ": cannot read mesh (not a valid OFF, OBJ, PLY or STL "
-                        "file, or an unknown extension)");
+    const std::vector<Vec3>                     &points   = soup.points;
+    const std::vector<std::vector<std::size_t>> &polygons = soup.polygons;
 
     SurfaceMesh mesh;
     mesh.vertices.reserve (points.size ());
     for (const auto &p : points)
       {
-        if (!std::isfinite (p.x ()) || !std::isfinite (p.y ()) ||
-            !std::isfinite (p.z ()))
+        if (!p.allFinite ())
           throw InputError (filename + ": node " +
                             std::to_string (mesh.vertices.size ()) +
                             " has a non-finite coordinate");
-        mesh.vertices.emplace_back (p.x (), p.y (), p.z ());
+        mesh.vertices.push_back (p);
       }
     for (std::size_t i = 0; i < polygons.size (); ++i)
       {

@@ -1,4 +1,5 @@
 #include <cello/base/exceptions.h>
+#include <cello/base/input_file.h>
 #include <cello/scenes/fit.h>
 #include <cello/scenes/scene.h>
 #include <cello/scenes/simulator.h>
@@ -61,11 +62,10 @@ namespace cello
                  std::vector<double> &loads,
                  std::vector<double> &observed)
   {
+    check_input_file (file, "fit data", std::uintmax_t (64) << 20);
     std::ifstream in (file);
-    if (!in)
-      throw InputError ("cannot open fit data '" + file + "'");
-    std::string  line;
-    unsigned int number = 0;
+    std::string   line;
+    unsigned int  number = 0;
     while (std::getline (in, line))
       {
         ++number;

@@ -47,8 +47,47 @@ namespace cello
                      "1e-3",
                      Pattern::real (0),
                      "s",
-                     "Time step of the cell mechanics; must be positive and "
-                     "below the explicit stability limit of the effects.");
+                     "Time step of the cell mechanics (and the grid of the "
+                     "output and coupling times); must be positive. See Time "
+                     "step control for steps above the explicit stability "
+                     "limit of the effects.");
+      scene.declare (
+        "Time step control",
+        "refuse",
+        Pattern::selection ({"refuse", "substep", "adaptive", "unchecked"}),
+        "",
+        "What cello does with the explicit stability limit of the named "
+        "effects (a Gershgorin bound of their stiffness over the node mass, "
+        "or over the drag for the overdamped integrator): refuse a Time step "
+        "above it, naming the allowed value; substep, splitting every step "
+        "into the fewest equal sub-steps below Stability fraction × limit; "
+        "or adaptive, choosing that number again at every step from the "
+        "current limit and from Maximum node displacement; unchecked runs "
+        "the given step whatever the limit, only to see what the limit "
+        "prevents (the stability suite's broken variants).");
+      scene.declare ("Stability fraction",
+                     "0.9",
+                     Pattern::real (1e-3, 1),
+                     "",
+                     "Sub-steps are at most this fraction of the stability "
+                     "limit.");
+      scene.declare ("Maximum node displacement",
+                     "0",
+                     Pattern::real (0),
+                     "µm",
+                     "adaptive only: sub-steps are also short enough that "
+                     "the fastest node of the last sub-step moves at most "
+                     "this far in one; 0: no such bound.");
+      scene.declare ("Step guards",
+                     "true",
+                     Pattern::boolean (),
+                     "",
+                     "Every step, check that positions, velocities, forces "
+                     "and field values are finite, that no facet has "
+                     "collapsed below 1e-6 of its rest area and no cell has "
+                     "turned inside out; stop the run in that step, naming "
+                     "cell and node, with the last good state in "
+                     "failure/. Turn off only to see what they prevent.");
       scene.declare ("Output interval",
                      "0.1",
                      Pattern::real (0),
@@ -292,12 +331,23 @@ namespace cello
     read_settings (const ParameterValues &values)
     {
       SceneSettings s;
-      const auto    scene = values.section ("Scene");
-      s.name              = scene.get ("Name");
-      s.description       = scene.get ("Description");
-      s.end_time          = scene.get_double ("End time");
-      s.time_step         = scene.get_double ("Time step");
-      s.output_interval   = scene.get_double ("Output interval");
+      const auto    scene  = values.section ("Scene");
+      s.name               = scene.get ("Name");
+      s.description        = scene.get ("Description");
+      s.end_time           = scene.get_double ("End time");
+      s.time_step          = scene.get_double ("Time step");
+      s.time_step_control  = scene.get ("Time step control") == "substep"
+                               ? TimeStepControl::substep
+                             : scene.get ("Time step control") == "adaptive"
+                               ? TimeStepControl::adaptive
+                             : scene.get ("Time step control") == "unchecked"
+                               ? TimeStepControl::unchecked
+                               : TimeStepControl::refuse;
+      s.stability_fraction = scene.get_double ("Stability fraction");
+      s.maximum_node_displacement =
+        scene.get_double ("Maximum node displacement");
+      s.step_guards     = scene.get_bool ("Step guards");
+      s.output_interval = scene.get_double ("Output interval");
       s.random_seed =
         static_cast<unsigned long> (scene.get_integer ("Random seed"));
       s.effect_names     = scene.get_list ("Effects");
@@ -380,6 +430,12 @@ namespace cello
                std::vector<std::string>       &notes)
   {
     std::vector<Assignment> assignments = read_prm_file (prm_file);
+    // An empty file is a truncated or a wrong one far more often than a
+    // wish for every default.
+    if (assignments.empty ())
+      throw InputError (
+        prm_file + ": no entries (an empty or truncated scene file); a scene "
+                   "sets at least its Scene/Effects, see doc/parameters.md");
     for (const auto &text : overrides)
       assignments.push_back (parse_override (text));
 
@@ -462,7 +518,8 @@ namespace cello
                            scene.settings.field_name + "'");
 
     const double limit = scene.stable_time_step ();
-    if (scene.settings.time_step > limit)
+    if (scene.settings.time_step > limit &&
+        scene.settings.time_step_control == TimeStepControl::refuse)
       {
         std::ostringstream allowed;
         allowed.precision (3);
@@ -472,7 +529,8 @@ namespace cello
                              allowed.str () +
                              " s of the named effects with this integrator; "
                              "set Scene/Time step <= " +
-                             allowed.str ());
+                             allowed.str () +
+                             ", or Scene/Time step control = substep");
       }
     return scene;
   }

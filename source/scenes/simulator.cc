@@ -3,6 +3,7 @@
 #include <cello/base/version.h>
 #include <cello/output/atomic_file.h>
 #include <cello/output/progress_line.h>
+#include <cello/output/vtk_output.h>
 #include <cello/scenes/simulator.h>
 
 #include <nlohmann/json.hpp>
@@ -66,6 +67,7 @@ namespace cello
     , integration_part (timings.part ("integration"))
     , constraints_part (timings.part ("constraints"))
     , output_part (timings.part ("output"))
+    , guard (scene.population)
   {
     for (const auto &effect : scene.effects)
       force_parts.push_back (timings.part ("forces/" + effect->name));
@@ -108,6 +110,10 @@ namespace cello
         ScopedTimer timer (timings, force_parts[e]);
         scene.effects[e]->add_forces (p, context);
       }
+    // The forces are checked before anything moves by them, so that a
+    // non-finite force is reported as such, not as its consequences.
+    if (scene.settings.step_guards)
+      guard_forces (context);
     {
       ScopedTimer timer (timings, integration_part);
       scene.integrator->advance (p, context.dt, scene.settings.drag);
@@ -144,8 +150,11 @@ namespace cello
             message << "step " << context.step << " (t = " << context.time
                     << " s): the constraints did not converge in " << iteration
                     << " iterations (residual " << residual << " of '"
-                    << worst->name << "', tolerance "
-                    << scene.settings.constraint_tolerance
+                    << worst->name << "'"
+                    << (worst->worst_place ().empty ()
+                          ? std::string ()
+                          : " at " + worst->worst_place ())
+                    << ", tolerance " << scene.settings.constraint_tolerance
                     << "); shorten Scene/Time step or raise "
                        "Constraints/Maximum iterations";
             throw RunError (message.str ());
@@ -158,7 +167,136 @@ namespace cello
       }
     for (auto &effect : scene.effects)
       effect->after_step (p, context);
-    check_finite (context);
+    if (scene.settings.step_guards)
+      guard_step (context);
+  }
+
+
+  // Scene/Time step control: the step is cut into the fewest equal
+  // sub-steps below Stability fraction × the stability limit (computed
+  // once for substep, at every step for adaptive, where the fastest node
+  // of the last sub-step also bounds them through Maximum node
+  // displacement). The output and coupling times stay on the grid of
+  // Scene/Time step.
+  void
+  Simulator::advance_cells (const StepContext &context)
+  {
+    const SceneSettings &s = scene.settings;
+    unsigned long        m = 1;
+    if (s.time_step_control == TimeStepControl::substep ||
+        s.time_step_control == TimeStepControl::adaptive)
+      {
+        if (s.time_step_control == TimeStepControl::adaptive ||
+            stability_limit == 0)
+          stability_limit = scene.stable_time_step ();
+        m = static_cast<unsigned long> (std::ceil (
+          context.dt / (s.stability_fraction * stability_limit) - 1e-12));
+        if (s.time_step_control == TimeStepControl::adaptive &&
+            s.maximum_node_displacement > 0)
+          {
+            double fastest = 0;
+            for (const Vec3 &v : scene.population.velocities)
+              fastest = std::max (fastest, v.squaredNorm ());
+            m = std::max<unsigned long> (m,
+                                         static_cast<unsigned long> (std::ceil (
+                                           std::sqrt (fastest) * context.dt /
+                                             s.maximum_node_displacement -
+                                           1e-12)));
+          }
+        m = std::max<unsigned long> (m, 1);
+        if (m > maximum_substeps_allowed)
+          {
+            std::ostringstream message;
+            message << "step " << context.step << " (t = " << context.time
+                    << " s) would need " << m << " sub-steps (stability limit "
+                    << stability_limit
+                    << " s); the forces are too stiff for Scene/Time step = "
+                    << context.dt;
+            throw RunError (message.str ());
+          }
+      }
+    StepContext sub = context;
+    sub.dt          = context.dt / double (m);
+    for (unsigned long j = 0; j < m; ++j)
+      {
+        sub.time = context.time + double (j) * sub.dt;
+        step_cells (sub);
+      }
+    ++n_cell_steps;
+    substeps_total += m;
+    substeps_largest = std::max (substeps_largest, m);
+  }
+
+
+  void
+  Simulator::guard_forces (const StepContext &context) const
+  {
+    const std::string problem =
+      guard.check_forces (scene.population, field_sample.values);
+    if (problem.empty ())
+      return;
+    std::ostringstream message;
+    message << "step " << context.step << " (t = " << context.time
+            << " s): " << problem;
+    throw RunError (message.str ());
+  }
+
+
+  void
+  Simulator::guard_step (const StepContext &context)
+  {
+    const std::string problem =
+      guard.check (scene.population, field_sample.values);
+    if (problem.empty ())
+      {
+        guard.remember (scene.population,
+                        context.step,
+                        context.time + context.dt);
+        return;
+      }
+    std::ostringstream message;
+    message << "step " << context.step << " (t = " << context.time
+            << " s): " << problem
+            << "; shorten Scene/Time step or set Scene/Time step control = "
+               "substep";
+    throw RunError (message.str ());
+  }
+
+
+  // The last state that passed the guard, as cells (VTK) and as numbers,
+  // the failed state beside it, and the field's state: enough to look at
+  // and to restart from.
+  std::string
+  Simulator::write_failure_dump ()
+  {
+    namespace fs           = std::filesystem;
+    const std::string dump = directory + "/failure";
+    Population       &p    = scene.population;
+    if (is_output_rank ())
+      {
+        std::error_code error;
+        fs::create_directories (dump, error);
+        write_cells_vtp (p, dump + "/cells_failed.vtp");
+        std::swap (p.positions, guard.good_positions);
+        std::swap (p.velocities, guard.good_velocities);
+        write_cells_vtp (p, dump + "/cells_last_good.vtp");
+        std::ostringstream csv;
+        csv.precision (17);
+        csv << "# step " << guard.good_step << ", t = " << guard.good_time
+            << " s\ncell,node,x,y,z,vx,vy,vz\n";
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+            csv << c << ',' << i - p.first_node[c] << ',' << p.positions[i][0]
+                << ',' << p.positions[i][1] << ',' << p.positions[i][2] << ','
+                << p.velocities[i][0] << ',' << p.velocities[i][1] << ','
+                << p.velocities[i][2] << '\n';
+        write_file_atomically (dump + "/state_last_good.csv", csv.str ());
+        std::swap (p.positions, guard.good_positions);
+        std::swap (p.velocities, guard.good_velocities);
+      }
+    mpi_barrier ();
+    scene.field->save (dump + "/field");
+    return dump + "/";
   }
 
 
@@ -244,30 +382,6 @@ namespace cello
   }
 
 
-  void
-  Simulator::check_finite (const StepContext &context) const
-  {
-    const Population &p   = scene.population;
-    bool              bad = false;
-    for (unsigned int i = 0; i < p.n_nodes (); ++i)
-      bad =
-        bad || !p.positions[i].allFinite () || !p.velocities[i].allFinite ();
-    if (!bad)
-      return;
-    for (unsigned int c = 0; c < p.n_cells (); ++c)
-      for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
-        if (!p.positions[i].allFinite () || !p.velocities[i].allFinite ())
-          {
-            std::ostringstream message;
-            message << "step " << context.step << " (t = " << context.time
-                    << " s): node " << i - p.first_node[c] << " of cell " << c
-                    << " has a non-finite position or velocity; the time step "
-                       "is probably too long for the forces";
-            throw RunError (message.str ());
-          }
-  }
-
-
   Observables
   Simulator::observe () const
   {
@@ -323,6 +437,15 @@ namespace cello
     for (const unsigned int i : apical_node)
       apical += p.positions[i][2];
     o.emplace_back ("apical_node_z", apical / n_cells);
+    if (scene.settings.time_step_control == TimeStepControl::substep ||
+        scene.settings.time_step_control == TimeStepControl::adaptive)
+      {
+        o.emplace_back ("substeps_per_step",
+                        n_cell_steps > 0
+                          ? double (substeps_total) / double (n_cell_steps)
+                          : 0.0);
+        o.emplace_back ("substeps_largest", double (substeps_largest));
+      }
     if (!constraints.empty ())
       o.emplace_back ("constraint_passes_per_step",
                       constrained_steps > 0 ? double (constraint_passes) /
@@ -470,6 +593,7 @@ namespace cello
     double next_output = s.output_interval;
     double time        = 0;
     sample_field ();
+    guard.remember (scene.population, 0, 0);
     write_output (0, 0);
 
     ProgressLine  progress (show_progress, s.end_time);
@@ -501,7 +625,7 @@ namespace cello
               }
             if (fresh || s.sample_every_cell_step)
               sample_field ();
-            step_cells (context);
+            advance_cells (context);
             time = (step == n_steps) ? s.end_time : step * dt;
 
             const bool last = (step == n_steps);
@@ -517,15 +641,22 @@ namespace cello
       }
     catch (const RunError &e)
       {
+        // Whatever stopped the step (a guard, a constraint, a contact),
+        // the state that last passed the guard goes to failure/.
+        std::string message = e.what ();
+        if (write_files)
+          message += "; the last good state (step " +
+                     std::to_string (guard.good_step) + ") is in " +
+                     write_failure_dump ();
         progress.finish ();
         write_summary ("failed",
-                       e.what (),
+                       message,
                        step,
                        time,
                        std::chrono::duration<double> (Timings::Clock::now () -
                                                       start)
                          .count ());
-        throw;
+        throw RunError (message);
       }
     progress.finish ();
     if (s.field_samples > 0)

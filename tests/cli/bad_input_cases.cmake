@@ -64,3 +64,18 @@ cello_bad_input(broken_substrate_mesh
 cello_bad_input(threads_out_of_range
   "--threads 0: expected a whole number from 1 to 1024"
   --threads 0 ${CMAKE_SOURCE_DIR}/prms/demo.prm)
+# Files that are no files, and files too large: refused before reading,
+# never read without end (/dev/zero has no end of line).
+cello_bad_input(device_as_scene
+  "cannot open parameter file '/dev/zero': not a regular file"
+  /dev/zero)
+cello_bad_input(directory_as_scene
+  "cannot open parameter file '${BAD}': it is a directory"
+  ${BAD})
+execute_process(COMMAND truncate -s 17M ${CMAKE_CURRENT_BINARY_DIR}/huge.prm)
+cello_bad_input(huge_scene
+  "huge.prm': too large for a parameter file"
+  ${CMAKE_CURRENT_BINARY_DIR}/huge.prm)
+cello_bad_input(empty_scene
+  "empty.prm: no entries (an empty or truncated scene file)"
+  ${BAD}/empty.prm)

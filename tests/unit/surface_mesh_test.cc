@@ -151,7 +151,60 @@ TEST (MeshIo, ReadsAnOffFileAndRefusesBrokenOnes)
              std::string::npos);
   const std::string garbage = testing::TempDir () + "garbage.off";
   std::ofstream (garbage) << "OFF\n4 4 0\n0 0 zero\n";
-  EXPECT_NE (read_error (garbage).find ("cannot read mesh"), std::string::npos);
+  EXPECT_NE (read_error (garbage).find (
+               "garbage.off:3: 'zero' is not a finite coordinate"),
+             std::string::npos);
+}
+
+// What the mesh fuzzer found (tests/fuzz/regressions/mesh), and the other
+// shapes of broken file: each a located one-line InputError, never a crash.
+TEST (MeshIo, BrokenFilesOfEveryFormatGiveALocatedError)
+{
+  const std::string dir = testing::TempDir ();
+  const auto error_of = [&] (const std::string &name, const std::string &text) {
+    std::ofstream (dir + name, std::ios::binary) << text;
+    return read_error (dir + name);
+  };
+  const std::string tetra_ply_tail =
+    "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+    "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
+  const std::pair<std::string, std::string> cases[][2] = {
+    {{"real_index.off",
+      "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 6.7e25\n"},
+     {"real_index.off:7: '6.7e25' is not a whole number", ""}},
+    {{"huge_count.off", "OFF\n999999999999 1 0\n"},
+     {"huge_count.off:2: expected 'vertices facets [edges]'", ""}},
+    {{"truncated.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n"},
+     {"truncated.off:4: the file ends after 2 of 4 vertices", ""}},
+    {{"empty.off", ""}, {"empty.off:0: not an OFF file", ""}},
+    {{"binary.obj", std::string ("v 0 0 0\n\0\x01\x02", 11)},
+     {"binary.obj:2: not a text file", ""}},
+    {{"far_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+     {"far_index.obj:4: vertex index 4 is not among the 3 vertices", ""}},
+    {{"property_first.ply",
+      "ply\nformat ascii 1.0lement face 3\nproperty list uchar int "
+      "vertex_indices\nend_header\n"},
+     {"property_first.ply:3: a property before any element", ""}},
+    {{"integer_z.ply",
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty "
+      "float y\nproperty uchar z\n" +
+        tetra_ply_tail},
+     {"integer_z.ply:6: vertex property 'uchar z'", ""}}};
+  for (const auto &c : cases)
+    EXPECT_NE (error_of (c[0].first, c[0].second).find (c[1].first),
+               std::string::npos)
+      << c[0].first << ": " << error_of (c[0].first, c[0].second);
+  // The good forms still read: OBJ with relative (negative) indices and
+  // i/t/n triplets, PLY with the header cello accepts.
+  std::ofstream (dir + "tetra.obj")
+    << "# a tetrahedron\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+       "f 1/1/1 3/1/1 2/1/1\nf -4 -3 -1\nf 2//1 3//1 4//1\nf 1 4 3\n";
+  EXPECT_NEAR (read_surface_mesh (dir + "tetra.obj").volume (), 1.0 / 6, 1e-15);
+  std::ofstream (dir + "tetra.ply")
+    << "ply\nformat ascii 1.0\ncomment cello\nelement vertex 4\nproperty "
+       "float x\nproperty float y\nproperty float z\n"
+    << tetra_ply_tail;
+  EXPECT_NEAR (read_surface_mesh (dir + "tetra.ply").volume (), 1.0 / 6, 1e-15);
 }
 
 TEST (MeshIo, RefusesSelfIntersectingAndDisconnectedSurfaces)

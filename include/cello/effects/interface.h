@@ -92,6 +92,17 @@ namespace cello
       return 0;
     }
 
+    /**
+     * For a constraint: where its last impose() found the largest
+     * violation ("cell 3, …"), for the message of a non-convergent step;
+     * empty if it cannot say.
+     */
+    virtual std::string
+    worst_place () const
+    {
+      return "";
+    }
+
     /// After the step is complete (links, aggregates, random directions).
     virtual void
     after_step (Population &, const StepContext &)

@@ -18,16 +18,29 @@
 
 namespace cello
 {
+  /// Scene/Time step control.
+  enum class TimeStepControl
+  {
+    refuse,
+    substep,
+    adaptive,
+    unchecked
+  };
+
   /// The plain settings of the Scene, Medium, Constraints and Output
   /// sections.
   struct SceneSettings
   {
     std::string              name;
     std::string              description;
-    double                   end_time        = 0;
-    double                   time_step       = 0;
-    double                   output_interval = 0;
-    unsigned long            random_seed     = 0;
+    double                   end_time           = 0;
+    double                   time_step          = 0;
+    double                   output_interval    = 0;
+    TimeStepControl          time_step_control  = TimeStepControl::refuse;
+    double                   stability_fraction = 0.9;
+    double                   maximum_node_displacement = 0;
+    bool                     step_guards               = true;
+    unsigned long            random_seed               = 0;
     std::vector<std::string> effect_names;
     std::string              integrator_name;
     std::string              field_name;

@@ -12,6 +12,7 @@
 #include <cello/output/statistics_table.h>
 #include <cello/output/vtk_output.h>
 #include <cello/scenes/scene.h>
+#include <cello/scenes/step_guard.h>
 
 #include <string>
 #include <vector>
@@ -68,8 +69,18 @@ namespace cello
                    unsigned long      steps,
                    double             time,
                    double             wall_seconds) const;
+    /// One step of Scene/Time step, in sub-steps as Time step control says.
     void
-    check_finite (const StepContext &context) const;
+    advance_cells (const StepContext &context);
+    /// Stops the run (RunError) if a force or a field value is not finite.
+    void
+    guard_forces (const StepContext &context) const;
+    /// Stops the run (RunError) if the step left a bad state.
+    void
+    guard_step (const StepContext &context);
+    /// Writes DIR/failure/ and returns its path.
+    std::string
+    write_failure_dump ();
     /// The field at the current node positions, into field_sample.
     void
     sample_field ();
@@ -106,6 +117,10 @@ namespace cello
     unsigned int             n_outputs = 0;
     /// Passes over the constraints, and steps that had constraints.
     unsigned long constraint_passes = 0, constrained_steps = 0;
+    StepGuard     guard;
+    double        stability_limit = 0; ///< s; 0 until first computed
+    unsigned long substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
+    static constexpr unsigned long maximum_substeps_allowed = 1000000;
   };
 } // namespace cello
 

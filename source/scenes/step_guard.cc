@@ -1,0 +1,145 @@
+#include <cello/scenes/step_guard.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace cello
+{
+  namespace
+  {
+    Vec3
+    doubled_area_vector (const Vec3 *x, const Facet &f)
+    {
+      return (x[f[1]] - x[f[0]]).cross (x[f[2]] - x[f[0]]);
+    }
+  } // namespace
+
+
+  StepGuard::StepGuard (const Population &population)
+  {
+    const double ratio2 = collapsed_area_ratio * collapsed_area_ratio;
+    for (const SurfaceMesh &shape : population.shapes)
+      {
+        std::vector<double> threshold;
+        for (const Facet &f : shape.facets)
+          threshold.push_back (
+            ratio2 *
+            doubled_area_vector (shape.vertices.data (), f).squaredNorm ());
+        collapse_threshold.push_back (std::move (threshold));
+      }
+  }
+
+
+  void
+  StepGuard::remember (const Population   &population,
+                       const unsigned long step,
+                       const double        time)
+  {
+    good_positions  = population.positions;
+    good_velocities = population.velocities;
+    good_step       = step;
+    good_time       = time;
+  }
+
+
+  std::string
+  StepGuard::check_forces (const Population          &p,
+                           const std::vector<double> &field_values) const
+  {
+    double sum = 0;
+    for (unsigned int i = 0; i < p.n_nodes (); ++i)
+      sum += p.forces[i].sum ();
+    for (const double c : field_values)
+      sum += c;
+    return std::isfinite (sum) ? std::string () : describe (p, field_values);
+  }
+
+
+  std::string
+  StepGuard::check (const Population          &p,
+                    const std::vector<double> &field_values) const
+  {
+    // Sums of finite numbers are finite: one reduction per array, no
+    // branch per node.
+    double sum = 0;
+    for (unsigned int i = 0; i < p.n_nodes (); ++i)
+      sum +=
+        p.positions[i].sum () + p.velocities[i].sum () + p.forces[i].sum ();
+    for (const double c : field_values)
+      sum += c;
+    // Overflow of the sum itself would only make the guard look closer.
+    bool ok = std::isfinite (sum);
+    for (unsigned int c = 0; ok && c < p.n_cells (); ++c)
+      {
+        const Vec3                *x         = &p.positions[p.first_node[c]];
+        const std::vector<Facet>  &facets    = p.facets_of (c);
+        const std::vector<double> &threshold = collapse_threshold[p.shape[c]];
+        double                     volume6   = 0;
+        bool                       large     = true;
+        for (std::size_t f = 0; f < facets.size (); ++f)
+          {
+            const Vec3 n = doubled_area_vector (x, facets[f]);
+            large        = large && n.squaredNorm () > threshold[f];
+            volume6 += x[facets[f][0]].dot (n);
+          }
+        ok = large && volume6 > 0;
+      }
+    return ok ? std::string () : describe (p, field_values);
+  }
+
+
+  std::string
+  StepGuard::describe (const Population          &p,
+                       const std::vector<double> &field_values) const
+  {
+    std::ostringstream message;
+    message.precision (3);
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+        {
+          const char *what =
+            !p.forces[i].allFinite ()       ? "force"
+            : !p.positions[i].allFinite ()  ? "position"
+            : !p.velocities[i].allFinite () ? "velocity"
+            : (i < field_values.size () && !std::isfinite (field_values[i]))
+              ? "field value"
+              : nullptr;
+          if (what != nullptr)
+            {
+              message << "node " << i - p.first_node[c] << " of cell " << c
+                      << " has a non-finite " << what;
+              return message.str ();
+            }
+        }
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      {
+        const Vec3               *x      = &p.positions[p.first_node[c]];
+        const std::vector<Facet> &facets = p.facets_of (c);
+        double                    volume = 0;
+        for (std::size_t f = 0; f < facets.size (); ++f)
+          {
+            const Vec3   n = doubled_area_vector (x, facets[f]);
+            const double ratio =
+              std::sqrt (n.squaredNorm () / collapse_threshold[p.shape[c]][f]) *
+              collapsed_area_ratio;
+            if (!(n.squaredNorm () > collapse_threshold[p.shape[c]][f]))
+              {
+                message << "facet " << f << " (nodes " << facets[f][0] << ", "
+                        << facets[f][1] << ", " << facets[f][2] << ") of cell "
+                        << c << " has collapsed to " << ratio
+                        << " of its rest area (limit " << collapsed_area_ratio
+                        << ")";
+                return message.str ();
+              }
+            volume += x[facets[f][0]].dot (n) / 6;
+          }
+        if (!(volume > 0))
+          {
+            message << "cell " << c << " has turned inside out (volume "
+                    << volume << " µm³)";
+            return message.str ();
+          }
+      }
+    return "a non-finite value that no node shows (the sum overflowed)";
+  }
+} // namespace cello
