@@ -57,7 +57,9 @@ namespace
     std::vector<std::string> notes;
     cello::Scene             scene =
       cello::Scene::load (write_scene (state.range (0), state.range (1)),
-                          {"Output/VTK=false"},
+                          {"Output/VTK=false",
+                           std::string ("Scene/Step guards=") +
+                             (state.range (3) ? "true" : "false")},
                           notes);
     cello::RunOptions options;
     options.output_directory = "/tmp/cello-bench-population-output";
@@ -75,10 +77,16 @@ namespace
     state.SetItemsProcessed (state.iterations () * scene.population.n_nodes ());
     state.counters["cells"] = scene.population.n_cells ();
     state.SetLabel (std::string (state.range (1) ? "packed" : "scattered") +
-                    ", " + std::to_string (state.range (2)) + " thread(s)");
+                    ", " + std::to_string (state.range (2)) + " thread(s)" +
+                    (state.range (3) ? "" : ", no step guards"));
   }
+  // Arguments: cells, packed, threads, step guards (Scene/Step guards).
   BENCHMARK (population_step)
-    ->ArgsProduct ({{100, 1000, 10000}, {0, 1}, {1, 2}})
+    ->ArgsProduct ({{100, 1000, 10000}, {0, 1}, {1, 2}, {1}})
+    ->Unit (benchmark::kMillisecond);
+  // What the guards cost: the same step with them off.
+  BENCHMARK (population_step)
+    ->ArgsProduct ({{10000}, {0, 1}, {1}, {0}})
     ->Unit (benchmark::kMillisecond);
 } // namespace
 

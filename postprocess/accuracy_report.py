@@ -1,6 +1,7 @@
 """doc/accuracy.md from the results of postprocess/study.py: one section per
 study (its description, figure, table, observed orders and, where the
 study names a tolerance, the recommended setting and what it saves)."""
+import json
 import os
 import shutil
 
@@ -10,9 +11,30 @@ COMMAND = ("/usr/bin/python3 postprocess/study.py --doc doc "
            "prms/studies/*.prm")
 
 
+def setting(curve, knob_name, value):
+    """'curve, Knob = value', or 'Knob = value' for a study of one curve."""
+    return (f"{curve}, " if curve else "") + f"{knob_name} = {value}"
+
+
+def saving(result):
+    """How many times the dearest run costs the recommended one, in wall
+    time, or in the study's own cost where wall time is mostly noise."""
+    best, most = result["cheapest within tolerance"], result["most expensive run"]
+    if result.get("cost", "wall time") == "wall time":
+        return f"{most['wall time'] / best['wall time']:.1f}×"
+    return f"{most['cost'] / best['cost']:.1f}× ({result['cost']})"
+
+
 def table(header, rows):
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in rows])
+
+
+def per_simulated_minute(row):
+    """Wall time per simulated minute, from the run's summary.json."""
+    with open(os.path.join(row["output"], "summary.json")) as f:
+        simulated = json.load(f)["simulated time"]
+    return f"{60 * row['wall time'] / simulated:.3g}" if simulated > 0 else "—"
 
 
 def constraint_share(row):
@@ -24,6 +46,11 @@ def constraint_share(row):
 def shipped(study, curves):
     """The row of the study that the shipped scene runs, if it has one."""
     label, _, value = study["Shipped setting"].rpartition(":")
+    if study["Curves are"] == "cases":
+        # The shipped knob value, at the curve where its error is largest.
+        runs = [r for points in curves.values() for r in points
+                if r["knob"] == value.strip()]
+        return max(runs, key=lambda r: r["error"]) if runs else None
     for row in curves.get(label.strip(), []):
         if row["knob"] == value.strip():
             return row
@@ -44,9 +71,9 @@ def section(study, curves, result, figure, doc):
         for p, q in zip(points, orders):
             rows.append((label or "—", p["knob"], f"{p['error']:.3e}",
                          "—" if q is None else f"{q:.2f}", f"{p['wall time']:.3f}",
-                         constraint_share(p)))
+                         per_simulated_minute(p), constraint_share(p)))
     text += [table(["curve", study["Knob"], "error", "order", "wall time [s]",
-                    "constraint share"], rows), ""]
+                    "per simulated minute [s]", "constraint share"], rows), ""]
     fitted = [f"{label or 'run'} {c['fitted order']:.2f}"
               for label, c in result["curves"].items() if c["fitted order"] is not None]
     if fitted:
@@ -62,16 +89,16 @@ def section(study, curves, result, figure, doc):
         else:
             most = result["most expensive run"]
             text += [f"**Recommended** at an error of at most {result['tolerance']:g}: "
-                     f"{best['curve']}, {study['Knob']} = {best['knob']} "
+                     f"{setting(best['curve'], study['Knob'], best['knob'])} "
                      f"(error {best['error']:.2e}, {best['wall time']:.3f} s). The dearest "
-                     f"run of the study ({most['curve']}, {most['knob']}: error "
-                     f"{most['error']:.2e}) takes {most['wall time']:.3f} s, "
-                     f"{most['wall time'] / best['wall time']:.1f} times as long."]
+                     f"run of the study ({setting(most['curve'], study['Knob'], most['knob'])}: "
+                     f"error {most['error']:.2e}) takes {most['wall time']:.3f} s; "
+                     f"it costs {saving(result)} the recommended run."]
             ship = shipped(study, curves)
             if ship is not None:
-                text += [f"The shipped `prms/{study['Shipped scene']}` runs {ship['curve']}, "
-                         f"{study['Knob']} = {ship['knob']}: error {ship['error']:.2e} in "
-                         f"{ship['wall time']:.3f} s."]
+                text += [f"The shipped `prms/{study['Shipped scene']}` runs "
+                         f"{setting(ship['curve'], study['Knob'], ship['knob'])}: error "
+                         f"{ship['error']:.2e} in {ship['wall time']:.3f} s."]
             text += [""]
     return text
 
@@ -106,11 +133,12 @@ def recommendations(done):
         ship = shipped(study, curves)
         rows.append((f"`{study['Shipped scene']}`", f"{study['name']}",
                      f"{result['tolerance']:g}",
-                     f"{best['curve']}, {best['knob']}", f"{best['wall time']:.3f}",
-                     f"{most['wall time']:.3f}",
-                     f"{most['wall time'] / best['wall time']:.1f}×",
-                     "—" if ship is None else f"{ship['curve']}, {ship['knob']} "
-                                              f"({ship['error']:.1e})"))
+                     setting(best["curve"], study["Knob"], best["knob"]),
+                     f"{best['wall time']:.3f}", f"{most['wall time']:.3f}",
+                     saving(result),
+                     "—" if ship is None else
+                     setting(ship["curve"], study["Knob"], ship["knob"]) +
+                     f" ({ship['error']:.1e})"))
     if not rows:
         return []
     return ["## Recommended settings of the shipped scenes", "",

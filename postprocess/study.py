@@ -30,6 +30,9 @@ Error measures (Error):
                     field_samples.csv (Output/Field samples)
   node positions    RMS distance of the final node positions [µm], from
                     the last cells .vtp
+  node positions median
+                    the median over cells of each cell's largest node
+                    distance [µm]
 """
 import argparse
 import csv
@@ -51,7 +54,7 @@ ENTRIES = {
     "Knob size": "value", "Knob label": "", "Error": None,
     "Error label": "", "Reference settings": "", "Expected orders": "",
     "Order tolerance": "0.25", "Tolerance": "", "Shipped scene": "",
-    "Shipped setting": "", "Cost": "wall time",
+    "Shipped setting": "", "Cost": "wall time", "Curves are": "methods",
 }
 QUICK_ENTRIES = {"Knob values", "Reference settings", "Settings", "Curves"}
 
@@ -109,13 +112,19 @@ def settings_list(text):
 
 
 def parse_curves(text):
-    """[(label, [settings])]: 'label: A=1; B=2 | label2: ...'."""
+    """[(label, [settings], [reference settings])]: 'label: A=1; B=2 |
+    label2: ...'; a setting written 'reference A=1' applies to that
+    curve's reference run only (after Reference settings)."""
     if not text.strip():
-        return [("", [])]
+        return [("", [], [])]
     curves = []
     for part in text.split("|"):
         label, _, rest = part.partition(":")
-        curves.append((label.strip(), settings_list(rest)))
+        settings = settings_list(rest)
+        own = [x for x in settings if not x.startswith("reference ")]
+        reference = [x[len("reference "):].strip() for x in settings
+                     if x.startswith("reference ")]
+        curves.append((label.strip(), own, reference))
     return curves
 
 
@@ -140,15 +149,37 @@ def step_size(rule, value):
 
 
 class Runner:
-    def __init__(self, cello, work):
+    def __init__(self, cello, work, reuse=False):
         self.cello, self.work, self.done = cello, work, {}
+        # --reuse: runs of an earlier call with the same final settings
+        # (settings.json beside their summary.json) are taken as they are.
+        self.earlier = {}
+        if reuse and os.path.isdir(work):
+            for name in sorted(os.listdir(work)):
+                path = os.path.join(work, name, "settings.json")
+                if os.path.exists(path) and os.path.exists(
+                        os.path.join(work, name, "summary.json")):
+                    saved = json.load(open(path))
+                    self.earlier[(saved["scene"], tuple(map(tuple, saved["final"])))] = \
+                        os.path.join(work, name)
 
     def run(self, scene, settings):
         """Runs cello once per distinct settings list; returns the result."""
-        key = (scene, tuple(settings))
+        # Runs with the same final value of every entry are the same run.
+        final = {}
+        for s in settings:
+            entry, _, value = s.partition("=")
+            final.pop(entry.strip(), None)
+            final[entry.strip()] = value.strip()
+        key = (scene, tuple(sorted(final.items())))
         if key in self.done:
             return self.done[key]
-        out = os.path.join(self.work, f"run_{len(self.done):03d}")
+        if key in self.earlier:
+            out = self.earlier[key]
+            summary = json.load(open(os.path.join(out, "summary.json")))
+            self.done[key] = {"output": out, "summary": summary, "settings": settings}
+            return self.done[key]
+        out = os.path.join(self.work, f"run_{len(self.done) + len(self.earlier):03d}")
         command = [self.cello, scene, "--quiet", "--output", out]
         for s in settings:
             command += ["--set", s]
@@ -162,6 +193,8 @@ class Runner:
             raise StudyError("run failed: " + " ".join(f"'{c}'" for c in command) +
                              "\n" + result.stderr.strip())
         summary = json.load(open(os.path.join(out, "summary.json")))
+        write_json(os.path.join(out, "settings.json"),
+                   {"scene": scene, "final": [list(k) for k in key[1]]})
         self.done[key] = {"output": out, "summary": summary, "settings": settings}
         return self.done[key]
 
@@ -218,10 +251,32 @@ def measure(kind, run, reference):
         a, b = final_positions(run["output"]), final_positions(reference["output"])
         if len(a) != len(b):
             raise StudyError("node counts differ between a run and its reference")
-        return math.sqrt(sum((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 + (p[2] - q[2]) ** 2
-                             for p, q in zip(a, b)) / len(a))
+        distances = [math.dist(p, q) for p, q in zip(a, b)]
+        if name == "positions median":
+            # The median over cells of each cell's largest node distance:
+            # robust to the few cells whose nodes cross an element edge of
+            # a C0 field at a slightly different time.
+            cells = series_cells(run["output"], len(distances))
+            largest = sorted(max(distances[i] for i in nodes) for nodes in cells)
+            return largest[len(largest) // 2]
+        return math.sqrt(sum(d * d for d in distances) / len(distances))
     raise StudyError(f"unknown Error '{kind}': use observable NAME, final NAME, "
-                     "series COLUMN, field samples or node positions")
+                     "series COLUMN, field samples, node positions or node "
+                     "positions median")
+
+
+def series_cells(output, n_nodes):
+    """The node indices of each cell of the last .vtp (its cell_id data)."""
+    series = read_pvd(os.path.join(output, "cells.pvd"))
+    points, triangles, facet_data = read_vtp(series[-1][1])
+    cell_of = [None] * n_nodes
+    for triangle, cell in zip(triangles, facet_data["cell_id"]):
+        for i in triangle:
+            cell_of[i] = int(cell)
+    cells = {}
+    for i, c in enumerate(cell_of):
+        cells.setdefault(c, []).append(i)
+    return list(cells.values())
 
 
 def fitted_order(points):
@@ -248,12 +303,12 @@ def validate_study(path, args):
     for variant in (study, dict(study, **quick)):
         base = settings_list(variant["Settings"])
         values = [v.strip() for v in variant["Knob values"].split("|")]
-        for label, curve in parse_curves(variant["Curves"]):
+        for label, curve, own_reference in parse_curves(variant["Curves"]):
             # The coarsest knob value: the checks are the same for all, and
             # a --check of the finest would build its whole mesh.
             runs = [[f"{study['Knob']}={study['Knob template'].format(values[0])}"]]
-            if variant["Reference settings"]:
-                runs.append(settings_list(variant["Reference settings"]))
+            if variant["Reference settings"] or own_reference:
+                runs.append(settings_list(variant["Reference settings"]) + own_reference)
             for extra in runs:
                 command = [args.cello, "--check", "--quiet", scene]
                 for s in base + curve + extra:
@@ -275,10 +330,10 @@ def run_study(path, args):
     if not os.path.exists(scene):
         raise StudyError(f"{path}: Base scene '{study['Base scene']}' not found ({scene})")
     work = os.path.join(args.output, name + ("-quick" if args.quick else ""))
-    if os.path.isdir(work):
+    if os.path.isdir(work) and not args.reuse:
         shutil.rmtree(work)
-    os.makedirs(work)
-    runner = Runner(args.cello, work)
+    os.makedirs(work, exist_ok=True)
+    runner = Runner(args.cello, work, args.reuse)
     base = settings_list(study["Settings"])
     reference_settings = settings_list(study["Reference settings"])
     values = [v.strip() for v in study["Knob values"].split("|")]
@@ -286,10 +341,10 @@ def run_study(path, args):
         raise StudyError(f"{path}: Knob size must be value, 2^-value or 1/value")
 
     rows, curves, refused = [], {}, []
-    for label, curve in parse_curves(study["Curves"]):
+    for label, curve, own_reference in parse_curves(study["Curves"]):
         reference = None
-        if reference_settings:
-            reference = runner.run(scene, base + curve + reference_settings)
+        if reference_settings or own_reference:
+            reference = runner.run(scene, base + curve + reference_settings + own_reference)
         for value in values:
             knob = f"{study['Knob']}={study['Knob template'].format(value)}"
             result = runner.run(scene, base + curve + [knob])
@@ -322,17 +377,35 @@ def run_study(path, args):
         result["curves"][label] = {
             "fitted order": fitted_order([(p["step size"], p["error"]) for p in points]),
             "pairwise orders": pairs}
+    if study["Curves are"] not in ("methods", "cases"):
+        raise StudyError(f"{path}: Curves are must be 'methods' (pick the cheapest "
+                         "run of any curve) or 'cases' (one knob value for all)")
     if study["Tolerance"]:
         tolerance = float(study["Tolerance"])
+        cost = cost_key(study)
         within = [r for r in rows if r["error"] <= tolerance]
-        finest = max(rows, key=lambda r: r["wall time"])
+        finest = max(rows, key=lambda r: (r[cost], r["wall time"]))
         result["tolerance"] = tolerance
+        if study["Curves are"] == "cases":
+            # Curves are problems (loads, say), not methods: a knob value
+            # qualifies only if every curve is within the tolerance there,
+            # and it costs what its dearest curve costs.
+            within = []
+            for value in values:
+                runs = [r for r in rows if r["knob"] == value]
+                if runs and len(runs) == len(curves) and \
+                        all(r["error"] <= tolerance for r in runs):
+                    worst = max(runs, key=lambda r: (r[cost], r["wall time"]))
+                    within.append(dict(worst, curve="every curve"))
+            finest = dict(finest, curve="every curve")
         if within:
-            best = min(within, key=lambda r: r["wall time"])
-            result["cheapest within tolerance"] = {k: best[k] for k in
-                                                   ("curve", "knob", "error", "wall time")}
-            result["most expensive run"] = {k: finest[k] for k in
-                                            ("curve", "knob", "error", "wall time")}
+            best = min(within, key=lambda r: (r[cost], r["wall time"]))
+            keys = ("curve", "knob", "error", "wall time")
+            result["cheapest within tolerance"] = dict({k: best[k] for k in keys},
+                                                       cost=best[cost])
+            result["most expensive run"] = dict({k: finest[k] for k in keys},
+                                                cost=finest[cost])
+            result["cost"] = study["Cost"]
 
     keys = list(rows[0].keys())
     for r in rows:
@@ -416,6 +489,8 @@ def main():
                         os.path.join(HERE, "..", "build", "cello"))
     parser.add_argument("--output", default=os.path.join(HERE, "..", "output", "studies"))
     parser.add_argument("--doc")
+    parser.add_argument("--reuse", action="store_true",
+                        help="take runs of an earlier call with the same settings as they are")
     parser.add_argument("--validate", action="store_true",
                         help="check the study files and their scenes; run nothing")
     args = parser.parse_args()

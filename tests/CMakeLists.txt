@@ -56,6 +56,7 @@ cello_scene_property_test(field_domains field_domains.py field-point-source.prm
   --mesh ${CMAKE_SOURCE_DIR}/meshes/substrate-square.msh)
 cello_scene_property_test(field_time_order field_time_order.py
   field-point-source.prm)
+cello_scene_property_test(field_samples field_samples.py field-point-source.prm)
 cello_scene_property_test(field_positivity_and_balance
   field_positivity_and_balance.py field-point-source.prm)
 cello_scene_property_test(aggregation_properties aggregation_properties.py

@@ -194,6 +194,15 @@ def case_contact():
     expect(depth <= 0.5 and 2 * gap > 0.5,
            f"head-on: penetration at most {depth:.3f} µm, largest node step {step:.3f} µm, "
            f"cells end {gap:.2f} µm from the centre")
+    # adaptive: sub-steps short enough that no node moves more than 0.1 µm
+    # in one, judged by the speed of the last sub-step (so from the second
+    # step on: the cells start at rest). At 0.46 µm per step that takes 5.
+    _, _, summary, rows, _ = run("head-on-adaptive", head_on, QUIET + [
+        "Scene/Time step control=adaptive", "Scene/Maximum node displacement=0.1"])
+    largest = summary["observables"]["substeps_largest"]
+    expect(largest >= 4 and max(column(rows, "contact_max_penetration")) <= 0.5,
+           f"head-on, adaptive to 0.1 µm per sub-step: up to {largest:.0f} sub-steps, "
+           f"penetration at most {max(column(rows, 'contact_max_penetration')):.3f} µm")
     _, _, summary, rows, _ = run("broken-head-on", head_on, QUIET + [
         "Scene/Effects=shape memory, chemotaxis, incompressibility"])
     gap = abs(float(rows[-1]["mean_distance_to_clump"]))
