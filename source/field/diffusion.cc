@@ -169,6 +169,16 @@ namespace cello
                          "source density is full inside r < a − w/2 and zero "
                          "beyond a + w/2. 0 means two cells; a width below two "
                          "cells is refused.");
+        section.declare ("Secretion smoothing",
+                         "0",
+                         Pattern::real (0),
+                         "µm",
+                         "Two-way coupling: 0 releases each footprint node's "
+                         "share as a point source (δ); w > 0 spreads it over "
+                         "a disc of radius w with a cosine profile, exactly "
+                         "the same amount, so that cells sense a field that "
+                         "is smooth at their own sources (second-order Strang "
+                         "coupling needs it, doc/accuracy.md).");
         section.declare ("Error annulus",
                          "50, 400",
                          Pattern::real_list (2, 2, 0),
@@ -198,6 +208,7 @@ namespace cello
         , tolerance (section.get_double ("Solver tolerance"))
         , annulus (section.get_reals ("Error annulus"))
         , rannacher (section.get_bool ("Rannacher start"))
+        , secretion_smoothing (section.get_double ("Secretion smoothing"))
         , section (section)
       {
         if (!(annulus[0] < annulus[1]))
@@ -354,6 +365,11 @@ namespace cello
       set_secretion (const std::vector<Vec3>   &points,
                      const std::vector<double> &rates) override
       {
+        if (secretion_smoothing > 0)
+          {
+            set_smoothed_secretion (points, rates);
+            return;
+          }
         secretion                   = 0;
         secreting                   = !points.empty ();
         double             released = 0;
@@ -385,6 +401,93 @@ namespace cello
           }
         secretion.compress (VectorOperation::add);
         secretion_rate = Utilities::MPI::sum (released, communicator);
+      }
+
+      // Secretion smoothing w > 0: each point releases its rate through
+      // the kernel K(r) ∝ 1 + cos(π r / w), r < w, instead of a δ. The
+      // kernel is normalised by its own quadrature on the mesh (summed over
+      // ranks), so the released amount is exactly the rate, also where the
+      // disc leaves the domain; a disc wholly outside releases nothing.
+      // A cell's nodes then sense a field that is smooth at their own
+      // sources, which a δ's logarithmic singularity is not.
+      void
+      set_smoothed_secretion (const std::vector<Vec3>   &points,
+                              const std::vector<double> &rates)
+      {
+        secretion                 = 0;
+        secreting                 = !points.empty ();
+        const double            w = secretion_smoothing;
+        const QGauss<dim>       quadrature (degree + 2);
+        FEValues<dim>           fe_values (*mapping,
+                                 *fe,
+                                 quadrature,
+                                 update_values | update_JxW_values |
+                                   update_quadrature_points);
+        const unsigned int      n = fe->dofs_per_cell;
+        std::vector<Point<dim>> centres;
+        for (const Vec3 &x : points)
+          centres.emplace_back (x[0] - chemo.centre[0], x[1] - chemo.centre[1]);
+        const auto kernel = [w] (const double r) {
+          return r < w ? 1 + std::cos (M_PI * r / w) : 0.0;
+        };
+        // Pass 1: the discrete integral of each point's kernel; pass 2:
+        // the right-hand side with rate / integral.
+        std::vector<double>                  weight (points.size (), 0.0);
+        std::vector<std::size_t>             near; // the points a cell sees
+        Vector<double>                       cell_vector (n);
+        std::vector<types::global_dof_index> cell_dofs (n);
+        for (int pass = 0; pass < 2; ++pass)
+          {
+            for (const auto &cell : dof_handler->active_cell_iterators ())
+              {
+                if (!cell->is_locally_owned ())
+                  continue;
+                const Point<dim> middle = cell->center ();
+                const double     reach  = w + cell->diameter ();
+                near.clear ();
+                for (std::size_t i = 0; i < centres.size (); ++i)
+                  if (middle.distance_square (centres[i]) < reach * reach)
+                    near.push_back (i);
+                if (near.empty ())
+                  continue;
+                fe_values.reinit (cell);
+                cell_vector = 0;
+                for (unsigned int q = 0; q < quadrature.size (); ++q)
+                  {
+                    const Point<dim> &x = fe_values.quadrature_point (q);
+                    double            f = 0;
+                    for (const std::size_t i : near)
+                      {
+                        const double k = kernel (x.distance (centres[i]));
+                        if (k == 0)
+                          continue;
+                        if (pass == 0)
+                          weight[i] += k * fe_values.JxW (q);
+                        else
+                          f += rates[i] * k / weight[i];
+                      }
+                    if (pass == 1)
+                      for (unsigned int j = 0; j < n; ++j)
+                        cell_vector (j) +=
+                          f * fe_values.shape_value (j, q) * fe_values.JxW (q);
+                  }
+                if (pass == 1)
+                  {
+                    cell->get_dof_indices (cell_dofs);
+                    constraints.distribute_local_to_global (cell_vector,
+                                                            cell_dofs,
+                                                            secretion);
+                  }
+              }
+            if (pass == 0)
+              Utilities::MPI::sum (weight, communicator, weight);
+          }
+        double released = 0;
+        for (std::size_t i = 0; i < points.size (); ++i)
+          if (weight[i] > 0)
+            released += rates[i];
+        secretion.compress (VectorOperation::add);
+        secretion_rate = released;
       }
 
       void
@@ -1112,6 +1215,7 @@ namespace cello
       const double              tolerance;
       const std::vector<double> annulus;
       const bool                rannacher;
+      const double              secretion_smoothing;
       const ParameterValues     section;
       double                    smoothing = 0;
       Chemoattractant           chemo;

@@ -11,6 +11,8 @@ m⁺ = (m + dt S)/(1 + λ dt) whatever the mesh, so:
   field_secretion_rate = 4 q;
 - cells lifted 5 µm above the footprint height have no footprint and
   release nothing: the one-way amount;
+- Secretion smoothing (a disc of 40 µm instead of point sources) releases
+  the same amount (the two-way recurrence, to 1e-10) and a flatter field;
 - two-way coupling with the fixed central field is refused (exit 1, the
   entry named).
 
@@ -57,14 +59,20 @@ problems = []
 one = run("one-way", ["Cells/Height=4.3"])
 two = run("two-way", ["Cells/Height=4.3", "Coupling/Type=two-way"])
 lifted = run("lifted", ["Cells/Height=10", "Coupling/Type=two-way"])
+smoothed = run("smoothed", ["Cells/Height=4.3", "Coupling/Type=two-way",
+                            "Field/Diffusion/Secretion smoothing=40"])
 for name, o, source in [("one-way", one, Q), ("two-way", two, Q + 4 * q),
-                        ("lifted", lifted, Q)]:
+                        ("lifted", lifted, Q), ("smoothed", smoothed, Q + 4 * q)]:
     expected = recurrence(source)
     error = abs(o["field_total_amount"] - expected) / expected
     print(f"{name}: amount {o['field_total_amount']:.12g}, expected {expected:.12g} "
           f"(relative {error:.1e}), secretion {o['field_secretion_rate']:g}")
     if error > 1e-10:
         problems.append(f"{name}: the amount is off by {error:.1e} (relative)")
+# Smoothing spreads the same amount over a disc: the field differs, the
+# amount does not.
+if not smoothed["field_max"] < two["field_max"]:
+    problems.append("smoothed secretion is not flatter than the point sources")
 if abs(two["field_secretion_rate"] - 4 * q) > 1e-14:
     problems.append(f"two-way: secretion rate {two['field_secretion_rate']} is not 4 q")
 if lifted["field_secretion_rate"] != 0:
