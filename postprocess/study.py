@@ -177,7 +177,7 @@ class Runner:
         if key in self.earlier:
             out = self.earlier[key]
             summary = json.load(open(os.path.join(out, "summary.json")))
-            self.done[key] = {"output": out, "summary": summary, "settings": settings}
+            self.done[key] = {"output": out, "summary": summary}
             return self.done[key]
         out = os.path.join(self.work, f"run_{len(self.done) + len(self.earlier):03d}")
         command = [self.cello, scene, "--quiet", "--output", out]
@@ -195,7 +195,7 @@ class Runner:
         summary = json.load(open(os.path.join(out, "summary.json")))
         write_json(os.path.join(out, "settings.json"),
                    {"scene": scene, "final": [list(k) for k in key[1]]})
-        self.done[key] = {"output": out, "summary": summary, "settings": settings}
+        self.done[key] = {"output": out, "summary": summary}
         return self.done[key]
 
 
@@ -290,6 +290,14 @@ def fitted_order(points):
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else None
 
 
+def base_scene(study, path):
+    """The absolute path of Study/Base scene (relative to the study file)."""
+    scene = os.path.normpath(os.path.join(study["directory"], study["Base scene"]))
+    if not os.path.exists(scene):
+        raise StudyError(f"{path}: Base scene '{study['Base scene']}' not found ({scene})")
+    return scene
+
+
 def validate_study(path, args):
     """Checks a study without running it: its entries, and every scene it
     would run (base + settings + each curve with the first knob value, and
@@ -297,9 +305,7 @@ def validate_study(path, args):
     study, quick = read_study(path)
     cost_key(study)
     parse_orders(study["Expected orders"], study["name"])
-    scene = os.path.normpath(os.path.join(study["directory"], study["Base scene"]))
-    if not os.path.exists(scene):
-        raise StudyError(f"{path}: Base scene '{study['Base scene']}' not found ({scene})")
+    scene = base_scene(study, path)
     for variant in (study, dict(study, **quick)):
         base = settings_list(variant["Settings"])
         values = [v.strip() for v in variant["Knob values"].split("|")]
@@ -326,9 +332,7 @@ def run_study(path, args):
     if args.quick:
         study.update(quick)
     name = study["name"]
-    scene = os.path.normpath(os.path.join(study["directory"], study["Base scene"]))
-    if not os.path.exists(scene):
-        raise StudyError(f"{path}: Base scene '{study['Base scene']}' not found ({scene})")
+    scene = base_scene(study, path)
     work = os.path.join(args.output, name + ("-quick" if args.quick else ""))
     if os.path.isdir(work) and not args.reuse:
         shutil.rmtree(work)

@@ -70,14 +70,22 @@ namespace cello
       return value;
     }
 
-    double
-    real (const std::string &token, Lines &lines)
+    // The next three words as a finite point.
+    Vec3
+    point (std::istringstream &words, Lines &lines)
     {
-      char        *end   = nullptr;
-      const double value = std::strtod (token.c_str (), &end);
-      if (token.empty () || *end != '\0' || !std::isfinite (value))
-        lines.fail ("'" + token + "' is not a finite coordinate");
-      return value;
+      Vec3        p;
+      std::string token;
+      for (int k = 0; k < 3; ++k)
+        {
+          if (!(words >> token))
+            lines.fail ("a vertex needs three coordinates");
+          char *end = nullptr;
+          p[k]      = std::strtod (token.c_str (), &end);
+          if (token.empty () || *end != '\0' || !std::isfinite (p[k]))
+            lines.fail ("'" + token + "' is not a finite coordinate");
+        }
+      return p;
     }
   } // namespace
 
@@ -112,14 +120,7 @@ namespace cello
         if (!lines.next (words))
           lines.fail ("the file ends after " + std::to_string (v) + " of " +
                       std::to_string (counts[0]) + " vertices");
-        Vec3 p;
-        for (int k = 0; k < 3; ++k)
-          {
-            if (!(words >> token))
-              lines.fail ("a vertex needs three coordinates");
-            p[k] = real (token, lines);
-          }
-        soup.points.push_back (p);
+        soup.points.push_back (point (words, lines));
       }
     for (long long f = 0; f < counts[1]; ++f)
       {
@@ -162,17 +163,10 @@ namespace cello
         words >> keyword;
         if (keyword == "v")
           {
-            Vec3 p;
-            for (int k = 0; k < 3; ++k)
-              {
-                if (!(words >> token))
-                  lines.fail ("a vertex needs three coordinates");
-                p[k] = real (token, lines);
-              }
             if (soup.points.size () >= std::size_t (max_items))
               lines.fail ("more than " + std::to_string (max_items) +
                           " vertices");
-            soup.points.push_back (p);
+            soup.points.push_back (point (words, lines));
           }
         else if (keyword == "f")
           {

@@ -46,6 +46,7 @@ namespace cello
   StepGuard::check_forces (const Population          &p,
                            const std::vector<double> &field_values) const
   {
+    // As in check(): one sum per array.
     double sum = 0;
     for (unsigned int i = 0; i < p.n_nodes (); ++i)
       sum += p.forces[i].sum ();
@@ -60,13 +61,11 @@ namespace cello
                     const std::vector<double> &field_values) const
   {
     // Sums of finite numbers are finite: one reduction per array, no
-    // branch per node.
+    // branch per node. Forces and field values were checked before the
+    // integration (check_forces) and have not changed since.
     double sum = 0;
     for (unsigned int i = 0; i < p.n_nodes (); ++i)
-      sum +=
-        p.positions[i].sum () + p.velocities[i].sum () + p.forces[i].sum ();
-    for (const double c : field_values)
-      sum += c;
+      sum += p.positions[i].sum () + p.velocities[i].sum ();
     // Overflow of the sum itself would only make the guard look closer.
     bool ok = std::isfinite (sum);
     for (unsigned int c = 0; ok && c < p.n_cells (); ++c)

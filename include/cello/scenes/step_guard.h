@@ -35,8 +35,11 @@ namespace cello
                   const std::vector<double> &field_values) const;
 
     /**
-     * Empty if the state passes; otherwise what is wrong, naming the cell
-     * and the node or facet ("node 3 of cell 7 has a non-finite force").
+     * Empty if the state after a step passes (positions and velocities
+     * finite, facets, volumes; the forces and field values are
+     * check_forces()'s); otherwise what is wrong, naming the cell and the
+     * node or facet ("facet 4 (nodes 1, 2, 5) of cell 7 has collapsed …").
+     * @p field_values only serve the description.
      */
     std::string
     check (const Population          &population,
