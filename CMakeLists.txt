@@ -73,8 +73,12 @@ add_library(cello_core SHARED
   source/geometry/text_mesh_readers.cc
   source/geometry/node_rings.cc
   source/geometry/node_sets.cc
+  source/geometry/pseudo_normal.cc
   source/cells/population.cc
   source/cells/cell_pairs.cc
+  source/cells/contact_graph.cc
+  source/analysis/sorting_statistics.cc
+  source/analysis/sorting_observer.cc
   source/effects/adhesion.cc
   source/effects/applied_load.cc
   source/effects/chemotaxis.cc

@@ -14,3 +14,5 @@ add_executable(bench_population_step bench_population_step.cc)
 target_link_libraries(bench_population_step PRIVATE cello_lib benchmark::benchmark)
 target_compile_definitions(bench_population_step PRIVATE
   CELLO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(bench_sorting bench_sorting.cc)
+target_link_libraries(bench_sorting PRIVATE cello_core benchmark::benchmark)

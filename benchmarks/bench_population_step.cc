@@ -8,7 +8,10 @@
 // cells touch their neighbours (contact and adhesion at work, as in a
 // grown aggregate). Reports node-steps per second; the growth of the cost
 // with N is in doc/performance.md. Third argument: the number of threads
-// (shape memory, incompressibility and chemotaxis run cells in parallel).
+// (shape memory, incompressibility and chemotaxis run cells in parallel);
+// fifth: the links of the shipped scenes (binding within a second,
+// breaking by force) or the first version's (made at once, broken only by
+// stretch), to show what the dynamic links cost.
 #include <cello/scenes/scene.h>
 #include <cello/scenes/simulator.h>
 
@@ -55,11 +58,17 @@ namespace
   {
     omp_set_num_threads (int (state.range (2)));
     std::vector<std::string> notes;
-    cello::Scene             scene =
+    std::vector<std::string> overrides = {"Output/VTK=false",
+                                          std::string ("Scene/Step guards=") +
+                                            (state.range (3) ? "true"
+                                                             : "false")};
+    if (!state.range (4))
+      for (const char *first_version :
+           {"Adhesion/Binding time=0", "Adhesion/Bell rate=0"})
+        overrides.push_back (first_version);
+    cello::Scene scene =
       cello::Scene::load (write_scene (state.range (0), state.range (1)),
-                          {"Output/VTK=false",
-                           std::string ("Scene/Step guards=") +
-                             (state.range (3) ? "true" : "false")},
+                          overrides,
                           notes);
     cello::RunOptions options;
     options.output_directory = "/tmp/cello-bench-population-output";
@@ -78,16 +87,25 @@ namespace
     state.counters["cells"] = scene.population.n_cells ();
     state.SetLabel (std::string (state.range (1) ? "packed" : "scattered") +
                     ", " + std::to_string (state.range (2)) + " thread(s)" +
-                    (state.range (3) ? "" : ", no step guards"));
+                    (state.range (3) ? "" : ", no step guards") +
+                    (state.range (4) ? "" : ", first version's links"));
   }
-  // Arguments: cells, packed, threads, step guards (Scene/Step guards).
+  // Arguments: cells, packed, threads, step guards (Scene/Step guards),
+  // dynamic links.
   BENCHMARK (population_step)
-    ->ArgsProduct ({{100, 1000, 10000}, {0, 1}, {1, 2}, {1}})
-    ->Unit (benchmark::kMillisecond);
+    ->ArgsProduct ({{100, 1000, 10000}, {0, 1}, {1, 2}, {1}, {1}})
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ();
   // What the guards cost: the same step with them off.
   BENCHMARK (population_step)
-    ->ArgsProduct ({{10000}, {0, 1}, {1}, {0}})
-    ->Unit (benchmark::kMillisecond);
+    ->ArgsProduct ({{10000}, {0, 1}, {1}, {0}, {1}})
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ();
+  // What the dynamic links cost: the first version's links.
+  BENCHMARK (population_step)
+    ->ArgsProduct ({{1000, 10000}, {1}, {1}, {1}, {0}})
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ();
 } // namespace
 
 BENCHMARK_MAIN ();

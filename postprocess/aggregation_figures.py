@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The aggregation scenes (Promayon et al. 2003, §4.2): the paper's Fig. 5
 (top views of the cells at the start, the middle and the end, coloured by
-type, the clump grey) and the time series of the aggregation statistics.
+type, the clump grey, each panel fitted to its cells) and the time series
+of the aggregation and sorting statistics.
 
 usage: aggregation_figures.py OUTPUT_DIR [--compare OTHER_OUTPUT_DIR]
 
@@ -23,42 +24,72 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
 
-COLOURS = ["tab:red", "tab:blue", "tab:green", "tab:orange"]
-SERIES = [("mean_distance_to_clump", "mean distance to the clump [µm]"),
-          ("largest_aggregate", "largest aggregate [cells]"),
-          ("aggregates", "aggregates"),
-          ("segregation_index", "segregation index")]
+SERIES = [("mean_distance_to_clump", "mean distance\nto the clump [µm]"),
+          ("largest_aggregate", "largest\naggregate [cells]"),
+          ("links", "links"),
+          ("segregation_index", "segregation index\n(same-type contacts)"),
+          ("segregation_z", "permutation\nz-score")]
 
 
-def has_clump(directory):
-    """Cells/Clump cells > 0 in the run's parameters: the clump is then the
-    last cell type."""
+def run_parameters(directory):
+    """{entry: value} of the run's parameters.prm (last word of the path)."""
+    values = {}
     for line in open(os.path.join(directory, "parameters.prm")):
-        words = line.split("=")
-        if words[0].strip() == "set Clump cells":
-            return int(words[1].split("#")[0]) > 0
-    return False
+        words = line.split("#")[0].split("=", 1)
+        if len(words) == 2 and words[0].strip().startswith("set "):
+            values[words[0].strip()[4:].strip()] = words[1].strip()
+    return values
 
 
-def top_view(ax, vtp, title, clump_type):
+def type_names(directory):
+    """The cell types in index order, 'clump' last when the scene has one."""
+    values = run_parameters(directory)
+    names = [t.strip() for t in values.get("Types", "A").split(",")]
+    if int(values.get("Clump cells", "0")) > 0:
+        names.append("clump")
+    return names
+
+
+def colours_for(names):
+    """One colour per type for any number of types; the clump grey."""
+    cmap = plt.get_cmap("tab10" if len(names) <= 10 else "tab20")
+    palette = [cmap(i % cmap.N) for i in (3, 0, 2, 1, 4, 5, 6, 8, 9, 7)] \
+        if len(names) <= 10 else [cmap(i % cmap.N) for i in range(len(names))]
+    colours, k = {}, 0
+    for t, name in enumerate(names):
+        if name == "clump":
+            colours[t] = "0.6"
+        else:
+            colours[t] = palette[k % len(palette)]
+            k += 1
+    return colours
+
+
+def top_view(ax, vtp, title, colours):
     points, triangles, data = read_vtp(vtp)
     types = [int(t) for t in data["type"]]
-    polygons, colours = [], []
+    polygons, facecolours = [], []
     # Draw from the bottom up, so that the top facets show.
     order = sorted(range(len(triangles)),
                    key=lambda f: sum(points[v][2] for v in triangles[f]))
     for f in order:
         polygons.append([(points[v][0], points[v][1]) for v in triangles[f]])
-        t = types[f]
-        colours.append("0.6" if t == clump_type else COLOURS[t % len(COLOURS)])
-    ax.add_collection(PolyCollection(polygons, facecolors=colours, edgecolors="k",
-                                     linewidths=0.1))
-    ax.set_xlim(-160, 160)
-    ax.set_ylim(-160, 160)
+        facecolours.append(colours.get(types[f], "k"))
+    ax.add_collection(PolyCollection(polygons, facecolors=facecolours,
+                                     edgecolors="k", linewidths=0.1))
+    # Fitted to the cells, square, with a margin of 5 %.
+    xs = [p[0] for p in points]
+    ys = [p[1] for p in points]
+    cx, cy = 0.5 * (min(xs) + max(xs)), 0.5 * (min(ys) + max(ys))
+    half = 0.55 * max(max(xs) - min(xs), max(ys) - min(ys), 1e-9)
+    ax.set_xlim(cx - half, cx + half)
+    ax.set_ylim(cy - half, cy + half)
     ax.set_aspect("equal")
     ax.set_title(title, fontsize=9)
     ax.set_xlabel("x [µm]")
+    ax.set_ylabel("y [µm]")
 
 
 def read_series(directory):
@@ -68,11 +99,20 @@ def read_series(directory):
 
 def plot_series(axes, series, label, style="-"):
     for ax, (key, name) in zip(axes, SERIES):
-        ax.plot(series["time"], series[key], style, label=label)
+        if key not in series:
+            continue
+        line, = ax.plot(series["time"], series[key], style, label=label)
         ax.set_ylabel(name, fontsize=8)
         ax.grid(alpha=0.3)
-    axes[-1].plot(series["time"], series["segregation_random"], ":", color="0.4",
-                  label=f"{label}: random relabelling")
+        if key == "segregation_index" and "segregation_random_mean" in series:
+            mean = series["segregation_random_mean"]
+            sd = series["segregation_random_sd"]
+            ax.fill_between(series["time"], [m - 2 * s for m, s in zip(mean, sd)],
+                            [m + 2 * s for m, s in zip(mean, sd)],
+                            color=line.get_color(), alpha=0.15, linewidth=0,
+                            label=f"{label}: random relabelling ± 2 sd")
+        if key == "segregation_z":
+            ax.axhline(3, color="0.4", linestyle=":", linewidth=0.8)
 
 
 def main():
@@ -83,35 +123,43 @@ def main():
     out = args.output_dir
     name = os.path.basename(os.path.normpath(out))
 
+    names = type_names(out)
+    colours = colours_for(names)
     outputs = read_pvd(os.path.join(out, "cells.pvd"))
     end = outputs[-1][0]
-    _, _, first = read_vtp(outputs[0][1])
-    clump_type = int(max(first["type"])) if has_clump(out) else -1
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.9), sharey=True)
+    series = read_series(out)
+    fig, axes = plt.subplots(1, 3, figsize=(11.5, 4.2))
     for ax, (label, t) in zip(axes, [("a", 0), ("b", end / 2), ("c", end)]):
         time, vtp = closest_output(outputs, t)
-        top_view(ax, vtp, f"({label}) t = {time:g} s", clump_type)
-    axes[0].set_ylabel("y [µm]")
-    fig.suptitle(f"{name}: type A red, type B blue, clump grey", fontsize=10)
-    fig.tight_layout()
+        title = f"({label}) t = {time:g} s"
+        if "segregation_z" in series and time > 0:
+            k = min(range(len(series["time"])),
+                    key=lambda i: abs(series["time"][i] - time))
+            title += f", z = {series['segregation_z'][k]:.1f}"
+        top_view(ax, vtp, title, colours)
+    fig.legend(handles=[Patch(facecolor=colours[t], edgecolor="k", label=n)
+                        for t, n in enumerate(names)],
+               loc="upper right", fontsize=8, ncol=min(len(names), 6))
+    fig.suptitle(f"{name}: top views, coloured by cell type", fontsize=10,
+                 x=0.02, ha="left")
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
     save_figure(fig, os.path.join(out, "fig5_top_views.png"))
 
-    series = read_series(out)
-    fig, axes = plt.subplots(len(SERIES), 1, figsize=(6, 8), sharex=True)
+    fig, axes = plt.subplots(len(SERIES), 1, figsize=(6, 9), sharex=True)
     plot_series(axes, series, name)
     axes[-1].set_xlabel("t [s]")
-    axes[-1].legend(fontsize=7)
+    axes[-2].legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, os.path.join(out, "aggregation_series.png"))
 
     if args.compare:
         other = read_series(args.compare)
         other_name = os.path.basename(os.path.normpath(args.compare))
-        fig, axes = plt.subplots(len(SERIES), 1, figsize=(6, 8), sharex=True)
+        fig, axes = plt.subplots(len(SERIES), 1, figsize=(6, 9), sharex=True)
         plot_series(axes, series, name)
         plot_series(axes, other, other_name, "--")
         axes[-1].set_xlabel("t [s]")
-        axes[-1].legend(fontsize=7)
+        axes[-2].legend(fontsize=7)
         fig.tight_layout()
         save_figure(fig, os.path.join(out, "comparison.png"))
     print(f"figures in {out}")

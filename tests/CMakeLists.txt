@@ -59,8 +59,18 @@ cello_scene_property_test(field_time_order field_time_order.py
 cello_scene_property_test(field_samples field_samples.py field-point-source.prm)
 cello_scene_property_test(field_positivity_and_balance
   field_positivity_and_balance.py field-point-source.prm)
+# The shipped aggregation scenes sort (seeds 1-3 of the fixed field, 1-2 of
+# the diffusion field; doc/validation.md has seeds 1-10 of both).
 cello_scene_property_test(aggregation_properties aggregation_properties.py
-  aggregation-fixed.prm)
+  aggregation-fixed.prm --seeds 1 2 3 --weak --repeat)
+cello_scene_property_test(aggregation_diffusion_properties
+  aggregation_properties.py aggregation-diffusion.prm --seeds 1 2)
+# Sorting needs differential adhesion (the quick phase diagram).
+add_test(NAME study.sorting-phase
+  COMMAND ${PY} ${CMAKE_SOURCE_DIR}/postprocess/sorting_phase_diagram.py
+          --quick --check --cello ${CELLO_EXE}
+          --output ${CMAKE_CURRENT_BINARY_DIR}/study-output/sorting-phase)
+set_tests_properties(study.sorting-phase PROPERTIES LABELS study)
 cello_scene_property_test(two_way_coupling two_way_coupling.py
   field-point-source.prm)
 cello_scene_property_test(threads_bit_identical threads_bit_identical.py

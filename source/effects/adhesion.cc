@@ -4,17 +4,35 @@
 // other and vice versa, through LAFs whose stiffness comes from the
 // differentiation table k(type_i, type_j); a pair whose k is 0 never
 // links (A/B "without effect"). A linked node pair pulls both ways, equal
-// and opposite, so links conserve momentum. A link breaks when one of its
-// node pairs is stretched beyond the break length. Aggregates follow the
-// links: each step the connected components of the link graph are found
-// afresh (union–find), which creates, merges, splits and destroys them
-// exactly as the links say; a cell alone is in no aggregate (−1).
+// and opposite, so links conserve momentum. Aggregates follow the links:
+// each step the connected components of the link graph are found afresh
+// (union–find), which creates, merges, splits and destroys them exactly as
+// the links say; a cell alone is in no aggregate (−1).
 //
-// The statistics this effect reports: number of aggregates, the largest
-// aggregate (cells), links, the homotypic fraction of links, and a
-// segregation index — the fraction of neighbouring cell pairs (centroids
-// closer than the neighbour distance) of the same type — with its
-// expectation if the types were relabelled at random among the same cells.
+// How links live and die (all off by default, which is the first
+// version's behaviour: links made on contact, kept on the facets first
+// chosen, broken only by stretch):
+// - binding time τ_on: a close, unlinked pair links in a step with
+//   probability 1 − exp(−dt/τ_on) (0: at once);
+// - re-anchoring: every step a link moves to the currently closest facets
+//   of its two cells, so that linked cells can roll and slide over each
+//   other instead of dragging the first facets along;
+// - breaking by stretch (a node pair farther apart than the break length),
+//   by force (Bell's law: rate k0 exp(F/F_b), F the link's tension, the
+//   sum of k × stretch over its node pairs, and F_b = n_pairs k ℓ_b, so a
+//   weaker link holds proportionally less), and by age (older than the
+//   maximum age).
+// Random draws are counter-based (base/counter_random.h), named by the
+// cell pair and the step: the same seed gives the same links whatever the
+// order of visits, and a restart needs no generator state.
+//
+// The statistics this effect reports: aggregates, the largest aggregate
+// (cells), links, links made and broken (by cause), the homotypic fraction
+// of links (same Cells/Type groups), the mean lifetime of the links broken so
+// far and the mean age of the present ones. How sorted the cells are is
+// measured on the contact graph by the Sorting section
+// (analysis/sorting_observer.h).
+#include <cello/base/counter_random.h>
 #include <cello/cells/cell_pairs.h>
 #include <cello/effects/interface.h>
 
@@ -33,8 +51,14 @@ namespace cello
       unsigned int a, b;        ///< cells, a < b
       unsigned int pairs[6][2]; ///< linked nodes (global)
       unsigned int n_pairs = 0;
-      double       k       = 0;
+      unsigned int facet_a = 0, facet_b = 0; ///< the linked facets
+      double       k    = 0;
+      double       born = 0; ///< s
     };
+
+    // Streams of the counter-based draws (the placement, random motility
+    // and the sorting statistics have theirs).
+    constexpr std::uint64_t binding_stream = 11, breaking_stream = 12;
 
 
     class Adhesion : public Effect
@@ -43,14 +67,16 @@ namespace cello
       static void
       declare_parameters (SectionSpec &section)
       {
-        section.declare ("Stiffness table",
-                         "A A 1; B B 1; A B 0",
-                         Pattern::text (),
-                         "pN/µm",
-                         "The differentiation table: 'T1 T2 k' triples "
-                         "separated by ';' over the names of Cells/Types "
-                         "(order within a pair does not matter; a pair not "
-                         "listed has k = 0 and never links).");
+        section.declare (
+          "Stiffness table",
+          "A A 1; B B 1; A B 0",
+          Pattern::text (),
+          "pN/µm",
+          "The differentiation table: 'T1 T2 k' triples "
+          "separated by ';' over the names of Cells/Types, or of "
+          "Cells/Type groups (a group's name stands for all its "
+          "types; order within a pair does not matter; a pair "
+          "not listed has k = 0 and never links).");
         section.declare ("Link distance",
                          "1",
                          Pattern::real (0),
@@ -63,24 +89,61 @@ namespace cello
                          "µm",
                          "A link breaks when one of its node pairs is farther "
                          "apart than this.");
-        section.declare ("Neighbour distance",
-                         "12",
+        section.declare ("Binding time",
+                         "0",
+                         Pattern::real (0),
+                         "s",
+                         "τ_on: two close cells not linked yet link in a step "
+                         "dt with probability 1 − exp(−dt/τ_on); 0 links them "
+                         "at once.");
+        section.declare ("Re-anchor",
+                         "false",
+                         Pattern::boolean (),
+                         "",
+                         "Every step, move each link to the currently closest "
+                         "facets of its two cells (keeping its age), so that "
+                         "linked cells can roll and slide over each other; "
+                         "false keeps the facets first chosen.");
+        section.declare ("Bell rate",
+                         "0",
+                         Pattern::real (0),
+                         "1/s",
+                         "k0 of breaking by force (Bell): a link breaks in a "
+                         "step with probability 1 − exp(−k0 exp(F/F_b) dt), F "
+                         "its tension (Σ k × stretch over its node pairs); 0: "
+                         "no breaking by force.");
+        section.declare ("Bell length",
+                         "1",
                          Pattern::real (0),
                          "µm",
-                         "Cells whose centroids are closer are neighbours for "
-                         "the segregation index.");
+                         "ℓ_b: the force scale of Bell's law is F_b = n k ℓ_b "
+                         "for a link of n node pairs of stiffness k, so a "
+                         "weaker link holds proportionally less.");
+        section.declare ("Maximum age",
+                         "0",
+                         Pattern::real (0),
+                         "s",
+                         "A link older than this breaks; 0: links do not age.");
       }
 
       explicit Adhesion (const ParameterValues &section)
         : section (section)
         , link_distance (section.get_double ("Link distance"))
         , break_length (section.get_double ("Break length"))
-        , neighbour_distance (section.get_double ("Neighbour distance"))
+        , binding_time (section.get_double ("Binding time"))
+        , re_anchor (section.get_bool ("Re-anchor"))
+        , bell_rate (section.get_double ("Bell rate"))
+        , bell_length (section.get_double ("Bell length"))
+        , maximum_age (section.get_double ("Maximum age"))
       {
         if (!(break_length > link_distance))
           section.fail ("Break length",
                         "must exceed Link distance, or links would break as "
                         "they form");
+        if (bell_rate > 0 && !(bell_length > 0))
+          section.fail ("Bell length",
+                        "must be positive when Bell rate is (it is the "
+                        "force scale of breaking)");
       }
 
       void
@@ -100,10 +163,12 @@ namespace cello
             if (!(words >> t1 >> t2 >> k) || (words >> extra) || !(k >= 0))
               section.fail ("Stiffness table",
                             "'" + entry + "' is not 'TYPE TYPE k' with k >= 0");
-            const auto i = type_index (p, t1), j = type_index (p, t2);
-            table[i * n + j] = table[j * n + i] = k;
+            for (const unsigned int i : types_named (p, t1))
+              for (const unsigned int j : types_named (p, t2))
+                table[i * n + j] = table[j * n + i] = k;
           }
         p.aggregate.assign (p.n_cells (), -1);
+        random_seed = p.random_seed;
         parent.resize (p.n_cells ());
         size.resize (p.n_cells ());
         links.clear ();
@@ -123,25 +188,35 @@ namespace cello
       }
 
       void
-      after_step (Population &p, const StepContext &) override
+      after_step (Population &p, const StepContext &context) override
       {
+        const double now = context.time + context.dt;
+        last_time        = now;
+        if (re_anchor)
+          for (Link &link : links)
+            {
+              const unsigned int fa = link.facet_a, fb = link.facet_b;
+              // Farther than the break length, the link breaks below.
+              if (closest_facets (p, link.a, link.b, break_length, link))
+                re_anchored += link.facet_a != fa || link.facet_b != fb;
+            }
         // Breaks.
         const double break2 = break_length * break_length;
-        const auto   before = links.size ();
         links.erase (std::remove_if (links.begin (),
                                      links.end (),
                                      [&] (const Link &link) {
-                                       for (unsigned int q = 0;
-                                            q < link.n_pairs;
-                                            ++q)
-                                         if ((p.positions[link.pairs[q][0]] -
-                                              p.positions[link.pairs[q][1]])
-                                               .squaredNorm () > break2)
-                                           return true;
-                                       return false;
+                                       const int why = break_cause (p,
+                                                                    link,
+                                                                    break2,
+                                                                    now,
+                                                                    context);
+                                       if (why < 0)
+                                         return false;
+                                       ++broken_by[why];
+                                       lifetimes += now - link.born;
+                                       return true;
                                      }),
                      links.end ());
-        broken += before - links.size ();
         // New links between close cells not linked yet.
         finder.find (p, link_distance, pairs);
         linked.clear ();
@@ -149,6 +224,8 @@ namespace cello
           linked.emplace_back (link.a, link.b);
         std::sort (linked.begin (), linked.end ());
         const unsigned int n_types = unsigned (p.type_names.size ());
+        const double       p_bind =
+          binding_time > 0 ? -std::expm1 (-context.dt / binding_time) : 1.0;
         for (const auto &[a, b] : pairs)
           {
             const double k = table[p.type[a] * n_types + p.type[b]];
@@ -156,10 +233,14 @@ namespace cello
                                               linked.end (),
                                               CellPairFinder::Pair (a, b)))
               continue;
+            if (p_bind < 1 &&
+                !(draw (binding_stream, a, b, context.step) < p_bind))
+              continue;
             Link link;
-            if (closest_facets (p, a, b, link))
+            if (closest_facets (p, a, b, link_distance, link))
               {
-                link.k = k;
+                link.k    = k;
+                link.born = now;
                 links.push_back (link);
                 ++made;
               }
@@ -189,7 +270,8 @@ namespace cello
             }
         unsigned int homotypic = 0;
         for (const Link &link : links)
-          homotypic += p.type[link.a] == p.type[link.b];
+          homotypic += p.group_of_cell (link.a) == p.group_of_cell (link.b);
+        const unsigned long broken = broken_by[0] + broken_by[1] + broken_by[2];
         o.emplace_back ("aggregates", double (n_aggregates));
         o.emplace_back ("largest_aggregate", double (largest));
         o.emplace_back ("links", double (links.size ()));
@@ -198,15 +280,38 @@ namespace cello
         o.emplace_back ("homotypic_link_fraction",
                         links.empty () ? 0.0
                                        : double (homotypic) / links.size ());
-        const auto [index, random] = segregation (p);
-        o.emplace_back ("segregation_index", index);
-        o.emplace_back ("segregation_random", random);
+        double age = 0, tension = 0;
+        for (const Link &link : links)
+          {
+            age += last_time - link.born;
+            tension += tension_of (p, link);
+          }
+        o.emplace_back ("links_broken_by_stretch", double (broken_by[0]));
+        o.emplace_back ("links_broken_by_force", double (broken_by[1]));
+        o.emplace_back ("links_broken_by_age", double (broken_by[2]));
+        o.emplace_back ("links_re_anchored", double (re_anchored));
+        o.emplace_back ("mean_link_lifetime",
+                        broken > 0 ? lifetimes / broken : 0.0);
+        o.emplace_back ("mean_link_age",
+                        links.empty () ? 0.0 : age / links.size ());
+        o.emplace_back ("mean_link_tension",
+                        links.empty () ? 0.0 : tension / links.size ());
       }
 
     private:
-      unsigned int
-      type_index (const Population &p, const std::string &name) const
+      // The types a name of the table stands for: the types of the group
+      // it names (Cells/Type groups), else the type itself.
+      std::vector<unsigned int>
+      types_named (const Population &p, const std::string &name) const
       {
+        std::vector<unsigned int> types;
+        for (std::size_t g = 0; g < p.group_names.size (); ++g)
+          if (p.group_names[g] == name)
+            for (std::size_t t = 0; t < p.type_group.size (); ++t)
+              if (p.type_group[t] == int (g))
+                types.push_back (unsigned (t));
+        if (!types.empty ())
+          return types;
         const int t = p.type_index (name);
         if (t < 0)
           {
@@ -217,7 +322,68 @@ namespace cello
                           "names the type '" + name + "'; the types are " +
                             known);
           }
-        return unsigned (t);
+        return {unsigned (t)};
+      }
+
+      double
+      draw (const std::uint64_t stream,
+            const unsigned int  a,
+            const unsigned int  b,
+            const unsigned long step) const
+      {
+        return counter_uniform (seed_of_stream (stream),
+                                (std::uint64_t (a) << 32) | b,
+                                step);
+      }
+
+      std::uint64_t
+      seed_of_stream (const std::uint64_t stream) const
+      {
+        return mix64 (random_seed ^ mix64 (stream));
+      }
+
+      // Σ k × stretch over the node pairs of @p link, pN.
+      static double
+      tension_of (const Population &p, const Link &link)
+      {
+        double tension = 0;
+        for (unsigned int q = 0; q < link.n_pairs; ++q)
+          tension += link.k * (p.positions[link.pairs[q][0]] -
+                               p.positions[link.pairs[q][1]])
+                                .norm ();
+        return tension;
+      }
+
+      // Why @p link breaks in this step: 0 stretch, 1 force (Bell), 2 age;
+      // −1 if it holds. Keeps the time for report().
+      int
+      break_cause (const Population  &p,
+                   const Link        &link,
+                   const double       break2,
+                   const double       now,
+                   const StepContext &context)
+      {
+        double tension = 0;
+        for (unsigned int q = 0; q < link.n_pairs; ++q)
+          {
+            const double d2 =
+              (p.positions[link.pairs[q][0]] - p.positions[link.pairs[q][1]])
+                .squaredNorm ();
+            if (d2 > break2)
+              return 0;
+            tension += link.k * std::sqrt (d2);
+          }
+        if (bell_rate > 0)
+          {
+            const double F_b  = link.n_pairs * link.k * bell_length;
+            const double rate = bell_rate * std::exp (tension / F_b);
+            if (draw (breaking_stream, link.a, link.b, context.step) <
+                -std::expm1 (-rate * context.dt))
+              return 1;
+          }
+        if (maximum_age > 0 && now - link.born > maximum_age)
+          return 2;
+        return -1;
       }
 
       Vec3
@@ -231,37 +397,41 @@ namespace cello
                3.0;
       }
 
-      // The two closest facets, if their centroids are within the link
-      // distance; then each node of either targets the nearest node of the
-      // other.
+      // The two closest facets, if their centroids are within @p within;
+      // then each node of either targets the nearest node of the other.
       bool
       closest_facets (const Population  &p,
                       const unsigned int a,
                       const unsigned int b,
-                      Link              &link) const
+                      const double       within,
+                      Link              &link)
       {
         const auto &fa = p.facets_of (a), &fb = p.facets_of (b);
-        double      best = std::numeric_limits<double>::max ();
-        unsigned    ia = 0, ib = 0;
+        centroids_a.resize (fa.size ());
+        centroids_b.resize (fb.size ());
         for (unsigned int i = 0; i < fa.size (); ++i)
-          {
-            const Vec3 ca = facet_centroid (p, a, fa[i]);
-            for (unsigned int j = 0; j < fb.size (); ++j)
-              {
-                const double d =
-                  (ca - facet_centroid (p, b, fb[j])).squaredNorm ();
-                if (d < best)
-                  {
-                    best = d;
-                    ia   = i;
-                    ib   = j;
-                  }
-              }
-          }
-        if (best > link_distance * link_distance)
+          centroids_a[i] = facet_centroid (p, a, fa[i]);
+        for (unsigned int j = 0; j < fb.size (); ++j)
+          centroids_b[j] = facet_centroid (p, b, fb[j]);
+        double   best = std::numeric_limits<double>::max ();
+        unsigned ia = 0, ib = 0;
+        for (unsigned int i = 0; i < fa.size (); ++i)
+          for (unsigned int j = 0; j < fb.size (); ++j)
+            {
+              const double d = (centroids_a[i] - centroids_b[j]).squaredNorm ();
+              if (d < best)
+                {
+                  best = d;
+                  ia   = i;
+                  ib   = j;
+                }
+            }
+        if (best > within * within)
           return false;
         link.a             = a;
         link.b             = b;
+        link.facet_a       = ia;
+        link.facet_b       = ib;
         link.n_pairs       = 0;
         const auto nearest = [&] (const unsigned int node,
                                   const unsigned int other,
@@ -322,51 +492,19 @@ namespace cello
         // size[] is kept per root for report().
       }
 
-      // (fraction of same-type neighbour pairs, its expectation under a
-      // random relabelling of the types among the same cells), clump and
-      // cells without neighbours left out of the relabelling.
-      std::pair<double, double>
-      segregation (const Population &p) const
-      {
-        const unsigned int clump = unsigned (p.clump_type ()); // or ~0u
-        unsigned long      same = 0, total = 0;
-        std::vector<bool>  involved (p.n_cells (), false);
-        std::vector<Vec3>  centre (p.n_cells ());
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          centre[c] = p.centroid (c);
-        for (unsigned int a = 0; a < p.n_cells (); ++a)
-          for (unsigned int b = a + 1; b < p.n_cells (); ++b)
-            if (p.type[a] != clump && p.type[b] != clump &&
-                (centre[a] - centre[b]).norm () < neighbour_distance)
-              {
-                ++total;
-                same += p.type[a] == p.type[b];
-                involved[a] = involved[b] = true;
-              }
-        if (total == 0)
-          return {0, 0};
-        std::vector<double> count (p.type_names.size (), 0.0);
-        double              n = 0;
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          if (involved[c])
-            {
-              ++count[p.type[c]];
-              ++n;
-            }
-        double pairs_same = 0;
-        for (const double m : count)
-          pairs_same += m * (m - 1);
-        return {double (same) / total, pairs_same / (n * (n - 1))};
-      }
-
       const ParameterValues section;
-      const double          link_distance, break_length, neighbour_distance;
+      const double          link_distance, break_length, binding_time;
+      const bool            re_anchor;
+      const double          bell_rate, bell_length, maximum_age;
       std::vector<double>   table;
       std::vector<Link>     links;
       std::vector<CellPairFinder::Pair> pairs, linked;
       CellPairFinder                    finder;
       std::vector<unsigned int>         parent, size;
-      unsigned long                     made = 0, broken = 0;
+      std::vector<Vec3>                 centroids_a, centroids_b;
+      std::uint64_t                     random_seed = 0;
+      unsigned long made = 0, broken_by[3] = {0, 0, 0}, re_anchored = 0;
+      double        lifetimes = 0, last_time = 0;
     };
   } // namespace
 

@@ -9,6 +9,7 @@
 // optionally projected onto the substrate plane. The same response serves
 // both field types, so "fixed central" and "diffusion" differ only by the
 // field (the analytic steady state of the clump, or the FE solution).
+#include <cello/base/threads.h>
 #include <cello/effects/interface.h>
 #include <cello/effects/per_type.h>
 
@@ -85,34 +86,32 @@ namespace cello
         const FieldSample *field   = context.field;
         const long         n_cells = long (p.n_cells ());
         // Cells in parallel, each writing its own nodes.
-#pragma omp parallel for schedule(static)
-        for (long c = 0; c < n_cells; ++c)
-          {
-            const double k = stiffness_of_type[p.type[c]];
-            if (k == 0)
-              continue;
-            for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
-              {
-                Vec3 pull = Vec3::Zero (); // P_t − P
-                if (response == Response::centre)
-                  pull = (field ? field->clump_centre : Vec3::Zero ()) -
-                         p.positions[i];
-                else if (field)
-                  {
-                    const Vec3  &g    = field->gradients[i];
-                    const double norm = g.norm ();
-                    if (response == Response::linear)
-                      pull = chi * g;
-                    else if (response == Response::normalised)
-                      pull = norm > 0 ? Vec3 (step / norm * g) : Vec3::Zero ();
-                    else
-                      pull = step / (norm + g_half) * g;
-                  }
-                if (planar)
-                  pull[2] = 0;
-                p.forces[i] += k * pull;
-              }
-          }
+        parallel_for (n_cells, [&] (const long c) {
+          const double k = stiffness_of_type[p.type[c]];
+          if (k == 0)
+            return;
+          for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+            {
+              Vec3 pull = Vec3::Zero (); // P_t − P
+              if (response == Response::centre)
+                pull = (field ? field->clump_centre : Vec3::Zero ()) -
+                       p.positions[i];
+              else if (field)
+                {
+                  const Vec3  &g    = field->gradients[i];
+                  const double norm = g.norm ();
+                  if (response == Response::linear)
+                    pull = chi * g;
+                  else if (response == Response::normalised)
+                    pull = norm > 0 ? Vec3 (step / norm * g) : Vec3::Zero ();
+                  else
+                    pull = step / (norm + g_half) * g;
+                }
+              if (planar)
+                pull[2] = 0;
+              p.forces[i] += k * pull;
+            }
+        });
       }
 
       double

@@ -17,7 +17,7 @@
 #include <cello/cells/cell_pairs.h>
 #include <cello/effects/interface.h>
 #include <cello/geometry/closest_point.h>
-#include <cello/geometry/winding_number.h>
+#include <cello/geometry/pseudo_normal.h>
 
 #include <algorithm>
 #include <cmath>
@@ -56,6 +56,14 @@ namespace cello
       }
 
       void
+      initialize (Population &p) override
+      {
+        adjacency.clear ();
+        for (const SurfaceMesh &shape : p.shapes)
+          adjacency.push_back (compute_facet_adjacency (shape));
+      }
+
+      void
       add_forces (Population &p, const StepContext &) override
       {
         finder.find (p, delta, pairs);
@@ -65,6 +73,11 @@ namespace cello
           pinned[c] = std::all_of (p.mobility.begin () + p.first_node[c],
                                    p.mobility.begin () + p.first_node[c + 1],
                                    [] (const double m) { return m == 0; });
+        needed.assign (p.n_cells (), 0);
+        for (const auto &[a, b] : pairs)
+          if (!(pinned[a] && pinned[b]))
+            needed[a] = needed[b] = 1;
+        compute_bounds (p);
         touching = 0;
         for (const auto &[a, b] : pairs)
           {
@@ -82,10 +95,18 @@ namespace cello
         // The step just taken, per node (the velocities include the
         // imposed displacements). A node that moves more than δ in one step
         // can cross another cell's repulsion layer unseen: stop, saying so.
+        // Squared steps against a slightly lowered square of the largest
+        // so far; the norm only for a candidate.
+        const double dt2      = context.dt * context.dt;
+        double       largest2 = largest_step * largest_step * (1 - 1e-12);
         for (unsigned int i = 0; i < p.n_nodes (); ++i)
           {
+            const double step2 = p.velocities[i].squaredNorm () * dt2;
+            if (step2 < largest2)
+              continue;
             const double step = p.velocities[i].norm () * context.dt;
             largest_step      = std::max (largest_step, step);
+            largest2          = largest_step * largest_step * (1 - 1e-12);
             if (step > delta)
               {
                 const auto cell = std::upper_bound (p.first_node.begin (),
@@ -122,6 +143,51 @@ namespace cello
       }
 
     private:
+      // Per cell in a pair this step: a bounding sphere, and per facet its
+      // centroid and the radius of the sphere about it that holds the facet.
+      // They prune the narrow phase without changing its result (below).
+      void
+      compute_bounds (const Population &p)
+      {
+        centre.resize (p.n_cells ());
+        radius.resize (p.n_cells ());
+        if (facet_start.size () != p.n_cells () + 1)
+          {
+            facet_start.resize (p.n_cells () + 1);
+            facet_start[0] = 0;
+            for (unsigned int c = 0; c < p.n_cells (); ++c)
+              facet_start[c + 1] =
+                facet_start[c] + unsigned (p.facets_of (c).size ());
+            facet_centre.resize (facet_start.back ());
+            facet_radius.resize (facet_start.back ());
+          }
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          if (needed[c])
+            {
+              const Vec3 middle = 0.5 * (finder.lower[c] + finder.upper[c]);
+              double     r2     = 0;
+              for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1];
+                   ++i)
+                r2 = std::max (r2, (p.positions[i] - middle).squaredNorm ());
+              centre[c]               = middle;
+              radius[c]               = std::sqrt (r2);
+              const auto        &fs   = p.facets_of (c);
+              const unsigned int base = p.first_node[c];
+              for (unsigned int f = 0; f < fs.size (); ++f)
+                {
+                  const Vec3 &A = p.positions[base + fs[f][0]],
+                             &B = p.positions[base + fs[f][1]],
+                             &C = p.positions[base + fs[f][2]];
+                  const Vec3 m  = (A + B + C) / 3.0;
+                  facet_centre[facet_start[c] + f] = m;
+                  facet_radius[facet_start[c] + f] =
+                    std::sqrt (std::max ({(A - m).squaredNorm (),
+                                          (B - m).squaredNorm (),
+                                          (C - m).squaredNorm ()}));
+                }
+            }
+      }
+
       // Nodes of cell a against the facets of cell b; true if any is
       // within δ.
       bool
@@ -129,26 +195,64 @@ namespace cello
       {
         const auto        &facets = p.facets_of (b);
         const unsigned int base   = p.first_node[b];
+        const Vec3        *fc     = facet_centre.data () + facet_start[b];
+        const double      *fr     = facet_radius.data () + facet_start[b];
         bool               touch  = false;
         for (unsigned int i = p.first_node[a]; i < p.first_node[a + 1]; ++i)
           {
             const Vec3 &x = p.positions[i];
-            // Quick reject: farther than δ from b's box.
+            // Quick reject: farther than δ from b's box or from the sphere
+            // about it (b's whole surface is inside both).
             if (((x.array () < finder.lower[b].array () - delta) ||
                  (x.array () > finder.upper[b].array () + delta))
                   .any ())
               continue;
-            double       best = std::numeric_limits<double>::max ();
+            const double reach = radius[b] + delta;
+            if ((x - centre[b]).squaredNorm () > reach * reach)
+              continue;
+            // The closest facet, first in facet order among ties, as the
+            // plain search over all facets finds it; facets that cannot be
+            // closer than the facet with the nearest centroid (their
+            // sphere's distance exceeds that facet's distance) are skipped.
+            unsigned int nearest_centre = 0;
+            double       nearest_d2     = std::numeric_limits<double>::max ();
+            centre_d2.resize (facets.size ());
+            for (unsigned int f = 0; f < facets.size (); ++f)
+              {
+                const double d2 = (x - fc[f]).squaredNorm ();
+                centre_d2[f]    = d2;
+                if (d2 < nearest_d2)
+                  {
+                    nearest_d2     = d2;
+                    nearest_centre = f;
+                  }
+              }
+            const auto        &u = facets[nearest_centre];
+            const ClosestPoint first =
+              closest_point_on_triangle (x,
+                                         p.positions[base + u[0]],
+                                         p.positions[base + u[1]],
+                                         p.positions[base + u[2]]);
+            // With a margin far above rounding (coordinates in µm), so that
+            // no facet tied with the closest is skipped.
+            const double upper = (x - first.point).norm () * (1 + 1e-12) + 1e-9;
+            double       best  = std::numeric_limits<double>::max ();
             ClosestPoint closest{Vec3::Zero (), {0, 0, 0}};
             unsigned int best_facet = 0;
             for (unsigned int f = 0; f < facets.size (); ++f)
               {
-                const auto &t = facets[f];
-                const auto  q =
-                  closest_point_on_triangle (x,
-                                             p.positions[base + t[0]],
-                                             p.positions[base + t[1]],
-                                             p.positions[base + t[2]]);
+                // |x − centre| − radius > upper: no point of f is nearer.
+                const double reach_f = upper + fr[f];
+                if (centre_d2[f] > reach_f * reach_f)
+                  continue;
+                const auto        &t = facets[f];
+                const ClosestPoint q =
+                  f == nearest_centre
+                    ? first
+                    : closest_point_on_triangle (x,
+                                                 p.positions[base + t[0]],
+                                                 p.positions[base + t[1]],
+                                                 p.positions[base + t[2]]);
                 const double d = (x - q.point).squaredNorm ();
                 if (d < best)
                   {
@@ -164,8 +268,10 @@ namespace cello
             // The side: where the closest point lies inside a facet, x − q
             // is along that facet's normal and its sign says it, for any
             // closed surface. On an edge or a vertex the normal of one facet
-            // can lie (edges sharper than 90°): the winding number decides,
-            // needed only inside b's box (outside it a node is outside b).
+            // can lie (edges sharper than 90°): the angle-weighted
+            // pseudo-normal of the edge or vertex decides (exact for the
+            // closest point, geometry/pseudo_normal.h), needed only inside
+            // b's box (outside it a node is outside b).
             const Vec3 n        = (B - A).cross (C - A).normalized ();
             const bool on_facet = closest.weights[0] > 0 &&
                                   closest.weights[1] > 0 &&
@@ -176,7 +282,14 @@ namespace cello
               inside = (x - closest.point).dot (n) < 0;
             else if ((x.array () >= finder.lower[b].array ()).all () &&
                      (x.array () <= finder.upper[b].array ()).all ())
-              inside = is_inside (x, p.positions, base, facets);
+              inside = is_inside_by_pseudo_normal (x,
+                                                   closest.point,
+                                                   closest.weights,
+                                                   best_facet,
+                                                   p.positions,
+                                                   base,
+                                                   facets,
+                                                   adjacency[p.shape[b]]);
             const double s = inside ? -distance : distance;
             if (s >= delta)
               continue;
@@ -193,7 +306,11 @@ namespace cello
       const double                      k, delta;
       CellPairFinder                    finder;
       std::vector<CellPairFinder::Pair> pairs;
-      std::vector<char>                 pinned;
+      std::vector<char>                 pinned, needed;
+      std::vector<Vec3>                 centre, facet_centre;
+      std::vector<double>               radius, facet_radius, centre_d2;
+      std::vector<unsigned int>         facet_start;
+      std::vector<FacetAdjacency>       adjacency; ///< per shape
       unsigned long                     touching     = 0;
       double                            penetration  = 0;
       double                            largest_step = 0;

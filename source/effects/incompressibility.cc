@@ -9,6 +9,7 @@
 // pass over the constraints, which the time loop repeats until every
 // constraint is met.
 #include <cello/base/exceptions.h>
+#include <cello/base/threads.h>
 #include <cello/effects/interface.h>
 
 #include <algorithm>
@@ -73,26 +74,25 @@ namespace cello
         std::string failure;
         const long  n_cells = long (p.n_cells ());
         cell_error.assign (p.n_cells (), 0.0);
-#pragma omp parallel for schedule(static) reduction(max : worst)
-        for (long c = 0; c < n_cells; ++c)
-          {
-            try
-              {
-                cell_error[c] = project (p, unsigned (c), context);
-                worst         = std::max (worst, cell_error[c]);
-              }
-            catch (const RunError &e)
-              {
+        parallel_for (n_cells, [&] (const long c) {
+          try
+            {
+              cell_error[c] = project (p, unsigned (c), context);
+            }
+          catch (const RunError &e)
+            {
 #pragma omp critical(cello_incompressibility_failure)
-                if (failed_cell < 0 || c < failed_cell)
-                  {
-                    failed_cell = c;
-                    failure     = e.what ();
-                  }
-              }
-          }
+              if (failed_cell < 0 || c < failed_cell)
+                {
+                  failed_cell = c;
+                  failure     = e.what ();
+                }
+            }
+        });
         if (failed_cell >= 0)
           throw RunError (failure);
+        for (const double e : cell_error)
+          worst = std::max (worst, e);
         return worst;
       }
 

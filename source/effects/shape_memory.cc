@@ -16,6 +16,7 @@
 //   each neighbour also gets the reaction to turning the frame. Net force
 //   and net torque are zero, and with drag the motion dissipates E.
 #include <cello/base/exceptions.h>
+#include <cello/base/threads.h>
 #include <cello/cells/laf.h>
 #include <cello/cells/local_frame.h>
 #include <cello/cells/shape_memory_kernel.h>
@@ -142,9 +143,9 @@ namespace cello
         if (p.shapes.size () == 1)
           {
             const long blocks = long (p.n_cells () / 4);
-#pragma omp parallel for schedule(static)
-            for (long b = 0; b < blocks; ++b)
+            parallel_for (blocks, [&] (const long b) {
               add_forces_of_block (p, unsigned (4 * b), 4);
+            });
             add_forces_of_block (p, unsigned (4 * blocks), p.n_cells () % 4);
             return;
           }

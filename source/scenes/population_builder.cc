@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <sstream>
 
 namespace cello
 {
@@ -56,6 +57,17 @@ namespace cello
                      "i mod (number of types), so two types are half and "
                      "half. Per-type entries of the effects list their values "
                      "in this order (one value serves all types).");
+    section.declare ("Type groups",
+                     "",
+                     Pattern::text (),
+                     "",
+                     "Types that sort as one ('twins'), as ';'-separated "
+                     "groups of space-separated type names, say 'A A2' with "
+                     "Types = A, A2, B for two A cells to every B. A group is "
+                     "named by its first type; a type listed nowhere is a "
+                     "group of its own. The sorting statistics count groups, "
+                     "and a group's name in Adhesion/Stiffness table stands "
+                     "for all of its types.");
     section.declare ("Clump cells",
                      "0",
                      Pattern::integer (0, 1000),
@@ -145,6 +157,45 @@ namespace cello
       return names;
     }
 
+    // Cells/Type groups: the group of every type (the clump: −1).
+    void
+    assign_type_groups (const ParameterValues &section, Population &p)
+    {
+      const std::size_t n_types = p.type_names.size ();
+      p.type_group.assign (n_types, -1);
+      p.group_names.clear ();
+      std::stringstream groups (section.get ("Type groups"));
+      std::string       group;
+      while (std::getline (groups, group, ';'))
+        {
+          std::istringstream words (group);
+          std::string        name;
+          const int          g     = int (p.group_names.size ());
+          bool               first = true;
+          while (words >> name)
+            {
+              const int t = p.type_index (name);
+              if (t < 0 || name == "clump")
+                section.fail ("Type groups",
+                              "names '" + name +
+                                "', which is not one of Cells/Types");
+              if (p.type_group[t] >= 0)
+                section.fail ("Type groups",
+                              "lists the type '" + name + "' twice");
+              p.type_group[t] = g;
+              if (first)
+                p.group_names.push_back (name);
+              first = false;
+            }
+        }
+      for (std::size_t t = 0; t < n_types; ++t)
+        if (p.type_group[t] < 0 && p.type_names[t] != "clump")
+          {
+            p.type_group[t] = int (p.group_names.size ());
+            p.group_names.push_back (p.type_names[t]);
+          }
+    }
+
     // Centres of a hexagonal lattice of pitch a, nearest the origin first.
     std::vector<Vec3>
     hexagonal_cluster (const unsigned int n, const double a)
@@ -206,6 +257,8 @@ namespace cello
                                n_types,
                                node_mass);
       }
+
+    assign_type_groups (section, population);
 
     if (section.get ("Placement") == "lattice")
       {

@@ -1,3 +1,4 @@
+#include <cello/analysis/sorting_observer.h>
 #include <cello/base/exceptions.h>
 #include <cello/base/parameter_handler.h>
 #include <cello/base/prm_reader.h>
@@ -253,6 +254,7 @@ namespace cello
                       "µm",
                       "Inner and outer radius of the sampled annulus.");
 
+      declare_sorting_parameters (schema.enter ("Sorting"));
       declare_population_parameters (schema.enter ("Cells"));
       declare_fit_parameters (schema.enter ("Fit"));
     }

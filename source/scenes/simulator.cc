@@ -68,9 +68,12 @@ namespace cello
     , constraints_part (timings.part ("constraints"))
     , output_part (timings.part ("output"))
     , guard (scene.population)
+    , sorting (scene.values.section ("Sorting"))
   {
     for (const auto &effect : scene.effects)
       force_parts.push_back (timings.part ("forces/" + effect->name));
+    if (sorting.enabled ())
+      sorting_part = timings.part ("sorting");
     for (auto &effect : scene.effects)
       if (effect->is_constraint ())
         constraints.push_back (effect.get ());
@@ -453,6 +456,8 @@ namespace cello
                                             : 0.0);
     for (const auto &effect : scene.effects)
       effect->report (p, o);
+    // Measured at the last output time (the end, for the summary).
+    o.insert (o.end (), sorting.last ().begin (), sorting.last ().end ());
     scene.field->report (o);
     return o;
   }
@@ -496,6 +501,11 @@ namespace cello
   {
     if (!write_files)
       return;
+    if (sorting.enabled ())
+      {
+        ScopedTimer timer (timings, sorting_part);
+        sorting.measure (scene.population, time, n_outputs);
+      }
     ScopedTimer timer (timings, output_part);
     // observe() and the field's output are collective over MPI ranks.
     const bool           lead = is_output_rank ();

@@ -1,35 +1,32 @@
 #!/usr/bin/python3
-"""The aggregation scene (fixed central field, so that each run takes a few
-seconds) against the behaviour §4.2 of the paper describes, over several
-seeds (placements and random motility both change with Scene/Random seed):
+"""An aggregation scene against what §4.2 of the paper describes, over a few
+seeds (placements, random motility and the links' random binding and
+breaking all change with Scene/Random seed), at the scene's own end time:
 
-- strong central attraction: aggregation is nearly complete at the end,
-  in the paper's (spatial) sense: the cells have gathered around the clump
-  as closely as they can pack. 43 cells of footprint radius about 5 µm,
-  packed hexagonally (density 0.907), fill a disc of radius
-  R = 5 √(43/0.907) = 34.4 µm, in which the mean distance from the centre
-  is 2R/3 = 22.9 µm; the mean distance to the clump must end below
-  1.25 × that (28.7 µm), from about 105 µm at the start. (The link graph
-  need not be one piece: A/B pairs never link, so the aggregate is made of
-  same-type clumps held together by contact, as the paper describes.)
-  Over the seeds, the mean segregation index is above the mean of its
-  expectation under a random relabelling of the types;
-- sorting, given time to rearrange (random motility 3 pN instead of 1, to
-  2,700 s instead of 900): the segregation index is above its random
-  expectation for every seed, and on average by at least 10 %;
-- weak attraction with random motion (chemotaxis 100 times weaker): only
-  small aggregates (the largest below a third of the cells);
-- the same seed gives a bit-identical statistics.csv;
-- volumes stay exact (relative error below 1e-10) and cells do not
-  interpenetrate beyond the contact tolerance: no node ever gets deeper
-  into another cell than the contact distance δ (the repulsion's range);
+- the cells sort: the permutation z-score of the segregation index (the
+  fraction of contacts between cells of one type, against 1,000 random
+  relabellings of the types among the same aggregated cells) is at least
+  2 for every seed and its median over the seeds at least 3;
+- aggregation is complete, in the paper's (spatial) sense: the mean
+  distance to the clump ends below 1.25 × that of the cells close-packed
+  in a disc around it (43 cells of footprint radius 5 µm at density
+  0.907: 2R/3 with R = 5 √(43/0.907), 22.9 µm; so 28.7 µm), from about
+  105 µm at the start;
+- cells do not interpenetrate beyond the contact tolerance: no node ever
+  gets deeper into another cell than the contact distance δ; volumes stay
+  exact (relative error below 1e-10);
+- with chemotaxis 100 times weaker (--weak), only small aggregates form
+  (the largest below a third of the cells) and the cells stay out;
+- the same seed gives a bit-identical statistics.csv (--repeat).
 
 usage: aggregation_properties.py --cello EXE --prm SCENE --output DIR
+                                 [--seeds 1 2 3] [--weak] [--repeat]
 """
 import argparse
 import filecmp
 import json
 import os
+import statistics
 import subprocess
 import sys
 
@@ -37,6 +34,9 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--cello", required=True)
 parser.add_argument("--prm", required=True)
 parser.add_argument("--output", required=True)
+parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+parser.add_argument("--weak", action="store_true")
+parser.add_argument("--repeat", action="store_true")
 args = parser.parse_args()
 
 
@@ -51,21 +51,21 @@ def run(name, settings):
 
 
 problems = []
-seeds = [1, 2, 3]
-index, random = 0, 0
-for seed in seeds:
-    out, summary = run(f"strong-{seed}", [f"Scene/Random seed={seed}"])
+z = []
+for seed in args.seeds:
+    out, summary = run(f"seed-{seed}", [f"Scene/Random seed={seed}"])
     o = summary["observables"]
     cells = summary["cells"]
-    print(f"seed {seed}: largest aggregate {o['largest_aggregate']:.0f}/{cells}, "
-          f"segregation {o['segregation_index']:.3f} (random {o['segregation_random']:.3f}), "
+    packed = 2 / 3 * 5 * (cells / 0.907) ** 0.5
+    z.append(o["segregation_z"])
+    print(f"seed {seed}, t = {summary['simulated time']:g} s: z {o['segregation_z']:.2f} "
+          f"(index {o['segregation_index']:.3f}, random {o['segregation_random_mean']:.3f} "
+          f"± {o['segregation_random_sd']:.3f}, p {o['segregation_p']:.4f}), "
+          f"mean distance {o['mean_distance_to_clump']:.1f} µm (close packing {packed:.1f}), "
           f"penetration {o['contact_max_penetration']:.2f} µm, "
           f"volume error {o['max_relative_volume_error']:.1e}")
-    index += o["segregation_index"] / len(seeds)
-    random += o["segregation_random"] / len(seeds)
-    packed = 2 / 3 * 5 * (cells / 0.907) ** 0.5
-    print(f"  mean distance to the clump {o['mean_distance_to_clump']:.1f} µm "
-          f"(close packing: {packed:.1f} µm), {o['aggregates']:.0f} linked clumps")
+    if o["segregation_z"] < 2:
+        problems.append(f"seed {seed}: z = {o['segregation_z']:.2f} < 2: not sorted")
     if o["mean_distance_to_clump"] > 1.25 * packed:
         problems.append(f"seed {seed}: mean distance to the clump {o['mean_distance_to_clump']:.1f} µm "
                         f"> 1.25 × the close-packed {packed:.1f} µm")
@@ -75,46 +75,29 @@ for seed in seeds:
         problems.append(f"seed {seed}: a node went {o['contact_max_penetration']} µm into "
                         f"another cell, deeper than the contact distance "
                         f"{o['contact_distance']} µm")
-print(f"mean segregation index {index:.3f}, random relabelling {random:.3f}")
-if not index > random:
-    problems.append(f"segregation index {index:.3f} not above its random expectation {random:.3f}")
+median = statistics.median(z)
+print(f"median z over seeds {args.seeds}: {median:.2f}")
+if median < 3:
+    problems.append(f"median z {median:.2f} < 3 over seeds {args.seeds}")
 
-sorted_index, sorted_random = [], []
-for seed in seeds:
-    _, summary = run(f"sorting-{seed}", [f"Scene/Random seed={seed}",
-                                         "Random motility/Force=3",
-                                         "Scene/End time=2700",
-                                         "Scene/Output interval=300"])
-    o = summary["observables"]
-    sorted_index.append(o["segregation_index"])
-    sorted_random.append(o["segregation_random"])
-    print(f"sorting, seed {seed}: segregation {o['segregation_index']:.3f} "
-          f"(random {o['segregation_random']:.3f})")
-    if not o["segregation_index"] > o["segregation_random"]:
-        problems.append(f"sorting, seed {seed}: segregation index {o['segregation_index']:.3f} "
-                        f"not above its random expectation {o['segregation_random']:.3f}")
-mean_index = sum(sorted_index) / len(seeds)
-mean_random = sum(sorted_random) / len(seeds)
-print(f"sorting: mean segregation index {mean_index:.3f}, random {mean_random:.3f}")
-if mean_index < 1.1 * mean_random:
-    problems.append(f"sorting: mean segregation index {mean_index:.3f} is not 10 % above "
-                    f"its random expectation {mean_random:.3f}")
+if args.weak:
+    for seed in args.seeds[:2]:
+        _, summary = run(f"weak-{seed}", [f"Scene/Random seed={seed}",
+                                          "Chemotaxis/Stiffness=0.0002"])
+        o = summary["observables"]
+        print(f"weak, seed {seed}: largest aggregate {o['largest_aggregate']:.0f}, "
+              f"aggregates {o['aggregates']:.0f}, mean distance {o['mean_distance_to_clump']:.0f} µm")
+        if o["largest_aggregate"] >= summary["cells"] / 3:
+            problems.append(f"weak attraction, seed {seed}: an aggregate of "
+                            f"{o['largest_aggregate']} cells formed")
 
-out_a, _ = run("repeat-a", ["Scene/Random seed=5", "Scene/End time=120"])
-out_b, _ = run("repeat-b", ["Scene/Random seed=5", "Scene/End time=120"])
-if not filecmp.cmp(os.path.join(out_a, "statistics.csv"),
-                   os.path.join(out_b, "statistics.csv"), shallow=False):
-    problems.append("the same seed gave different statistics.csv")
+if args.repeat:
+    out_a, _ = run("repeat-a", ["Scene/Random seed=5", "Scene/End time=200"])
+    out_b, _ = run("repeat-b", ["Scene/Random seed=5", "Scene/End time=200"])
+    if not filecmp.cmp(os.path.join(out_a, "statistics.csv"),
+                       os.path.join(out_b, "statistics.csv"), shallow=False):
+        problems.append("the same seed gave different statistics.csv")
 
-for seed in seeds[:2]:
-    _, summary = run(f"weak-{seed}", [f"Scene/Random seed={seed}",
-                                      "Chemotaxis/Stiffness=0.0002"])
-    o = summary["observables"]
-    print(f"weak, seed {seed}: largest aggregate {o['largest_aggregate']:.0f}, "
-          f"aggregates {o['aggregates']:.0f}, mean distance {o['mean_distance_to_clump']:.0f} µm")
-    if o["largest_aggregate"] >= summary["cells"] / 3:
-        problems.append(f"weak attraction, seed {seed}: an aggregate of "
-                        f"{o['largest_aggregate']} cells formed")
 if problems:
     sys.exit("FAILED:\n  " + "\n  ".join(problems))
 print("ok")

@@ -296,7 +296,7 @@ def case_nan_injection():
 
 
 def case_long_aggregation():
-    """The fixed-field aggregation, 36 cells × 45,000 steps (1.6e6 cell
+    """The fixed-field aggregation, 36 cells × 75,000 steps (2.7e6 cell
     steps): no NaN, total volume constant to 1e-10, no cell lost."""
     prm = os.path.join(args.prms, "aggregation-fixed.prm")
     _, _, summary, rows, _ = run("aggregation", prm, QUIET)

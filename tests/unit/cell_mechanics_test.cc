@@ -17,27 +17,11 @@
 #include <random>
 
 using namespace cello;
+using cello::testing_support::make_effect;
 using cello::testing_support::write_temporary;
 
 namespace
 {
-  std::unique_ptr<Effect>
-  make_effect (const std::string                                      &name,
-               const std::vector<std::pair<std::string, std::string>> &entries)
-  {
-    ParameterValues values;
-    SectionSpec     spec;
-    const auto     &plugin = EffectRegistry::instance ().get (name, "");
-    plugin.declare_parameters (spec);
-    for (const auto &e : spec.entries ())
-      values.set (e.name, e.default_value, {});
-    for (const auto &[entry, value] : entries)
-      values.set (entry, value, {});
-    auto effect  = plugin.create (values);
-    effect->name = name;
-    return effect;
-  }
-
   // An irregular closed surface: an icosphere with random radial bumps,
   // so that no symmetry hides an error.
   SurfaceMesh

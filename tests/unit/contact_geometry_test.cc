@@ -1,8 +1,11 @@
-// The two geometric pieces of cell contact against independent answers:
-// the closest point on a triangle against CGAL's squared_distance, and the
-// hashed-grid broad phase against the all-pairs bounding-box test.
+// The geometric pieces of cell contact against independent answers: the
+// closest point on a triangle against CGAL's squared_distance, the side of
+// a point (winding number against half-spaces, the pseudo-normal against
+// the winding number on a non-convex surface), and the hashed-grid broad
+// phase against the all-pairs bounding-box test.
 #include <cello/cells/cell_pairs.h>
 #include <cello/geometry/closest_point.h>
+#include <cello/geometry/pseudo_normal.h>
 #include <cello/geometry/surface_mesh.h>
 #include <cello/geometry/winding_number.h>
 
@@ -70,6 +73,67 @@ namespace
         inside += behind_all;
       }
     EXPECT_GT (inside, 1000); // both sides sampled
+  }
+
+  // The side from the closest point's pseudo-normal (what contact uses)
+  // against the winding number, on a flattened cell with a dent (sharp
+  // rim, concave and convex edges), for points on both sides and near
+  // edges and vertices, where the closest facet's own normal can lie.
+  TEST (PseudoNormal, GivesTheSideTheWindingNumberGives)
+  {
+    auto mesh = cello::make_icosphere (2, 5);
+    for (auto &v : mesh.vertices)
+      {
+        v[2] *= 0.3;
+        if (v[0] > 2)
+          v[0] = 2 + 0.3 * (v[0] - 2); // a dent on the +x side
+      }
+    mesh.validate ("dented cell");
+    const auto   adjacency = cello::compute_facet_adjacency (mesh);
+    std::mt19937 random (13);
+    std::uniform_real_distribution<double> u (-6, 6);
+    int                                    inside = 0, on_edge_or_vertex = 0;
+    for (int trial = 0; trial < 20000; ++trial)
+      {
+        const cello::Vec3   p (u (random), u (random), 0.4 * u (random));
+        double              best = 1e300;
+        cello::ClosestPoint closest{cello::Vec3::Zero (), {0, 0, 0}};
+        unsigned int        facet = 0;
+        for (unsigned int f = 0; f < mesh.facets.size (); ++f)
+          {
+            const auto &t = mesh.facets[f];
+            const auto  q =
+              cello::closest_point_on_triangle (p,
+                                                mesh.vertices[t[0]],
+                                                mesh.vertices[t[1]],
+                                                mesh.vertices[t[2]]);
+            if ((p - q.point).squaredNorm () < best)
+              {
+                best    = (p - q.point).squaredNorm ();
+                closest = q;
+                facet   = f;
+              }
+          }
+        if (best < 1e-12)
+          continue; // on the surface: either side is right
+        const bool by_winding =
+          cello::is_inside (p, mesh.vertices, 0, mesh.facets);
+        const bool by_pseudo_normal =
+          cello::is_inside_by_pseudo_normal (p,
+                                             closest.point,
+                                             closest.weights,
+                                             facet,
+                                             mesh.vertices,
+                                             0,
+                                             mesh.facets,
+                                             adjacency);
+        ASSERT_EQ (by_pseudo_normal, by_winding) << "trial " << trial;
+        inside += by_winding;
+        on_edge_or_vertex += closest.weights[0] == 0 ||
+                             closest.weights[1] == 0 || closest.weights[2] == 0;
+      }
+    EXPECT_GT (inside, 1000);
+    EXPECT_GT (on_edge_or_vertex, 2000);
   }
 
   TEST (CellPairFinder, FindsExactlyTheOverlappingBoxes)

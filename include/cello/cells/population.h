@@ -59,6 +59,13 @@ namespace cello
       return type_index ("clump");
     }
 
+    /// The sorting group of cell @p c (−1 for the clump).
+    int
+    group_of_cell (const unsigned int c) const
+    {
+      return type_group.empty () ? int (type[c]) : type_group[type[c]];
+    }
+
     const std::vector<Facet> &
     facets_of (unsigned int cell) const
     {
@@ -95,6 +102,14 @@ namespace cello
 
     std::vector<SurfaceMesh> shapes;
     std::vector<std::string> type_names;
+    /**
+     * Per type, the sorting group it belongs to (Cells/Type groups: twins
+     * such as A and A2 of a 2:1 scene sort as one), or −1 for the clump,
+     * which sorting measures leave out. Groups are named by their first
+     * type (group_names).
+     */
+    std::vector<int>         type_group;
+    std::vector<std::string> group_names;
 
     /// Scene/Random seed: every random stream of the run derives from it.
     unsigned long random_seed = 0;

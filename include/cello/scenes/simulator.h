@@ -7,6 +7,7 @@
 #ifndef CELLO_SCENES_SIMULATOR_H
 #define CELLO_SCENES_SIMULATOR_H
 
+#include <cello/analysis/sorting_observer.h>
 #include <cello/base/timer.h>
 #include <cello/effects/interface.h>
 #include <cello/output/statistics_table.h>
@@ -109,7 +110,7 @@ namespace cello
     Timings                   timings;
     // Timing parts, registered once (timing a step allocates nothing).
     std::size_t              field_part, integration_part, constraints_part;
-    std::size_t              output_part;
+    std::size_t              output_part, sorting_part = 0;
     std::vector<std::size_t> force_parts;
     StatisticsTable          statistics;
     PvdSeries                cells_series;
@@ -118,8 +119,10 @@ namespace cello
     /// Passes over the constraints, and steps that had constraints.
     unsigned long constraint_passes = 0, constrained_steps = 0;
     StepGuard     guard;
-    double        stability_limit = 0; ///< s; 0 until first computed
-    unsigned long substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
+    /// Sorting/Statistics: measured at every output time.
+    SortingObserver sorting;
+    double          stability_limit = 0; ///< s; 0 until first computed
+    unsigned long   substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
     static constexpr unsigned long maximum_substeps_allowed = 1000000;
   };
 } // namespace cello

@@ -1,0 +1,149 @@
+#include <cello/analysis/sorting_observer.h>
+#include <cello/analysis/sorting_statistics.h>
+#include <cello/base/counter_random.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+namespace cello
+{
+  void
+  declare_sorting_parameters (SectionSpec &section)
+  {
+    section.declare ("Statistics",
+                     "false",
+                     Pattern::boolean (),
+                     "",
+                     "Measure sorting at every output time: the segregation "
+                     "index of the contact graph of the aggregated cells "
+                     "(the fraction of contacts within a group of "
+                     "Cells/Type groups) against random relabellings, the "
+                     "same-group clusters, and the contacts made or lost "
+                     "per cell and minute (statistics.csv, summary.json).");
+    section.declare ("Contact gap",
+                     "1",
+                     Pattern::real (0),
+                     "µm",
+                     "Two cells touch when a node of one lies within this "
+                     "of the other's surface.");
+    section.declare ("Permutations",
+                     "1000",
+                     Pattern::integer (0, 1000000),
+                     "",
+                     "Random relabellings of the groups among the aggregated "
+                     "cells in the permutation test (seeded by Scene/Random "
+                     "seed and the output's number).");
+  }
+
+
+  SortingObserver::SortingObserver (const ParameterValues &section)
+    : on (section.get_bool ("Statistics"))
+    , gap (section.get_double ("Contact gap"))
+    , permutations (unsigned (section.get_integer ("Permutations")))
+  {
+    if (on && !(gap > 0))
+      section.fail ("Contact gap", "must be positive");
+  }
+
+
+  void
+  SortingObserver::measure (const Population   &p,
+                            const double        time,
+                            const unsigned long output)
+  {
+    if (!on)
+      return;
+    const unsigned int n_cells = p.n_cells ();
+    std::vector<int>   group (n_cells);
+    std::vector<char>  counted (n_cells);
+    for (unsigned int c = 0; c < n_cells; ++c)
+      {
+        group[c]   = p.group_of_cell (c);
+        counted[c] = group[c] >= 0;
+      }
+    graph.find (p, gap, counted, edges);
+    const unsigned int      n_groups = p.group_names.empty ()
+                                         ? unsigned (p.type_names.size ())
+                                         : unsigned (p.group_names.size ());
+    const SortingStatistics s =
+      sorting_statistics (group,
+                          n_groups,
+                          edges,
+                          permutations,
+                          mix64 (p.random_seed ^ mix64 (output + 3)));
+
+    observables.clear ();
+    observables.emplace_back ("sorting_aggregated_cells", s.aggregated_cells);
+    observables.emplace_back ("sorting_contacts", s.contacts);
+    observables.emplace_back ("segregation_index", s.index);
+    observables.emplace_back ("heterotypic_contact_fraction",
+                              s.contacts > 0 ? 1 - s.index : 0.0);
+    observables.emplace_back ("segregation_random_mean", s.random_mean);
+    observables.emplace_back ("segregation_random_sd", s.random_sd);
+    observables.emplace_back ("segregation_z", s.z);
+    observables.emplace_back ("segregation_p", s.p);
+    observables.emplace_back ("same_type_clusters", s.clusters);
+    for (unsigned int g = 0; g < n_groups; ++g)
+      observables.emplace_back ("largest_cluster_fraction_" +
+                                  (p.group_names.empty () ? p.type_names[g]
+                                                          : p.group_names[g]),
+                                s.largest_cluster_fraction[g]);
+
+    // Rearrangement since the previous output, over the cells aggregated
+    // then: contacts made or lost (each counts for both of its cells) per
+    // cell and minute, and the RMS speed of a cell relative to the mean
+    // motion of the neighbours it had then, in µm/min (drift of the whole
+    // aggregate does not count).
+    std::vector<Vec3> centroids (n_cells);
+    for (unsigned int c = 0; c < n_cells; ++c)
+      centroids[c] = p.centroid (c);
+    double changes_per_cell_minute = 0, relative_speed = 0;
+    if (have_previous && time > previous_time)
+      {
+        std::vector<ContactGraph::Edge> changed;
+        std::set_symmetric_difference (previous_edges.begin (),
+                                       previous_edges.end (),
+                                       edges.begin (),
+                                       edges.end (),
+                                       std::back_inserter (changed));
+        std::vector<Vec3>         neighbour_motion (n_cells, Vec3::Zero ());
+        std::vector<unsigned int> degree (n_cells, 0);
+        for (const auto &[a, b] : previous_edges)
+          {
+            const Vec3 da = centroids[a] - previous_centroids[a];
+            const Vec3 db = centroids[b] - previous_centroids[b];
+            neighbour_motion[a] += db;
+            neighbour_motion[b] += da;
+            ++degree[a];
+            ++degree[b];
+          }
+        unsigned int aggregated = 0;
+        double       sum2       = 0;
+        for (unsigned int c = 0; c < n_cells; ++c)
+          if (degree[c] > 0)
+            {
+              ++aggregated;
+              Vec3 relative = centroids[c] - previous_centroids[c] -
+                              neighbour_motion[c] / degree[c];
+              relative[2] = 0;
+              sum2 += relative.squaredNorm ();
+            }
+        const double minutes = (time - previous_time) / 60;
+        if (aggregated > 0)
+          {
+            changes_per_cell_minute =
+              2.0 * double (changed.size ()) / aggregated / minutes;
+            relative_speed = std::sqrt (sum2 / aggregated) / minutes;
+          }
+      }
+    observables.emplace_back ("contact_changes_per_cell_minute",
+                              changes_per_cell_minute);
+    observables.emplace_back ("rearrangement_speed", relative_speed);
+    previous_edges.swap (edges);
+    edges = previous_edges;
+    previous_centroids.swap (centroids);
+    previous_time = time;
+    have_previous = true;
+  }
+} // namespace cello
