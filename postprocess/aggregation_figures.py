@@ -93,8 +93,16 @@ def top_view(ax, vtp, title, colours):
 
 
 def read_series(directory):
+    """The statistics columns; the sorting columns are NaN (not drawn)
+    where no two cells touched yet."""
     rows = list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))
-    return {key: [float(r[key]) for r in rows] for key in rows[0]}
+    series = {key: [float(r[key]) for r in rows] for key in rows[0]}
+    if "sorting_contacts" in series:
+        for key in ("segregation_index", "segregation_z", "segregation_random_mean",
+                    "segregation_random_sd"):
+            series[key] = [v if n > 0 else float("nan")
+                           for v, n in zip(series[key], series["sorting_contacts"])]
+    return series
 
 
 def plot_series(axes, series, label, style="-"):

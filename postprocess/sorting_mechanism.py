@@ -12,12 +12,14 @@ end). A second table runs the full scene (scattered start, the clump) in
 the first version's settings and the shipped ones.
 
 usage: sorting_mechanism.py [--prm prms/aggregation-fixed.prm] [--seeds 1 2 3]
-                            [--output output/sorting-mechanism]
+                            [--output output/sorting-mechanism] [--reuse]
 
 Writes OUTPUT/mechanism.json and OUTPUT/mechanism.md (the tables of
-doc/validation.md §5).
+doc/validation.md §5); --reuse rewrites the tables from an existing
+OUTPUT/mechanism.json without running.
 """
 import argparse
+import json
 import os
 import statistics
 import sys
@@ -78,8 +80,21 @@ def main():
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     parser.add_argument("--output", default="output/sorting-mechanism")
     parser.add_argument("--cello", default=default_cello())
+    parser.add_argument("--reuse", action="store_true")
     args = parser.parse_args()
     os.makedirs(args.output, exist_ok=True)
+    if args.reuse:
+        saved = json.load(open(os.path.join(args.output, "mechanism.json")))
+        args.seeds = saved["seeds"]
+        results = {}
+        for i, entry in enumerate(saved["packed"]):
+            for seed, run in zip(args.seeds, entry["runs"]):
+                results[("packed", i, seed)] = run
+        for i, entry in enumerate(saved["scene"]):
+            for seed, run in zip(args.seeds, entry["runs"]):
+                results[("scene", i, seed)] = run
+        write_tables(args, results)
+        return
 
     jobs = []
     for i, (name, sets, without) in enumerate(PACKED_VARIANTS):
@@ -95,8 +110,17 @@ def main():
             s = sets + [f"Scene/Random seed={seed}"]
             jobs.append((("scene", i, seed),
                          lambda out=out, s=s: measure(*run_scene(args.cello, args.prm, out, s), 600)))
-    results = run_all(jobs)
+    write_tables(args, run_all(jobs))
 
+
+def lifetime(runs):
+    """The mean lifetime of the links broken, or — where none broke."""
+    if not any(r["links broken"] > 0 for r in runs):
+        return "—"
+    return f"{statistics.mean(r['mean link lifetime [s]'] for r in runs):.0f}"
+
+
+def write_tables(args, results):
     columns = ["contact changes per cell and minute", "relative speed [µm/min]",
                "z at the end", "mean link lifetime [s]"]
     report = {"seeds": args.seeds, "packed": [], "scene": []}
@@ -110,7 +134,7 @@ def main():
                                  "without": without, "runs": runs})
         cells = [f"{statistics.mean(r[c] for r in runs):.2f}" for c in columns[:2]]
         cells.append(", ".join(f"{r['z at the end']:.1f}" for r in runs))
-        cells.append(f"{statistics.mean(r['mean link lifetime [s]'] for r in runs):.0f}")
+        cells.append(lifetime(runs))
         lines.append(f"| {name.strip() if not name.startswith(' ') else '… ' + name.strip()} | "
                      + " | ".join(cells) + " |")
     scene_columns = ["mean distance to the clump [µm]"] + columns + ["mean link age [s]"]
@@ -123,7 +147,7 @@ def main():
         cells = [f"{statistics.mean(r[c] for r in runs):.1f}" for c in scene_columns[:1]]
         cells += [f"{statistics.mean(r[c] for r in runs):.2f}" for c in columns[:2]]
         cells.append(", ".join(f"{r['z at the end']:.1f}" for r in runs))
-        cells.append(f"{statistics.mean(r['mean link lifetime [s]'] for r in runs):.0f}")
+        cells.append(lifetime(runs))
         cells.append(f"{statistics.mean(r['mean link age [s]'] for r in runs):.0f}")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     write_json(os.path.join(args.output, "mechanism.json"), report)

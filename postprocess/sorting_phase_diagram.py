@@ -5,7 +5,7 @@ link) and (heterotypic ÷ homotypic link stiffness), several seeds a point,
 with the time to sort (the first output at which z ≥ 3) and the shipped
 scenes marked.
 
-usage: sorting_phase_diagram.py [STUDY.prm] [--quick] [--check]
+usage: sorting_phase_diagram.py [STUDY.prm] [--quick] [--check] [--reuse]
                                 [--output DIR] [--cello EXE]
 
 STUDY.prm (default prms/studies/sorting/phase-diagram.prm) has a
@@ -20,7 +20,8 @@ pairs, k the A/A stiffness of the table, ℓ_b = Adhesion/Bell length).
 
 Writes DIR/phase.csv (one row per run), DIR/phase.json (per point: median
 and spread of z, the fraction of seeds with z ≥ 3 and ≥ 2, the median
-time to sort, the mean distance to the clump) and DIR/phase_diagram.png.
+time to sort, the mean distance to the clump) and DIR/phase_diagram.png;
+--reuse redraws from an existing DIR/phase.csv without running.
 --check asserts what differential adhesion implies: with no heterotypic
 links and the shipped motility the median z is at least 3, and with
 heterotypic links as strong as homotypic ones it is below 2 (nothing to
@@ -106,6 +107,7 @@ def main():
         PRMS, "studies", "sorting", "phase-diagram.prm"))
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--check", action="store_true")
+    parser.add_argument("--reuse", action="store_true")
     parser.add_argument("--output", default="output/sorting-phase")
     parser.add_argument("--cello", default=default_cello())
     args = parser.parse_args()
@@ -135,8 +137,21 @@ def main():
                 "penetration": o.get("contact_max_penetration", 0.0),
                 "wall time": summary["wall time"]}
 
-    results = run_all([((f, r, s), lambda f=f, r=r, s=s: job(f, r, s))
-                       for f in forces for r in ratios for s in seeds])
+    csv_path = os.path.join(args.output, "phase.csv")
+    if args.reuse and os.path.exists(csv_path):
+        results = {}
+        for row in csv.DictReader(open(csv_path)):
+            key = (float(row["force"]), float(row["ratio"]), int(row["seed"]))
+            results[key] = {
+                "force": key[0], "ratio": key[1], "seed": key[2],
+                "link force": key[0] / float(row["motility_over_link_force"]),
+                "z": float(row["z"]), "index": float(row["index"]),
+                "time to sort": float(row["time_to_sort"]) if row["time_to_sort"] else None,
+                "distance": float(row["distance"]), "penetration": float(row["penetration"]),
+                "wall time": float(row["wall_time"])}
+    else:
+        results = run_all([((f, r, s), lambda f=f, r=r, s=s: job(f, r, s))
+                           for f in forces for r in ratios for s in seeds])
     rows = [results[(f, r, s)] for f in forces for r in ratios for s in seeds]
     link_force = rows[0]["link force"]
     lines = ["force,ratio,seed,motility_over_link_force,z,index,time_to_sort,distance,penetration,wall_time"]
@@ -192,6 +207,11 @@ def main():
     image = axes[1].pcolormesh(range(len(forces) + 1), range(len(ratios) + 1), times,
                                cmap="magma_r", shading="flat")
     fig.colorbar(image, ax=axes[1], label="median time to z ≥ 3 [s] (blank: most seeds never)")
+    for j, row in enumerate(times):
+        for i, t in enumerate(row):
+            if t == t:
+                axes[1].text(i + 0.5, j + 0.5, f"{t:.0f} s", ha="center", va="center",
+                             fontsize=7, color="w" if t > 850 else "k")
     for ax in axes:
         ax.set_xticks([i + 0.5 for i in range(len(forces))])
         ax.set_xticklabels([f"{v:.2f}\n({f:g} pN)" for v, f in zip(x, forces)], fontsize=7)
@@ -200,12 +220,14 @@ def main():
         ax.set_xlabel(f"motility force ÷ homotypic link force F_b = {link_force:g} pN")
         ax.set_ylabel("heterotypic ÷ homotypic link stiffness")
         for name, (px, py) in shipped.items():
-            if px in x and py in ratios:
-                ax.plot(x.index(px) + 0.5, ratios.index(py) + 0.5, marker="*",
-                        markersize=16, markerfacecolor="none", markeredgecolor="r")
+            near = [i for i, v in enumerate(x) if abs(v - px) < 1e-9]
+            if near and py in ratios:
+                ax.plot(near[0] + 0.85, ratios.index(py) + 0.8, marker="*",
+                        markersize=11, color="r")
     axes[0].set_title("final z (number: share of seeds with z ≥ 3;\n"
                       "hatched: aggregation incomplete)", fontsize=9)
-    axes[1].set_title("time to sort; red star: the shipped scenes", fontsize=9)
+    axes[1].set_title("median time to sort (z first ≥ 3); red star: the shipped scenes",
+                      fontsize=9)
     fig.tight_layout()
     save_figure(fig, os.path.join(args.output, "phase_diagram.png"))
     for p in points:
