@@ -48,6 +48,15 @@ add_compile_options(-Wall -Wextra)
 # cello never reads errno after a math call; without this flag every sqrt
 # carries an errno branch, which costs a third of a mechanics step.
 add_compile_options(-fno-math-errno)
+# For tests/fuzz/scene_fuzzer.py --sanitized: every accepted scene run
+# under AddressSanitizer and UndefinedBehaviorSanitizer (a separate build
+# directory; doc/stability.md).
+option(CELLO_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(CELLO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 execute_process(
   COMMAND git rev-parse --short HEAD
@@ -117,6 +126,7 @@ add_library(cello_lib SHARED
   source/field/diffusion.cc
   source/field/substrate_domain.cc
   source/scenes/population_builder.cc
+  source/scenes/resource_estimate.cc
   source/scenes/fit.cc
   source/scenes/scene.cc
   source/scenes/simulator.cc

@@ -17,8 +17,9 @@ size and against wall time, log–log, one curve each).
 
 --quick uses the study's Quick subsection (fewer, cheaper runs: the ctest
 label 'study'); --check then asserts, per curve, that the error falls as
-the cost rises and that the fitted order lies within Order tolerance of
-Expected orders. --doc DIR writes DIR/figures/study_NAME.png and
+the deterministic work rises (summary.json "work": node-steps, field
+DoF-steps, solver iterations; never wall time) and that the fitted order
+lies within Order tolerance of Expected orders. --doc DIR writes DIR/figures/study_NAME.png and
 DIR/accuracy.md from all the studies given (accuracy_report.py), each
 section's text from the study's Description.
 
@@ -362,7 +363,7 @@ def run_study(path, args):
             row = {"curve": label, "knob": value,
                    "step size": step_size(study["Knob size"], value),
                    "error": error, "wall time": s["wall time"],
-                   "steps": s["steps"], "output": result["output"]}
+                   "steps": s["steps"], "work": work_of(s), "output": result["output"]}
             row.update({"time/" + k: v for k, v in s["timings"].items()})
             rows.append(row)
             curves.setdefault(label, []).append(row)
@@ -447,6 +448,16 @@ def plot(study, curves, path):
     save_figure(fig, path)
 
 
+def work_of(summary):
+    """The deterministic cost of a run (summary.json "work"): node-steps
+    over every sub-step, plus field DoF-steps, plus the field's solver
+    iterations times its DoFs."""
+    work = summary.get("work", {})
+    dofs = summary.get("observables", {}).get("field_dofs", 0)
+    return (work.get("node-steps", 0) + work.get("field DoF-steps", 0)
+            + dofs * work.get("field solver iterations", 0))
+
+
 def cost_key(study):
     """The row key of Study/Cost: 'wall time', 'steps' or 'timing PART'."""
     cost = study["Cost"]
@@ -468,12 +479,13 @@ def check(study, curves, result):
         errors = [p["error"] for p in points]
         if not all(b < a for a, b in zip(errors, errors[1:])):
             failures.append(f"{label}: the error does not fall along the knob: {errors}")
-        cost = cost_key(study)
-        if cost not in points[0]:
-            failures.append(f"{label}: no cost '{study['Cost']}' in the runs' summary.json")
-        elif not points[-1][cost] > points[0][cost]:
-            failures.append(f"{label}: the finest run ({study['Cost']} {points[-1][cost]:.3f}) "
-                            f"is not dearer than the coarsest ({points[0][cost]:.3f})")
+        # The cost that must rise is the deterministic work (node-steps,
+        # field DoF-steps, solver iterations), never wall time: a loaded
+        # machine would make such a test flaky.
+        if not points[-1]["work"] > points[0]["work"]:
+            failures.append(f"{label}: the finest run's work ({points[-1]['work']:.4g} "
+                            f"node-steps + DoF-steps + solver iterations) is not more than "
+                            f"the coarsest's ({points[0]['work']:.4g})")
         if label in expected:
             order = result["curves"][label]["fitted order"]
             target, at_least = expected[label]

@@ -65,6 +65,38 @@ cello_scene_property_test(aggregation_properties aggregation_properties.py
   aggregation-fixed.prm --seeds 1 2 3 --weak --repeat)
 cello_scene_property_test(aggregation_diffusion_properties
   aggregation_properties.py aggregation-diffusion.prm --seeds 1 2)
+# A relative path in a --set is taken from the scene file's folder, as in
+# the file itself, whatever the working directory.
+add_test(NAME check.relative_mesh_path_in_a_set
+  COMMAND ${CELLO_EXE} --check ${CMAKE_SOURCE_DIR}/prms/demo.prm
+          --set "Cells/Mesh=../meshes/cell66.off"
+  WORKING_DIRECTORY /)
+set_tests_properties(check.relative_mesh_path_in_a_set PROPERTIES LABELS unit)
+# The time grid in integers: a short last step lands on End time, outputs
+# every Output interval / Time step steps and at the end; one step of 1e12 s
+# (implicit Euler) is one step, with no loop over the outputs it spans.
+add_test(NAME run.short_last_step_and_output_grid
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_steps.py
+          --steps 11 --outputs 7
+          --output ${CMAKE_CURRENT_BINARY_DIR}/run-output/short-last-step
+          -- ${CELLO_EXE} ${CMAKE_SOURCE_DIR}/prms/demo.prm
+          --set "Scene/End time=1.05e-5" --set "Scene/Output interval=2e-6")
+add_test(NAME run.one_step_of_1e12_s
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_steps.py
+          --steps 1 --field-steps 1 --outputs 2
+          --output ${CMAKE_CURRENT_BINARY_DIR}/run-output/one-huge-step
+          -- ${CELLO_EXE} ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
+          --set "Scene/End time=1e12" --set "Scene/Time step=1e12"
+          --set "Scene/Output interval=1e12"
+          --set "Field/Diffusion/Time scheme=implicit Euler")
+set_tests_properties(run.short_last_step_and_output_grid run.one_step_of_1e12_s
+  PROPERTIES LABELS unit)
+# The memory estimate against the measured peak RSS (doc/stability.md).
+add_test(NAME scene.memory_estimate
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/memory_estimate.py
+          --cello ${CELLO_EXE} --prms ${CMAKE_SOURCE_DIR}/prms
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/memory-estimate)
+set_tests_properties(scene.memory_estimate PROPERTIES LABELS scene)
 # Sorting needs differential adhesion (the quick phase diagram).
 add_test(NAME study.sorting-phase
   COMMAND ${PY} ${CMAKE_SOURCE_DIR}/postprocess/sorting_phase_diagram.py
@@ -125,6 +157,25 @@ else()
   message(STATUS "clang++ not found: no fuzz tests (scripts/install-dependencies installs it)")
 endif()
 
+# The schema's property test: scenes drawn from the parameter declarations
+# and mutations of the shipped scenes, each checked and run for 20 steps
+# under a wall-time and an RSS limit (doc/stability.md; the long mode is
+# the same script with --scenes 5000).
+add_test(NAME fuzz.scenes
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/scene_fuzzer.py
+          --cello ${CELLO_EXE} --prms ${CMAKE_SOURCE_DIR}/prms
+          --output ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work/scenes
+          --scenes 250 --seed 1)
+set_tests_properties(fuzz.scenes PROPERTIES LABELS fuzz RUN_SERIAL ON)
+
+# The table "Values that are refused, and why" of doc/stability.md is the
+# one tests/cli/bad_input_cases.cmake gives.
+add_test(NAME doc.refused_values
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/refused_values.py
+          --cases ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.cmake
+          --check ${CMAKE_SOURCE_DIR}/doc/stability.md)
+set_tests_properties(doc.refused_values PROPERTIES LABELS unit)
+
 # A study file with a misspelled entry is refused with its file and line.
 add_test(NAME bad_input.study_misspelled_entry
   COMMAND ${PY} ${CMAKE_SOURCE_DIR}/postprocess/study.py --cello ${CELLO_EXE}
@@ -149,6 +200,16 @@ if(CELLO_MPIRUN)
             --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi-coupled)
   set_tests_properties(mpi.same_coupled_run_on_two_ranks PROPERTIES LABELS mpi
     PROCESSORS 2)
+  # Bad input under mpirun: one rank prints the error, once.
+  add_test(NAME mpi.one_error_line_on_two_ranks
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.py
+            --status 1 --fragment "misspelled_entry.prm:5: unknown entry"
+            --output ${CMAKE_CURRENT_BINARY_DIR}/bad-input-output/mpi
+            -- ${CELLO_MPIRUN} -np 2 --oversubscribe ${CELLO_EXE}
+            ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad/misspelled_entry.prm)
+  set_tests_properties(mpi.one_error_line_on_two_ranks PROPERTIES LABELS mpi
+    PROCESSORS 2 ENVIRONMENT
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 else()
   message(FATAL_ERROR "cello's MPI test needs mpirun: install the Debian "
                       "package 'openmpi-bin'")
@@ -227,6 +288,15 @@ function(cello_bad_input name fragment)
   add_test(NAME bad_input.${name}
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.py
             --status 1 --fragment ${fragment}
+            --output ${CMAKE_CURRENT_BINARY_DIR}/bad-input-output/${name}
+            -- ${CELLO_EXE} ${ARGN})
+  set_tests_properties(bad_input.${name} PROPERTIES LABELS unit)
+endfunction()
+# The same for a command that names its own --output (the case tested).
+function(cello_bad_output name fragment)
+  add_test(NAME bad_input.${name}
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.py
+            --status 1 --fragment ${fragment} --no-output-option
             --output ${CMAKE_CURRENT_BINARY_DIR}/bad-input-output/${name}
             -- ${CELLO_EXE} ${ARGN})
   set_tests_properties(bad_input.${name} PROPERTIES LABELS unit)

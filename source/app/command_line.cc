@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #ifdef _OPENMP
@@ -17,6 +18,7 @@
 #endif
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -27,6 +29,81 @@ namespace cello
 {
   namespace
   {
+    /**
+     * Refuses, before anything runs, an output directory the run could not
+     * write: one that is a file, or one whose nearest existing parent is
+     * not a writable directory. @p source names where it came from.
+     */
+    void
+    check_output_directory (const std::string &directory,
+                            const std::string &source)
+    {
+      namespace fs = std::filesystem;
+      std::error_code error;
+      fs::path        path = fs::absolute (directory, error);
+      if (fs::exists (path, error) && !fs::is_directory (path, error))
+        throw InputError (source + ": '" + directory +
+                          "' is a file, not a directory");
+      while (!path.empty () && !fs::exists (path, error))
+        path = path.parent_path ();
+      // Whether a file can be made there, by making one (and removing it):
+      // permissions alone do not say it for root or a read-only mount.
+      std::string why = path.empty () ? "no parent exists" : "";
+      if (why.empty () && !fs::is_directory (path, error))
+        why = "'" + path.string () + "' is not a directory";
+      if (why.empty ())
+        {
+          const std::string probe =
+            (path / (".cello-write-test-" + std::to_string (getpid ())))
+              .string ();
+          const int fd =
+            open (probe.c_str (), O_CREAT | O_EXCL | O_WRONLY, 0600);
+          if (fd < 0)
+            why = "'" + path.string () + "': " + std::strerror (errno);
+          else
+            {
+              close (fd);
+              unlink (probe.c_str ());
+            }
+        }
+      if (!why.empty ())
+        throw InputError (source + ": cannot write '" + directory + "' (" +
+                          why + ")");
+    }
+
+    // The estimate of Scene::load, one line: --check and every run print it.
+    std::string
+    estimate_line (const Scene &scene)
+    {
+      const ResourceEstimate &e = scene.estimate;
+      std::ostringstream      line;
+      line.precision (3);
+      line << "estimated peak memory " << describe_bytes (e.peak_bytes ())
+           << ", " << e.node_steps << " node-steps";
+      if (e.field_dofs > 0)
+        line << ", " << e.field_dof_steps << " field DoF-steps ("
+             << e.field_dofs << " DoFs)";
+      return line.str ();
+    }
+
+    // Where the output goes, and who said so, for the messages.
+    void
+    check_output_of (const Scene &scene, const std::string &output)
+    {
+      if (!output.empty ())
+        check_output_directory (output, "--output");
+      else
+        {
+          const ParameterValues o     = scene.values.section ("Output");
+          const std::string     entry = o.get ("Directory").empty ()
+                                          ? "Scene/Name (the output directory " +
+                                          scene.settings.output_directory + ")"
+                                          : o.origin ("Directory").describe () +
+                                          ": entry 'Output/Directory'";
+          check_output_directory (scene.settings.output_directory, entry);
+        }
+    }
+
     const char *usage_text =
       "usage: cello SCENE.prm [--set \"Section/Entry=value\"]... "
       "[--output DIR] [--quiet] [--threads N]\n"
@@ -49,8 +126,11 @@ namespace cello
       "  --quiet              no progress line and no closing report\n"
       "  --threads N          threads for the per-cell mechanics (default 1);\n"
       "                       results are bit-identical for any N\n"
+      "  --max-steps N        stop after N steps, status 'step limit' in\n"
+      "                       summary.json (a testing aid)\n"
       "  --check              read and validate the scene (meshes included),\n"
-      "                       run nothing, write nothing\n"
+      "                       print the estimated memory and work, run\n"
+      "                       nothing, write nothing\n"
       "  --print-output-directory  where a run of the scene would write\n"
       "  --print-parameters   every entry with its default, allowed values,\n"
       "                       unit and documentation (prm, json or md)\n"
@@ -71,7 +151,8 @@ namespace cello
       bool                     print_directory = false;
       bool                     fit             = false;
       std::string              data_file;
-      int                      threads = 1;
+      int                      threads   = 1;
+      unsigned long            max_steps = 0;
       bool quiet = false, check = false, help = false, version = false,
            print = false;
     };
@@ -83,6 +164,7 @@ namespace cello
                                               "--output",
                                               "--quiet",
                                               "--threads",
+                                              "--max-steps",
                                               "--check",
                                               "--print-parameters",
                                               "--print-output-directory",
@@ -105,7 +187,12 @@ namespace cello
           if (is ("--set"))
             o.overrides.push_back (value_of ("--set"));
           else if (is ("--output"))
-            o.output = value_of ("--output");
+            {
+              o.output = value_of ("--output");
+              if (o.output.empty ())
+                throw InputError ("--output needs a directory (it was given "
+                                  "an empty one)");
+            }
           else if (arg == "--quiet")
             o.quiet = true;
           else if (is ("--threads"))
@@ -117,6 +204,16 @@ namespace cello
                 throw InputError ("--threads " + text +
                                   ": expected a whole number from 1 to 1024");
               o.threads = int (n);
+            }
+          else if (is ("--max-steps"))
+            {
+              const std::string text = value_of ("--max-steps");
+              char             *end  = nullptr;
+              const long long   n    = std::strtoll (text.c_str (), &end, 10);
+              if (text.empty () || *end != '\0' || n < 1)
+                throw InputError ("--max-steps " + text +
+                                  ": expected a whole number of at least 1");
+              o.max_steps = static_cast<unsigned long> (n);
             }
           else if (arg == "--check")
             o.check = true;
@@ -167,6 +264,9 @@ namespace cello
         err << "cello: note: " << note << "\n";
       const std::string directory =
         o.output.empty () ? scene.settings.output_directory + "-fit" : o.output;
+      check_output_directory (directory,
+                              o.output.empty () ? "the fit's output directory"
+                                                : "--output");
       std::ostringstream log;
       const FitResult    r = fit_scene_parameter (o.prm_file,
                                                o.overrides,
@@ -236,26 +336,37 @@ namespace cello
               << "\n";
           return exit_success;
         }
+      check_output_of (scene, o.output);
       if (o.check)
         {
           if (!o.quiet)
             out << "cello: " << o.prm_file << ": scene '" << scene.settings.name
                 << "' is valid (" << scene.population.n_cells () << " cells, "
-                << scene.population.n_nodes () << " nodes)\n";
+                << scene.population.n_nodes () << " nodes; "
+                << estimate_line (scene) << ")\n";
           return exit_success;
         }
 
       RunOptions run_options;
       run_options.output_directory = o.output;
+      run_options.max_steps        = o.max_steps;
       run_options.show_progress =
         !o.quiet && isatty (STDOUT_FILENO) && is_output_rank ();
+      if (!o.quiet && is_lead_process ())
+        out << "cello: scene '" << scene.settings.name
+            << "': " << estimate_line (scene) << "\n";
       Simulator  simulator (scene, run_options);
       const auto start = std::chrono::steady_clock::now ();
       simulator.run ();
+      const SceneSettings &settings = scene.settings;
+      const bool limited = o.max_steps > 0 && o.max_steps < settings.n_steps;
       if (!o.quiet && is_output_rank ())
-        out << "cello: scene '" << scene.settings.name
-            << "' done: " << scene.settings.end_time << " s simulated in "
-            << std::fixed << std::setprecision (2)
+        out << "cello: scene '" << settings.name << "' "
+            << (limited ? "stopped at --max-steps " +
+                            std::to_string (o.max_steps) + ": "
+                        : std::string ("done: "))
+            << (limited ? o.max_steps * settings.time_step : settings.end_time)
+            << " s simulated in " << std::fixed << std::setprecision (2)
             << std::chrono::duration<double> (
                  std::chrono::steady_clock::now () - start)
                  .count ()
@@ -275,14 +386,17 @@ namespace cello
       {
         return run (parse (argc, argv), out, err);
       }
+    // Under mpirun every rank meets the same error: one prints it.
     catch (const InputError &e)
       {
-        err << "cello: error: " << e.what () << "\n";
+        if (is_lead_process ())
+          err << "cello: error: " << e.what () << "\n";
         return exit_bad_input;
       }
     catch (const RunError &e)
       {
-        err << "cello: run stopped: " << e.what () << "\n";
+        if (is_lead_process ())
+          err << "cello: run stopped: " << e.what () << "\n";
         return exit_run_failed;
       }
     catch (const std::exception &e)

@@ -11,4 +11,18 @@ namespace cello
       return file + ": ";
     return file + ":" + std::to_string (line) + ": ";
   }
+
+
+  std::string
+  abbreviated (const std::string &text, const std::size_t at_most)
+  {
+    if (text.size () <= at_most)
+      return text;
+    // Cut at a character boundary of UTF-8, not inside one.
+    std::size_t cut = at_most * 3 / 4;
+    while (cut > 0 && (static_cast<unsigned char> (text[cut]) & 0xC0) == 0x80)
+      --cut;
+    return text.substr (0, cut) + "… (" + std::to_string (text.size ()) +
+           " characters)";
+  }
 } // namespace cello

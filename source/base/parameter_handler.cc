@@ -192,10 +192,10 @@ namespace cello
         if (!pattern->match (a.value))
           {
             const std::string item = offending_item (entry->pattern, a.value);
-            throw InputError (where + "entry '" + a.path () + "' = '" +
-                              a.value + "' is not allowed: expected " +
-                              entry->pattern.description () +
-                              (item.empty () ? "" : "; " + item));
+            throw InputError (
+              where + "entry '" + a.path () + "' = '" + abbreviated (a.value) +
+              "' is not allowed: expected " + entry->pattern.description () +
+              (item.empty () ? "" : "; " + item));
           }
 
         for (const auto &name : a.sections)

@@ -156,13 +156,9 @@ namespace cello
     const std::string &value = get (entry);
     if (value.empty () || value.front () == '/')
       return value;
-    const std::string &file = origin (entry).file;
-    // Overrides have origins "--set ..."; defaults have none.
-    if (file.empty () || file.rfind ("--set", 0) == 0)
-      return value;
-    const auto slash = file.find_last_of ('/');
-    return slash == std::string::npos ? value
-                                      : file.substr (0, slash + 1) + value;
+    // One rule: relative to the folder of the file that sets the value
+    // (for a --set, the scene file's); defaults have none.
+    return origin (entry).directory + value;
   }
 
 
@@ -175,8 +171,8 @@ namespace cello
     const std::string  place = where.file.empty ()
                                  ? std::string ("(default value) ")
                                  : where.describe () + ": ";
-    throw InputError (place + "entry '" + path (entry) + "' = '" + value +
-                      "': " + what);
+    throw InputError (place + "entry '" + path (entry) + "' = '" +
+                      abbreviated (value) + "': " + what);
   }
 
 

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -41,18 +42,35 @@ namespace cello
               line[word.size ()] == '\t');
     }
 
+    // The files being read, outermost first, each with the line of its
+    // 'include' in the one before: for loops and for the messages.
+    struct IncludeLink
+    {
+      std::string  file, identity;
+      unsigned int line;
+    };
+
+    std::string
+    chain_text (const std::vector<IncludeLink> &chain, const std::string &last)
+    {
+      std::string text;
+      for (const auto &link : chain)
+        text += link.file + " → ";
+      return text + last;
+    }
+
     void
     read_into (const std::string         &filename,
                std::vector<std::string>  &sections,
                std::vector<unsigned int> &opened_at,
                std::vector<Assignment>   &out,
-               unsigned int               depth)
+               std::vector<IncludeLink>  &chain)
     {
-      if (depth > 8)
-        throw InputError (location_prefix (filename) +
-                          "'include' nested more than 8 deep (a cycle?)");
-
       check_input_file (filename, "parameter", max_prm_bytes);
+      std::error_code   error;
+      const std::string identity =
+        std::filesystem::weakly_canonical (filename, error).string ();
+      chain.push_back ({filename, error ? filename : identity, 0});
       std::ifstream in (filename, std::ios::binary);
 
       const std::size_t outer_depth = sections.size ();
@@ -62,6 +80,9 @@ namespace cello
         {
           ++line_number;
           const unsigned int first_line = line_number;
+          // A UTF-8 byte order mark (some editors write one) is not text.
+          if (line_number == 1 && raw.rfind ("\xEF\xBB\xBF", 0) == 0)
+            raw.erase (0, 3);
           if (raw.find ('\0') != std::string::npos)
             throw InputError (location_prefix (filename, line_number) +
                               "not a text file (contains a NUL byte)");
@@ -112,7 +133,7 @@ namespace cello
               a.section_lines = opened_at;
               a.entry         = trim (rest.substr (0, equal));
               a.value         = trim (rest.substr (equal + 1));
-              a.origin        = {filename, first_line};
+              a.origin        = {filename, first_line, directory_of (filename)};
               out.push_back (std::move (a));
             }
           else if (starts_with_word (line, "include"))
@@ -123,7 +144,36 @@ namespace cello
                                   "'include' needs a file name");
               if (included.front () != '/')
                 included = directory_of (filename) + included;
-              read_into (included, sections, opened_at, out, depth + 1);
+              const std::string here = location_prefix (filename, first_line);
+              std::error_code   error;
+              const std::string identity =
+                std::filesystem::weakly_canonical (included, error).string ();
+              for (const auto &link : chain)
+                if (link.identity == (error ? included : identity))
+                  throw InputError (
+                    here + "'include " + trim (line.substr (7)) +
+                    "' makes a loop: " + chain_text (chain, included));
+              if (chain.size () >= 8)
+                throw InputError (here + "'include' nested more than 8 deep: " +
+                                  chain_text (chain, included));
+              chain.back ().line = first_line;
+              try
+                {
+                  read_into (included, sections, opened_at, out, chain);
+                }
+              catch (const InputError &e)
+                {
+                  // A file that cannot be opened says nothing of who
+                  // included it: name the 'include' line and the chain.
+                  const std::string what = e.what ();
+                  if (what.rfind ("cannot open parameter file '" + included,
+                                  0) == 0)
+                    throw InputError (here + "'include " +
+                                      trim (line.substr (7)) + "': " + what +
+                                      " (included through " +
+                                      chain_text (chain, included) + ")");
+                  throw;
+                }
             }
           else
             throw InputError (location_prefix (filename, first_line) +
@@ -135,6 +185,7 @@ namespace cello
         throw InputError (location_prefix (filename, opened_at.back ()) +
                           "'subsection " + sections.back () +
                           "' is never closed with 'end'");
+      chain.pop_back ();
     }
   } // namespace
 
@@ -155,7 +206,8 @@ namespace cello
     std::vector<std::string>  sections;
     std::vector<unsigned int> opened_at;
     std::vector<Assignment>   out;
-    read_into (filename, sections, opened_at, out, 0);
+    std::vector<IncludeLink>  chain;
+    read_into (filename, sections, opened_at, out, chain);
     return out;
   }
 
@@ -165,7 +217,7 @@ namespace cello
   {
     const auto equal = text.find ('=');
     const auto bad   = [&] () {
-      return InputError ("--set '" + text +
+      return InputError ("--set '" + abbreviated (text) +
                          "': expected \"Section/Subsection/Entry=value\"");
     };
     if (equal == std::string::npos)
@@ -173,7 +225,7 @@ namespace cello
     Assignment  a;
     std::string path             = trim (text.substr (0, equal));
     a.value                      = trim (text.substr (equal + 1));
-    a.origin                     = {"--set " + text, 0};
+    a.origin                     = {"--set " + abbreviated (text), 0, ""};
     std::string::size_type start = 0;
     while (true)
       {

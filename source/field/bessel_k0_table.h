@@ -10,6 +10,8 @@
 #ifndef CELLO_FIELD_BESSEL_K0_TABLE_H
 #define CELLO_FIELD_BESSEL_K0_TABLE_H
 
+#include <cello/field/scaled_bessel.h>
+
 #include <cmath>
 #include <vector>
 
@@ -36,8 +38,15 @@ namespace cello
     double
     operator() (const double x) const
     {
+      return scaled (x) * std::exp (-x);
+    }
+
+    /// K0(x) e^x
+    double
+    scaled (const double x) const
+    {
       if (x < x_min || x >= x_max)
-        return std::cyl_bessel_k (0, x);
+        return bessel_k_scaled (0, x);
       const double s = (x - x_min) * per_unit;
       const int    k = int (s);
       const double t = s - k, h = 1 / per_unit;
@@ -45,7 +54,7 @@ namespace cello
                            (t * t * t - 2 * t * t + t) * h * slope[k] +
                            (-2 * t * t * t + 3 * t * t) * g[k + 1] +
                            (t * t * t - t * t) * h * slope[k + 1];
-      return std::exp (value - x) / std::sqrt (x);
+      return std::exp (value) / std::sqrt (x);
     }
 
   private:

@@ -18,6 +18,7 @@
 // the mesh and one MPI sum gives all ranks every value.
 #include <cello/base/exceptions.h>
 #include <cello/field/interface.h>
+#include <cello/field/scaled_bessel.h>
 #include <cello/output/atomic_file.h>
 
 #include <deal.II/base/function.h>
@@ -225,6 +226,15 @@ namespace cello
                           std::to_string (domain.half_width) + " µm)");
       }
 
+      double
+      estimated_dofs (const Chemoattractant &c) const override
+      {
+        // Q_p on n quadrilaterals: about (√n p + 1)² DoFs.
+        const double side =
+          std::sqrt (domain.estimated_cells (c.source_radius)) * degree;
+        return (side + 1) * (side + 1);
+      }
+
       void
       initialize (const Population &, const Chemoattractant &c) override
       {
@@ -333,6 +343,7 @@ namespace cello
       void
       advance (const double time, const double dt) override
       {
+        step_start = time;
         if (crank_nicolson && steps == 0 && rannacher)
           {
             // Rannacher: the first step as two implicit Euler half steps.
@@ -733,6 +744,8 @@ namespace cello
                           l2_error_vs_gaussian ());
         o.emplace_back ("field_points_outside", double (outside));
         o.emplace_back ("field_solver_iterations", double (iterations));
+        o.emplace_back ("field_solver_iterations_total",
+                        double (total_iterations));
         o.emplace_back ("field_secretion_rate", secretion_rate);
         o.emplace_back ("field_dofs", double (dof_handler->n_dofs ()));
       }
@@ -934,11 +947,14 @@ namespace cello
         return 0.5 * (1 + std::cos (M_PI * (r - inner) / smoothing));
       }
 
-      // Outside the source's support the steady state on the unbounded
-      // plane is A K0(r/ℓ), A = (1/D) ∫ s(r') I0(r'/ℓ) r' dr' for the
-      // normalised density s (∫ s dA = Q). Midpoint rule, converged.
+      // Outside the source's support (r > R) the steady state on the
+      // unbounded plane is A K0(r/ℓ), A = (1/D) ∫ s(r') I0(r'/ℓ) r' dr' for
+      // the normalised density s (∫ s dA = Q). Midpoint rule, converged.
+      // Returned scaled, A e^(−R/ℓ), with I0 scaled too, so that a decay
+      // length short against the source does not overflow: the field is
+      // then A e^(−R/ℓ) · K0(r/ℓ) e^(r/ℓ) · e^((R − r)/ℓ).
       double
-      far_field_amplitude () const
+      scaled_far_field_amplitude () const
       {
         const double l      = chemo.decay_length ();
         const double R      = chemo.source_radius + 0.5 * smoothing;
@@ -947,7 +963,8 @@ namespace cello
         for (int k = 0; k < n; ++k)
           {
             const double r = (k + 0.5) * R / n;
-            moment += source_profile (r) * std::cyl_bessel_i (0, r / l) * r;
+            moment += source_profile (r) * bessel_i_scaled (0, r / l) *
+                      std::exp ((r - R) / l) * r;
             mass += source_profile (r) * r;
           }
         // s = Q / (2π mass dr) × profile
@@ -997,11 +1014,31 @@ namespace cello
         SolverControl           control (10000,
                                tolerance * preconditioned.l2_norm () + 1e-300);
         PETScWrappers::SolverCG cg (control, communicator);
-        if (amg)
-          cg.solve (system, solution, rhs, *preconditioner_amg);
-        else
-          cg.solve (system, solution, rhs, *preconditioner_jacobi);
+        try
+          {
+            if (amg)
+              cg.solve (system, solution, rhs, *preconditioner_amg);
+            else
+              cg.solve (system, solution, rhs, *preconditioner_jacobi);
+          }
+        catch (const SolverControl::NoConvergence &e)
+          {
+            // Not a bug of cello's but a field that cannot be computed: the
+            // run stops, saying where and what to look at.
+            std::ostringstream message;
+            message << "the field step from t = " << step_start
+                    << " s: CG did not converge";
+            // PETSc reports no step count when it stops on a nan.
+            if (e.last_step != numbers::invalid_unsigned_int)
+              message << " in " << e.last_step << " iterations";
+            message << " (residual " << e.last_residual
+                    << "); a residual of nan or inf means the field's values "
+                       "overflow: check Field/Source rate, Diffusion "
+                       "coefficient and Decay rate";
+            throw RunError (message.str ());
+          }
         iterations = control.last_step ();
+        total_iterations += iterations;
         constraints.distribute (solution);
       }
 
@@ -1119,31 +1156,39 @@ namespace cello
       void
       tabulate_reference ()
       {
-        const double        A = far_field_amplitude ();
+        const double        A = scaled_far_field_amplitude ();
         const BesselK0Table k0 (25);
         const double        l = chemo.decay_length ();
-        const QGauss<dim>   quadrature (degree + 2);
-        FEValues<dim>       fe_values (*mapping,
+        // The support's edge: A K0(r/ℓ) = A k0s(r/ℓ) e^((R0 − r)/ℓ) below.
+        const double      R0 = chemo.source_radius + 0.5 * smoothing;
+        const QGauss<dim> quadrature (degree + 2);
+        FEValues<dim>     fe_values (*mapping,
                                  *fe,
                                  quadrature,
                                  update_quadrature_points);
         reference.clear ();
         if (domain.shape == SubstrateDomain::Shape::mesh_file)
           return; // no exact steady state to compare with
+        // A K0(d/ℓ) for the source's amplitude, at distance d ≥ R0.
+        const auto far = [&] (const double d, const double k0_scaled) {
+          return A * k0_scaled * std::exp ((R0 - d) / l);
+        };
         // In the disc, radially symmetric: A K0(r/ℓ) + B I0(r/ℓ), with
-        // c'(R) = 0 (B = A K1/I1) or c(R) = 0 (B = −A K0/I0).
+        // c'(R) = 0 (B = A K1/I1) or c(R) = 0 (B = −A K0/I0), the ratios
+        // scaled: B I0(ρ) = A e^(R0/ℓ) (Ks/Is)(R) i0s(ρ) e^(ρ − 2R).
         const double R = domain.half_width / l;
-        const double B =
-          zero_value ? -A * std::cyl_bessel_k (0, R) / std::cyl_bessel_i (0, R)
-                     : A * std::cyl_bessel_k (1, R) / std::cyl_bessel_i (1, R);
+        const double ratio =
+          zero_value ? -bessel_k_scaled (0, R) / bessel_i_scaled (0, R)
+                     : bessel_k_scaled (1, R) / bessel_i_scaled (1, R);
         const auto exact = [&] (const Point<dim> &x, const double r) {
           if (domain.shape == SubstrateDomain::Shape::disc)
-            return A * std::cyl_bessel_k (0, r / l) +
-                   B * std::cyl_bessel_i (0, r / l);
+            return far (r, bessel_k_scaled (0, r / l)) +
+                   A * ratio * bessel_i_scaled (0, r / l) *
+                     std::exp (R0 / l + r / l - 2 * R);
           // In the square, the source and its images in the walls: at
           // (2 L i, 2 L j), of sign 1 for zero flux and (−1)^(i+j) for zero
           // value; |i|, |j| <= 3 leaves out terms below K0(6 L / ℓ).
-          double e = A * std::cyl_bessel_k (0, r / l);
+          double e = far (r, bessel_k_scaled (0, r / l));
           for (int i = -3; i <= 3; ++i)
             for (int j = -3; j <= 3; ++j)
               {
@@ -1152,7 +1197,7 @@ namespace cello
                                              x[1] - 2 * domain.half_width * j);
                 // K0(25) / K0(1) < 1e-11: farther images vanish.
                 if ((i != 0 || j != 0) && d < 25 * l)
-                  e += sign * A * k0 (d / l);
+                  e += sign * far (d, k0.scaled (d / l));
               }
           return e;
         };
@@ -1254,9 +1299,11 @@ namespace cello
       PETScWrappers::MPI::Vector                            previous;
       double        assembled_alpha = -1, assembled_beta = -1;
       double        previous_dt = -1, current_time = 0;
-      unsigned long steps      = 0;
-      unsigned long outside    = 0;
-      unsigned int  iterations = 0; ///< CG iterations of the last solve
+      unsigned long steps            = 0;
+      unsigned long outside          = 0;
+      unsigned int  iterations       = 0; ///< CG iterations of the last solve
+      unsigned long total_iterations = 0; ///< of all solves
+      double        step_start       = 0; ///< of the field step under way, s
     };
   } // namespace
 

@@ -7,6 +7,7 @@
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include <cmath>
 #include <fstream>
 
 namespace cello
@@ -119,6 +120,44 @@ namespace cello
             s.fail ("Mesh file", e.what ());
           }
       }
+  }
+
+
+  double
+  SubstrateDomain::estimated_cells (const double source_radius) const
+  {
+    using namespace dealii;
+    double coarse = 1, area = 4 * half_width * half_width;
+    if (shape == Shape::disc)
+      {
+        coarse = 5;
+        area   = M_PI * half_width * half_width;
+      }
+    else if (shape == Shape::mesh_file)
+      {
+        Triangulation<2> serial;
+        GridIn<2>        in (serial);
+        std::ifstream    file (mesh_file);
+        try
+          {
+            in.read_msh (file);
+          }
+        catch (const std::exception &e)
+          {
+            section.fail ("Mesh file",
+                          "is not a readable 2D gmsh mesh of quadrilaterals (" +
+                            mesh_file + "): " + essence (e.what ()));
+          }
+        coarse = serial.n_active_cells ();
+        area   = GridTools::volume (serial);
+      }
+    const double cells  = coarse * std::pow (4.0, refinement);
+    const double radius = source_refinement_radius > 0
+                            ? source_refinement_radius
+                            : 2 * source_radius;
+    const double share =
+      std::min (1.0, M_PI * radius * radius / std::max (area, 1e-300));
+    return cells * (1 + share * (std::pow (4.0, source_refinement) - 1));
   }
 
 

@@ -40,6 +40,16 @@ namespace cello
            const Vec3                                      &centre,
            double source_radius) const;
 
+    /**
+     * How many cells build() will make, from the parameters (a mesh file
+     * is read for its coarse cells): the coarse cells × 4^Refinement, and
+     * the part within the source refinement radius 4 times more per
+     * Source refinement level. An estimate (the refined part is taken as
+     * its share of the area), for the memory estimate.
+     */
+    double
+    estimated_cells (double source_radius) const;
+
     /// Axis-parallel square cells everywhere (the fast evaluation path).
     bool
     structured () const

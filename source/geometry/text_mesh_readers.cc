@@ -147,6 +147,12 @@ namespace cello
         // Anything after the indices is a colour, which cello ignores.
         soup.polygons.push_back (std::move (polygon));
       }
+    // More lines than the header counts: a header that was not updated
+    // when facets were added, so some facets would be dropped unseen.
+    if (lines.next (words))
+      lines.fail ("more lines than the header's " + std::to_string (counts[0]) +
+                  " vertices and " + std::to_string (counts[1]) +
+                  " facets; correct the counts on the line after 'OFF'");
     return soup;
   }
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -66,6 +67,7 @@ namespace cello
     std::ifstream in (file);
     std::string   line;
     unsigned int  number = 0;
+    bool          first  = true; // the first line with text may be a header
     while (std::getline (in, line))
       {
         ++number;
@@ -73,17 +75,31 @@ namespace cello
         if (line.find_first_not_of (" \t\r,") == std::string::npos)
           continue;
         std::replace (line.begin (), line.end (), ',', ' ');
-        std::istringstream words (line);
-        double             a = 0, b = 0;
-        std::string        rest;
-        if (!(words >> a >> b) || (words >> rest) || !std::isfinite (a) ||
-            !std::isfinite (b))
-          {
-            if (number == 1 && loads.empty ())
-              continue; // a header
-            throw InputError (location_prefix (file, number) +
-                              "expected two numbers 'load, observable'");
-          }
+        std::istringstream       words (line);
+        std::vector<std::string> tokens;
+        for (std::string token; words >> token;)
+          tokens.push_back (token);
+        // A token that strtod reads whole is a number (nan and inf too).
+        const auto is_number = [] (const std::string &token, double &x) {
+          char *end = nullptr;
+          x         = std::strtod (token.c_str (), &end);
+          return !token.empty () && *end == '\0';
+        };
+        double     a = 0, b = 0;
+        const bool numbers = tokens.size () == 2 && is_number (tokens[0], a) &&
+                             is_number (tokens[1], b);
+        const bool header =
+          first && !tokens.empty () && !is_number (tokens[0], a);
+        first = false;
+        if (header)
+          continue;
+        if (!numbers)
+          throw InputError (location_prefix (file, number) +
+                            "expected two numbers 'load, observable'");
+        if (!std::isfinite (a) || !std::isfinite (b))
+          throw InputError (location_prefix (file, number) + "'" +
+                            (std::isfinite (a) ? tokens[1] : tokens[0]) +
+                            "' is not a finite number");
         loads.push_back (a);
         observed.push_back (b);
       }

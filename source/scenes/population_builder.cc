@@ -1,5 +1,7 @@
 #include <cello/base/exceptions.h>
+#include <cello/cells/cell_pairs.h>
 #include <cello/geometry/mesh_io.h>
+#include <cello/geometry/winding_number.h>
 #include <cello/scenes/population_builder.h>
 
 #include <algorithm>
@@ -101,39 +103,44 @@ namespace cello
   }
 
 
-  namespace
+  SurfaceMesh
+  make_cell_shape (const ParameterValues &section)
   {
-    SurfaceMesh
-    make_shape (const ParameterValues &section)
-    {
-      const std::string spec   = section.get ("Mesh");
-      const double      radius = section.get_double ("Radius");
-      if (spec == "icosahedron" || spec.rfind ("icosphere", 0) == 0)
-        {
-          if (!(radius > 0))
-            section.fail ("Radius", "must be positive for a generated mesh");
-          if (spec == "icosahedron")
-            return make_icosahedron (radius);
-          const std::string level_text = spec.substr (9);
-          char             *end        = nullptr;
-          const long        level = std::strtol (level_text.c_str (), &end, 10);
-          if (level_text.empty () || *end != '\0' || level < 0 || level > 7)
-            section.fail ("Mesh",
-                          "expected 'icosphere N' with N from 0 to 7 "
-                          "(10·4^N + 2 nodes)");
-          return make_icosphere (static_cast<unsigned int> (level), radius);
-        }
-      const std::string path = section.get_path ("Mesh");
-      try
-        {
-          return read_surface_mesh (path);
-        }
-      catch (const InputError &e)
-        {
-          section.fail ("Mesh", e.what ());
-        }
-    }
-  } // namespace
+    const std::string spec   = section.get ("Mesh");
+    const double      radius = section.get_double ("Radius");
+    if (spec == "icosahedron" || spec.rfind ("icosphere", 0) == 0)
+      {
+        if (!(radius > 0))
+          section.fail ("Radius", "must be positive for a generated mesh");
+        if (spec == "icosahedron")
+          return make_icosahedron (radius);
+        const std::string level_text = spec.substr (9);
+        char             *end        = nullptr;
+        const long        level = std::strtol (level_text.c_str (), &end, 10);
+        if (level_text.empty () || *end != '\0' || level < 0 || level > 7)
+          section.fail ("Mesh",
+                        "expected 'icosphere N' with N from 0 to 7 "
+                        "(10·4^N + 2 nodes)");
+        return make_icosphere (static_cast<unsigned int> (level), radius);
+      }
+    const std::string path = section.get_path ("Mesh");
+    try
+      {
+        return read_surface_mesh (path);
+      }
+    catch (const InputError &e)
+      {
+        section.fail ("Mesh", e.what ());
+      }
+  }
+
+
+  unsigned long
+  requested_cells (const ParameterValues &section)
+  {
+    return static_cast<unsigned long> (section.get_integer ("Number of cells") +
+                                       section.get_integer ("Clump cells"));
+  }
 
 
   namespace
@@ -196,6 +203,44 @@ namespace cello
           }
     }
 
+    // Cells that overlap at t = 0 start with a contact force as large as
+    // the overlap (or none, inside each other): refused, naming the two
+    // cells and the spacing that keeps this mesh's cells apart. Cost:
+    // the nodes of a cell that lie in a neighbour's bounding box only.
+    void
+    refuse_overlaps (const ParameterValues &section, const Population &p)
+    {
+      CellPairFinder                    finder;
+      std::vector<CellPairFinder::Pair> pairs;
+      finder.find (p, 0, pairs);
+      for (const auto &[a, b] : pairs)
+        for (const auto &[from, to] : {std::pair (a, b), std::pair (b, a)})
+          for (unsigned int i = p.first_node[from]; i < p.first_node[from + 1];
+               ++i)
+            {
+              const Vec3 &x = p.positions[i];
+              if ((x.array () < finder.lower[to].array ()).any () ||
+                  (x.array () > finder.upper[to].array ()).any () ||
+                  !is_inside (x,
+                              p.positions,
+                              p.first_node[to],
+                              p.facets_of (to)))
+                continue;
+              double width = 0;
+              for (const Vec3 &v : p.shapes[p.shape[to]].vertices)
+                width = std::max (width, Vec3 (v[0], v[1], 0).norm ());
+              const bool clump = int (p.type[a]) == p.clump_type () &&
+                                 int (p.type[b]) == p.clump_type ();
+              std::ostringstream why;
+              why << "cells " << a << " and " << b << " overlap at t = 0 (node "
+                  << i - p.first_node[from] << " of cell " << from
+                  << " is inside cell " << to << "); cells of this mesh are "
+                  << 2 * width
+                  << " µm wide: keep their centres at least that far apart";
+              section.fail (clump ? "Clump spacing" : "Spacing", why.str ());
+            }
+    }
+
     // Centres of a hexagonal lattice of pitch a, nearest the origin first.
     std::vector<Vec3>
     hexagonal_cluster (const unsigned int n, const double a)
@@ -218,12 +263,13 @@ namespace cello
 
   Population
   build_population (const ParameterValues &section,
+                    SurfaceMesh            cell_shape,
                     const unsigned long    seed,
                     const Vec3            &clump_centre)
   {
     Population population;
     population.random_seed = seed;
-    const auto   shape     = population.add_shape (make_shape (section));
+    const auto   shape     = population.add_shape (std::move (cell_shape));
     const double node_mass = section.get_double ("Node mass");
     if (!(node_mass > 0))
       section.fail ("Node mass", "must be positive");
@@ -274,6 +320,7 @@ namespace cello
                                height);
             population.add_cell (shape, offset, i % n_types, node_mass);
           }
+        refuse_overlaps (section, population);
         return population;
       }
 
@@ -317,6 +364,7 @@ namespace cello
         placed.push_back (centre);
         population.add_cell (shape, centre, i % n_types, node_mass);
       }
+    refuse_overlaps (section, population);
     return population;
   }
 } // namespace cello

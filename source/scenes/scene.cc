@@ -5,11 +5,13 @@
 #include <cello/geometry/mesh_io.h>
 #include <cello/scenes/fit.h>
 #include <cello/scenes/population_builder.h>
+#include <cello/scenes/resource_estimate.h>
 #include <cello/scenes/scene.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 namespace cello
@@ -96,6 +98,14 @@ namespace cello
                      "Simulated time between two outputs (VTK files and "
                      "statistics rows); 0 writes only the first and last "
                      "state.");
+      scene.declare ("Memory limit",
+                     "0",
+                     Pattern::real (0),
+                     "GB",
+                     "A scene whose estimated peak memory exceeds this is "
+                     "refused before anything is allocated (the estimate is "
+                     "printed by --check and recorded in summary.json); 0: "
+                     "the memory available when cello starts (MemAvailable).");
       scene.declare ("Random seed",
                      "1",
                      Pattern::integer (0),
@@ -329,8 +339,114 @@ namespace cello
       return names;
     }
 
+    // An entry set twice in one file is a mistake (the last would win
+    // silently). A file that includes another may set an entry again
+    // after the include: that is how a scene overrides its base
+    // (prms/aggregation-*.prm on prms/include/aggregation.prm); and --set
+    // overrides any file, a later --set an earlier one (how the study
+    // scripts layer their settings).
+    void
+    refuse_duplicates (const std::vector<Assignment> &assignments)
+    {
+      std::map<std::pair<std::string, std::string>, unsigned int> first;
+      for (const Assignment &a : assignments)
+        {
+          if (a.origin.line == 0)
+            continue; // a --set
+          const auto [it, fresh] =
+            first.emplace (std::make_pair (a.origin.file, a.path ()),
+                           a.origin.line);
+          if (!fresh)
+            throw InputError (a.origin.describe () + ": entry '" + a.path () +
+                              "' is set again (first at line " +
+                              std::to_string (it->second) +
+                              "); set each entry once");
+        }
+    }
+
+    std::string
+    short_number (const double x)
+    {
+      std::ostringstream text;
+      text.precision (6);
+      text << x;
+      return text.str ();
+    }
+
+    // The time loop counts steps in integers: End time / Time step steps
+    // (a short last one lands on End time) and an output every
+    // Output interval / Time step of them. Both are checked here, so that
+    // no run is cut short by an overflow and no output time falls between
+    // steps (or repeats forever once the interval is below the rounding of
+    // the time).
+    void
+    count_steps (const ParameterValues    &scene,
+                 SceneSettings            &s,
+                 std::vector<std::string> &notes)
+    {
+      const double steps = s.end_time / s.time_step;
+      if (!(steps <= double (SceneSettings::maximum_steps)))
+        scene.fail ("End time",
+                    "needs " + short_number (steps) +
+                      " steps of Scene/Time step = " +
+                      short_number (s.time_step) + " s; at most " +
+                      short_number (double (SceneSettings::maximum_steps)) +
+                      " (2^53, the exact range of the step counter) are "
+                      "allowed: with this Time step, End time <= " +
+                      short_number (double (SceneSettings::maximum_steps) *
+                                    s.time_step) +
+                      " s");
+      s.n_steps      = s.end_time > 0
+                         ? static_cast<unsigned long> (std::ceil (steps - 1e-9))
+                         : 0;
+      s.output_every = 0;
+      // The default interval is no one's choice: put it on the step grid
+      // (with a note) instead of refusing an entry the scene never set.
+      if (s.output_interval > 0 &&
+          scene.origin ("Output interval").file.empty ())
+        {
+          const double every =
+            std::max (1.0, std::round (s.output_interval / s.time_step));
+          if (std::abs (every * s.time_step - s.output_interval) >
+              1e-9 * s.output_interval)
+            notes.push_back ("Scene/Output interval (the default " +
+                             short_number (s.output_interval) +
+                             " s) is not a whole number of Scene/Time step = " +
+                             short_number (s.time_step) +
+                             " s: an output every " + short_number (every) +
+                             " steps (" + short_number (every * s.time_step) +
+                             " s)");
+          s.output_every = static_cast<unsigned long> (every);
+          return;
+        }
+      if (s.output_interval > 0)
+        {
+          const double every = s.output_interval / s.time_step;
+          const double whole = std::round (every);
+          if (every < 1 - 1e-9)
+            scene.fail ("Output interval",
+                        "is shorter than Scene/Time step = " +
+                          short_number (s.time_step) +
+                          " s; outputs come at the end of steps: give a "
+                          "whole multiple of the time step, or 0 for the "
+                          "first and last state only");
+          if (std::abs (every - whole) > 1e-9 * every)
+            scene.fail ("Output interval",
+                        "is not a whole multiple of Scene/Time step = " +
+                          short_number (s.time_step) +
+                          " s (outputs come at the end of steps); the "
+                          "nearest are " +
+                          short_number (std::floor (every) * s.time_step) +
+                          " and " +
+                          short_number (std::ceil (every) * s.time_step) +
+                          " s");
+          s.output_every = static_cast<unsigned long> (whole);
+        }
+    }
+
     SceneSettings
-    read_settings (const ParameterValues &values)
+    read_settings (const ParameterValues    &values,
+                   std::vector<std::string> &notes)
     {
       SceneSettings s;
       const auto    scene  = values.section ("Scene");
@@ -401,15 +517,125 @@ namespace cello
 
       if (s.name.empty () || s.name.find ('/') != std::string::npos)
         scene.fail ("Name", "must be a non-empty name without '/'");
+      // It names the output directory (output/<Name>), and a file name
+      // holds at most 255 bytes.
+      if (s.name.size () > 200)
+        scene.fail ("Name",
+                    "is " + std::to_string (s.name.size ()) +
+                      " characters long; at most 200 (it names the output "
+                      "directory)");
       if (!(s.time_step > 0))
         scene.fail ("Time step", "must be positive");
       if (s.time_step > s.end_time && s.end_time > 0)
         scene.fail ("Time step",
                     "is longer than Scene/End time = " +
                       scene.get ("End time") + "; shorten it");
+      count_steps (scene, s, notes);
       if (s.output_directory.empty ())
         s.output_directory = "output/" + s.name;
       return s;
+    }
+  } // namespace
+
+
+  namespace
+  {
+    Chemoattractant
+    read_chemoattractant (const Scene &scene)
+    {
+      const auto      field = scene.values.section ("Field");
+      Chemoattractant chemo;
+      chemo.centre        = to_vec (field.get_point ("Clump centre"));
+      chemo.source_radius = field.get_double ("Source radius");
+      chemo.source_rate   = field.get_double ("Source rate");
+      chemo.diffusion     = field.get_double ("Diffusion coefficient");
+      chemo.decay         = field.get_double ("Decay rate");
+      if (scene.settings.field_name != "none")
+        {
+          if (!(chemo.source_radius > 0))
+            field.fail ("Source radius", "must be positive");
+          if (!(chemo.diffusion > 0))
+            field.fail ("Diffusion coefficient", "must be positive");
+          if (!(chemo.decay > 0))
+            field.fail ("Decay rate",
+                        "must be positive (without decay a steady field does "
+                        "not exist on an unbounded substrate)");
+        }
+      return chemo;
+    }
+
+    // The estimate, and the refusal of a scene that would not fit: the
+    // message names the estimate, what it is made of and the entry of the
+    // largest part.
+    ResourceEstimate
+    estimate_resources (const Scene           &scene,
+                        const SurfaceMesh     &shape,
+                        const Chemoattractant &chemo)
+    {
+      const SceneSettings &s = scene.settings;
+      ResourceEstimate     e;
+      e.baseline_bytes = current_rss_bytes ();
+      e.cells = double (requested_cells (scene.values.section ("Cells")));
+      e.nodes = e.cells * double (shape.vertices.size ());
+      e.population_bytes = e.nodes * ResourceEstimate::bytes_per_node;
+      e.field_dofs       = scene.field->estimated_dofs (chemo);
+      e.field_bytes      = e.field_dofs > 0
+                             ? e.field_dofs * ResourceEstimate::bytes_per_field_dof +
+                            ResourceEstimate::bytes_per_field_solver
+                             : 0;
+      // n × 4n points of the annulus at the end (Output/Field samples).
+      const double samples = double (s.field_samples);
+      e.samples_bytes =
+        e.field_dofs > 0 || s.field_name != "none"
+          ? 4 * samples * samples * ResourceEstimate::bytes_per_sample
+          : 0;
+      e.node_steps = e.nodes * double (s.n_steps);
+      const double field_steps =
+        e.field_dofs > 0
+          ? std::ceil (double (s.n_steps) / s.cell_steps_per_field_step)
+          : 0;
+      e.field_dof_steps = e.field_dofs * field_steps;
+
+      const double given = scene.values.get_double ("Scene/Memory limit");
+      const double limit = given > 0 ? given * 1e9 : available_memory_bytes ();
+      if (limit > 0 && e.peak_bytes () > limit)
+        {
+          const double largest =
+            std::max ({e.population_bytes, e.field_bytes, e.samples_bytes});
+          const std::string entry =
+            largest < e.baseline_bytes      ? "Scene/Memory limit"
+            : largest == e.population_bytes ? "Cells/Number of cells"
+            : largest == e.field_bytes      ? "Field/Diffusion/Refinement"
+                                            : "Output/Field samples";
+          std::string parts =
+            "the program " + describe_bytes (e.baseline_bytes);
+          if (e.nodes > 0)
+            parts += ", " + short_number (e.nodes) + " nodes × " +
+                     short_number (ResourceEstimate::bytes_per_node) +
+                     " B = " + describe_bytes (e.population_bytes);
+          if (e.field_dofs > 0)
+            parts += ", " + short_number (e.field_dofs) + " field DoFs × " +
+                     short_number (ResourceEstimate::bytes_per_field_dof) +
+                     " B + " +
+                     describe_bytes (ResourceEstimate::bytes_per_field_solver) +
+                     " = " + describe_bytes (e.field_bytes);
+          if (e.samples_bytes > 0)
+            parts += ", " +
+                     short_number (4.0 * s.field_samples * s.field_samples) +
+                     " field samples × " +
+                     short_number (ResourceEstimate::bytes_per_sample) +
+                     " B = " + describe_bytes (e.samples_bytes);
+          scene.values.fail (
+            entry,
+            "the scene would need about " + describe_bytes (e.peak_bytes ()) +
+              " (" + parts + "), more than the " + describe_bytes (limit) +
+              (given > 0 ? " of Scene/Memory limit"
+                         : " of memory available (MemAvailable)") +
+              (entry == "Scene/Memory limit"
+                 ? "; raise Scene/Memory limit"
+                 : "; lower this entry, or raise Scene/Memory limit"));
+        }
+      return e;
     }
   } // namespace
 
@@ -438,8 +664,15 @@ namespace cello
       throw InputError (
         prm_file + ": no entries (an empty or truncated scene file); a scene "
                    "sets at least its Scene/Effects, see doc/parameters.md");
+    const auto        slash = prm_file.find_last_of ('/');
+    const std::string scene_directory =
+      slash == std::string::npos ? "" : prm_file.substr (0, slash + 1);
     for (const auto &text : overrides)
-      assignments.push_back (parse_override (text));
+      {
+        assignments.push_back (parse_override (text));
+        assignments.back ().origin.directory = scene_directory;
+      }
+    refuse_duplicates (assignments);
 
     // What the scene names decides which sections exist.
     const auto effect_names =
@@ -464,12 +697,7 @@ namespace cello
                                        assignments,
                                        unused_plugin_section,
                                        notes);
-    scene.settings = read_settings (scene.values);
-
-    scene.population = build_population (
-      scene.values.section ("Cells"),
-      scene.settings.random_seed,
-      to_vec (scene.values.section ("Field").get_point ("Clump centre")));
+    scene.settings = read_settings (scene.values, notes);
 
     const auto create = [&] (const auto &registry, const std::string &name) {
       const auto &plugin = registry.get (name, "");
@@ -478,6 +706,19 @@ namespace cello
                                      : scene.values.section (plugin.section));
       return object;
     };
+    // What the scene will cost, before its population or mesh exists.
+    const ParameterValues cells = scene.values.section ("Cells");
+    SurfaceMesh           shape = make_cell_shape (cells);
+    scene.field = create (FieldRegistry::instance (), field_name.front ());
+    const Chemoattractant chemo = read_chemoattractant (scene);
+    scene.estimate              = estimate_resources (scene, shape, chemo);
+
+    scene.population = build_population (
+      cells,
+      std::move (shape),
+      scene.settings.random_seed,
+      to_vec (scene.values.section ("Field").get_point ("Clump centre")));
+
     for (const auto &name : effect_names)
       {
         scene.effects.push_back (create (EffectRegistry::instance (), name));
@@ -485,7 +726,6 @@ namespace cello
       }
     scene.integrator =
       create (IntegratorRegistry::instance (), integrator_name.front ());
-    scene.field = create (FieldRegistry::instance (), field_name.front ());
 
     if (scene.integrator->needs_drag () && !(scene.settings.drag > 0))
       scene.values.fail ("Medium/Drag coefficient",
@@ -494,25 +734,17 @@ namespace cello
                            "', which moves nodes at F / γ");
     for (auto &effect : scene.effects)
       effect->initialize (scene.population);
-    const auto      field = scene.values.section ("Field");
-    Chemoattractant chemo;
-    chemo.centre        = to_vec (field.get_point ("Clump centre"));
-    chemo.source_radius = field.get_double ("Source radius");
-    chemo.source_rate   = field.get_double ("Source rate");
-    chemo.diffusion     = field.get_double ("Diffusion coefficient");
-    chemo.decay         = field.get_double ("Decay rate");
-    if (scene.settings.field_name != "none")
-      {
-        if (!(chemo.source_radius > 0))
-          field.fail ("Source radius", "must be positive");
-        if (!(chemo.diffusion > 0))
-          field.fail ("Diffusion coefficient", "must be positive");
-        if (!(chemo.decay > 0))
-          field.fail ("Decay rate",
-                      "must be positive (without decay a steady field does "
-                      "not exist on an unbounded substrate)");
-      }
     scene.field->initialize (scene.population, chemo);
+    // A chemotactic response to the gradient needs a field that has one.
+    if (std::find (effect_names.begin (), effect_names.end (), "chemotaxis") !=
+          effect_names.end () &&
+        scene.settings.field_name == "none" &&
+        scene.values.get ("Chemotaxis/Response") != "centre")
+      scene.values.section ("Chemotaxis")
+        .fail ("Response",
+               "follows the field's gradient, but Field/Type = none has "
+               "none (the cells would feel no pull); set Field/Type = fixed "
+               "central or diffusion, or Response = centre");
     if (scene.settings.two_way && !scene.field->supports_secretion ())
       scene.values.fail ("Coupling/Type",
                          "two-way coupling needs a field the cells can "

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -56,6 +57,19 @@ namespace cello
   }
 
 
+  bool
+  is_lead_process ()
+  {
+    if (mpi_running ())
+      return mpi_rank () == 0;
+    for (const char *variable :
+         {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+      if (const char *rank = std::getenv (variable))
+        return std::string (rank) == "0";
+    return true;
+  }
+
+
   Simulator::Simulator (Scene &scene, const RunOptions &options)
     : scene (scene)
     , directory (options.output_directory.empty ()
@@ -63,6 +77,7 @@ namespace cello
                    : options.output_directory)
     , show_progress (options.show_progress)
     , write_files (options.write_files)
+    , max_steps (options.max_steps)
     , field_part (timings.part ("field"))
     , integration_part (timings.part ("integration"))
     , constraints_part (timings.part ("constraints"))
@@ -310,6 +325,7 @@ namespace cello
       update_secretion ();
     ScopedTimer timer (timings, field_part);
     scene.field->advance (start, dt);
+    ++field_steps;
   }
 
 
@@ -571,9 +587,36 @@ namespace cello
     nlohmann::ordered_json parts = nlohmann::ordered_json::object ();
     for (const auto &[name, seconds] : timings.all ())
       parts[name] = seconds;
-    summary["timings"]                 = parts;
+    summary["timings"]        = parts;
+    const ResourceEstimate &e = scene.estimate;
+    nlohmann::ordered_json  estimate;
+    estimate["peak memory bytes"] = e.peak_bytes ();
+    estimate["program bytes"]     = e.baseline_bytes;
+    estimate["node-steps"]        = e.node_steps;
+    estimate["field DoFs"]        = e.field_dofs;
+    estimate["field DoF-steps"]   = e.field_dof_steps;
+    summary["estimate"]           = estimate;
+    summary["peak memory bytes"]  = peak_rss_bytes ();
+    // The deterministic cost of what ran (the studies assert on it, not on
+    // wall time): node-steps over every sub-step, field steps, DoF-steps.
+    const Observables o          = observe ();
+    double            field_dofs = 0, iterations = 0;
+    for (const auto &[name, value] : o)
+      {
+        if (name == "field_dofs")
+          field_dofs = value;
+        if (name == "field_solver_iterations_total")
+          iterations = value;
+      }
+    nlohmann::ordered_json work;
+    work["node-steps"] =
+      double (scene.population.n_nodes ()) * double (substeps_total);
+    work["field steps"]                = field_steps;
+    work["field DoF-steps"]            = field_dofs * double (field_steps);
+    work["field solver iterations"]    = iterations;
+    summary["work"]                    = work;
     nlohmann::ordered_json observables = nlohmann::ordered_json::object ();
-    for (const auto &[name, value] : observe ())
+    for (const auto &[name, value] : o)
       observables[name] = value;
     summary["observables"] = observables;
     if (!is_output_rank ())
@@ -594,14 +637,14 @@ namespace cello
         prepare_output_directory ();
       }
 
-    // A short last step lands exactly on the end time.
-    const double        dt = s.time_step;
-    const unsigned long n_steps =
-      s.end_time > 0
-        ? static_cast<unsigned long> (std::ceil (s.end_time / dt - 1e-9))
-        : 0;
-    double next_output = s.output_interval;
-    double time        = 0;
+    // Steps and outputs on the grid of Scene/Time step, counted in
+    // integers (checked on loading); a short last step lands exactly on
+    // the end time.
+    const double        dt      = s.time_step;
+    const unsigned long n_steps = s.n_steps;
+    const unsigned long limit =
+      max_steps > 0 ? std::min (max_steps, n_steps) : n_steps;
+    double time = 0;
     sample_field ();
     guard.remember (scene.population, 0, 0);
     write_output (0, 0);
@@ -610,7 +653,7 @@ namespace cello
     unsigned long step = 0;
     try
       {
-        for (step = 1; step <= n_steps; ++step)
+        for (step = 1; step <= limit; ++step)
           {
             StepContext context;
             context.time  = time;
@@ -638,14 +681,9 @@ namespace cello
             advance_cells (context);
             time = (step == n_steps) ? s.end_time : step * dt;
 
-            const bool last = (step == n_steps);
-            if (last ||
-                (s.output_interval > 0 && time >= next_output - 1e-9 * dt))
-              {
-                write_output (time, step);
-                while (s.output_interval > 0 && next_output <= time + 1e-9 * dt)
-                  next_output += s.output_interval;
-              }
+            const bool last = (step == limit);
+            if (last || (s.output_every > 0 && step % s.output_every == 0))
+              write_output (time, step);
             progress.update (time);
           }
       }
@@ -669,6 +707,18 @@ namespace cello
         throw RunError (message);
       }
     progress.finish ();
+    if (limit < n_steps)
+      {
+        write_summary ("step limit",
+                       "stopped after --max-steps " + std::to_string (limit) +
+                         " of " + std::to_string (n_steps) + " steps",
+                       limit,
+                       time,
+                       std::chrono::duration<double> (Timings::Clock::now () -
+                                                      start)
+                         .count ());
+        return;
+      }
     if (s.field_samples > 0)
       write_field_samples ();
     write_summary (

@@ -3,7 +3,11 @@
 stderr contains a message fragment on one line, and that no output
 directory was created (the command gets --output DIR when it runs a scene).
 
-usage: expect_error.py --status N --fragment TEXT --output DIR -- CMD...
+usage: expect_error.py --status N --fragment TEXT --output DIR
+                       [--no-output-option] -- CMD...
+
+--no-output-option: the command names its own --output (the case under
+test); DIR must still not be created.
 """
 import argparse
 import os
@@ -15,12 +19,13 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--status", type=int, required=True)
 parser.add_argument("--fragment", required=True)
 parser.add_argument("--output", required=True)
+parser.add_argument("--no-output-option", action="store_true")
 parser.add_argument("command", nargs=argparse.REMAINDER)
 args = parser.parse_args()
 command = args.command[1:] if args.command[:1] == ["--"] else args.command
 
 shutil.rmtree(args.output, ignore_errors=True)
-if "--print-parameters" not in command:
+if "--print-parameters" not in command and not args.no_output_option:
     command = command + ["--output", args.output]
 result = subprocess.run(command, capture_output=True, text=True, errors="replace")
 problems = []

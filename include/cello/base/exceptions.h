@@ -33,6 +33,14 @@ namespace cello
   /// "file:line: " or "file: " or "" — the prefix of a located message.
   std::string
   location_prefix (const std::string &file, unsigned int line = 0);
+
+  /**
+   * @p text as a message may quote it: whole when it is short, else its
+   * first characters and its length ("12345678… (15000000 characters)"),
+   * so that a pasted megabyte does not become the message.
+   */
+  std::string
+  abbreviated (const std::string &text, std::size_t at_most = 80);
 } // namespace cello
 
 #endif

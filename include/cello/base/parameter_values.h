@@ -17,6 +17,10 @@ namespace cello
   {
     std::string  file;
     unsigned int line = 0;
+    /// The folder a relative path in this value is taken from ('/'-ended,
+    /// or empty for the working directory): the folder of the file that
+    /// sets it, and for a --set the folder of the scene file.
+    std::string directory;
 
     std::string
     describe () const;

@@ -47,6 +47,17 @@ namespace cello
     initialize (const Population &, const Chemoattractant &)
     {}
 
+    /**
+     * The number of degrees of freedom initialize() will make, from the
+     * parameters alone (before any mesh exists), for the memory estimate;
+     * 0 for fields without a mesh.
+     */
+    virtual double
+    estimated_dofs (const Chemoattractant &) const
+    {
+      return 0;
+    }
+
     /// Advances the field from @p time to @p time + @p dt.
     virtual void
     advance (double time, double dt) = 0;

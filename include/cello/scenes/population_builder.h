@@ -19,8 +19,21 @@ namespace cello
    * looked up relative to the parameter file that names it). Throws
    * InputError naming the entry when a mesh cannot be made or read.
    */
+  /**
+   * The rest shape of the cells (Cells/Mesh: generated or read, relative
+   * to the parameter file that names it). Throws InputError naming the
+   * entry when it cannot be made or read.
+   */
+  SurfaceMesh
+  make_cell_shape (const ParameterValues &section);
+
+  /// How many cells the Cells section asks for, the clump included.
+  unsigned long
+  requested_cells (const ParameterValues &section);
+
   Population
   build_population (const ParameterValues &section,
+                    SurfaceMesh            shape,
                     unsigned long          random_seed,
                     const Vec3            &clump_centre);
 } // namespace cello

@@ -11,6 +11,7 @@
 #include <cello/effects/interface.h>
 #include <cello/field/interface.h>
 #include <cello/integrators/interface.h>
+#include <cello/scenes/resource_estimate.h>
 
 #include <memory>
 #include <string>
@@ -31,11 +32,16 @@ namespace cello
   /// sections.
   struct SceneSettings
   {
-    std::string              name;
-    std::string              description;
-    double                   end_time           = 0;
-    double                   time_step          = 0;
-    double                   output_interval    = 0;
+    std::string name;
+    std::string description;
+    double      end_time        = 0;
+    double      time_step       = 0;
+    double      output_interval = 0;
+    /// Steps of Time step to End time (the last one may be short), and
+    /// between two outputs (0: only the first and the last state); both
+    /// checked on loading, so the time loop counts in integers.
+    unsigned long            n_steps            = 0;
+    unsigned long            output_every       = 0;
     TimeStepControl          time_step_control  = TimeStepControl::refuse;
     double                   stability_fraction = 0.9;
     double                   maximum_node_displacement = 0;
@@ -58,6 +64,10 @@ namespace cello
     unsigned int             field_samples = 0;
     std::vector<double>      field_sample_annulus{50, 400};
     std::vector<std::string> postprocess;
+
+    /// The largest number of steps of a run: 2^53, up to which the step
+    /// counter and step × Time step are exact in double precision.
+    static constexpr unsigned long maximum_steps = 1UL << 53;
   };
 
 
@@ -91,6 +101,8 @@ namespace cello
     std::vector<std::unique_ptr<Effect>> effects;
     std::unique_ptr<Integrator>          integrator;
     std::unique_ptr<Field>               field;
+    /// Made before the population and the field's mesh existed.
+    ResourceEstimate estimate;
   };
 } // namespace cello
 

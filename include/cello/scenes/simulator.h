@@ -24,12 +24,23 @@ namespace cello
   bool
   is_output_rank ();
 
+  /**
+   * True for the one process of a run that prints: MPI rank 0, also
+   * before MPI is started (from the launcher's rank variable, so that an
+   * error in the scene file is printed once under mpirun).
+   */
+  bool
+  is_lead_process ();
+
   struct RunOptions
   {
     std::string output_directory; ///< empty: the scene's own
     bool        show_progress = false;
     /// False: run the time loop only, writing no file (fits, studies).
     bool write_files = true;
+    /// > 0: stop after this many steps, with status "step limit" (a
+    /// testing aid: cello --max-steps).
+    unsigned long max_steps = 0;
   };
 
 
@@ -98,6 +109,7 @@ namespace cello
     std::string           directory;
     bool                  show_progress;
     bool                  write_files;
+    unsigned long         max_steps;
     std::vector<Effect *> constraints;
     /// Per cell, its node that was highest at the start (the apical node).
     std::vector<unsigned int> apical_node;
@@ -123,6 +135,7 @@ namespace cello
     SortingObserver sorting;
     double          stability_limit = 0; ///< s; 0 until first computed
     unsigned long   substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
+    unsigned long   field_steps = 0; ///< field.advance() calls
     static constexpr unsigned long maximum_substeps_allowed = 1000000;
   };
 } // namespace cello
