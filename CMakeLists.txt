@@ -86,6 +86,9 @@ add_library(cello_core SHARED
   source/cells/population.cc
   source/cells/cell_pairs.cc
   source/cells/contact_graph.cc
+  source/cells/membrane_bending_kernel.cc
+  source/cells/membrane_shear_kernel.cc
+  source/cells/stiffness_bound.cc
   source/analysis/sorting_statistics.cc
   source/analysis/sorting_observer.cc
   source/effects/adhesion.cc
@@ -97,9 +100,12 @@ add_library(cello_core SHARED
   source/effects/fault_injection.cc
   source/effects/gravity.cc
   source/effects/incompressibility.cc
+  source/effects/membrane_bending.cc
+  source/effects/membrane_shear.cc
   source/effects/random_motility.cc
   source/effects/shape_memory.cc
   source/effects/substrate.cc
+  source/effects/surface_area.cc
   source/integrators/overdamped.cc
   source/integrators/semi_implicit_euler.cc
   source/integrators/velocity_verlet.cc

@@ -1,5 +1,6 @@
-// One full mechanics step of the cell object — shape memory (energy form),
-// cytoskeleton links, semi-implicit Euler, exact incompressibility and the
+// One full mechanics step of the cell object — shape memory (each form)
+// and cytoskeleton links, or the membrane (shear, bending, optionally the
+// exact area); semi-implicit Euler, exact incompressibility and the
 // substrate — through the real time loop (Simulator::step_cells), on
 // 1,000 cells of 162 nodes. Reports node-steps per second, the bytes of
 // state per node, and checks that the step allocates nothing.
@@ -62,7 +63,13 @@ operator delete[] (void *p, std::size_t) noexcept
 
 namespace
 {
-  const char *forms[] = {"energy", "reaction to neighbours", "paper"};
+  // Shape memory in its three forms, then the membrane (shear and
+  // bending) instead of shape memory and links, then with the area exact.
+  const char *forms[] = {"energy",
+                         "reaction to neighbours",
+                         "paper",
+                         "membrane",
+                         "membrane + area"};
 
   std::string
   write_scene (const unsigned int n_cells, const char *form)
@@ -78,11 +85,17 @@ namespace
           if ((sphere.vertices[i] + sphere.vertices[j]).norm () < 1e-9)
             links << i << ' ' << j << '\n';
     }
-    std::ofstream prm (dir + "/bench.prm");
+    const std::string model (form);
+    const bool        membrane = model.rfind ("membrane", 0) == 0;
+    std::ofstream     prm (dir + "/bench.prm");
     prm << "subsection Scene\n"
-           "  set Effects = shape memory, cytoskeleton, incompressibility, "
-           "substrate, gravity\n"
-           "  set Time step = 1e-5\n"
+        << (membrane ? "  set Effects = membrane shear, membrane bending, " +
+                         std::string (
+                           model == "membrane + area" ? "surface area, " : "") +
+                         "incompressibility, substrate, gravity\n"
+                     : "  set Effects = shape memory, cytoskeleton, "
+                       "incompressibility, substrate, gravity\n")
+        << "  set Time step = 1e-5\n"
            "end\n"
            "subsection Cells\n"
            "  set Mesh = icosphere 2\n"
@@ -114,7 +127,9 @@ namespace
       cello::Scene::load (write_scene (state.range (0), forms[state.range (1)]),
                           {},
                           notes);
-    state.SetLabel (std::string ("shape memory: ") + forms[state.range (1)]);
+    const std::string model (forms[state.range (1)]);
+    state.SetLabel (
+      model.rfind ("membrane", 0) == 0 ? model : "shape memory: " + model);
     cello::RunOptions options;
     options.output_directory = "/tmp/cello-bench-output";
     cello::Simulator simulator (scene, options);
@@ -155,6 +170,8 @@ namespace
     ->Args ({1000, 0})
     ->Args ({1000, 1})
     ->Args ({1000, 2})
+    ->Args ({1000, 3})
+    ->Args ({1000, 4})
     ->Unit (benchmark::kMillisecond);
 } // namespace
 

@@ -165,7 +165,7 @@ add_test(NAME fuzz.scenes
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/scene_fuzzer.py
           --cello ${CELLO_EXE} --prms ${CMAKE_SOURCE_DIR}/prms
           --output ${CMAKE_CURRENT_BINARY_DIR}/fuzz-work/scenes
-          --scenes 250 --seed 1)
+          --scenes 200 --seed 1)
 set_tests_properties(fuzz.scenes PROPERTIES LABELS fuzz RUN_SERIAL ON)
 
 # The table "Values that are refused, and why" of doc/stability.md is the

@@ -112,10 +112,12 @@ namespace cello
         o.emplace_back ("load_set_mean_z", mean[2]);
         if (opposite.empty () || opposite[0].empty ())
           return;
-        // Two traps: the distance between the two node sets, and the
-        // diameter of the cell across the axis joining them (twice the
-        // largest distance of a node from that axis), averaged over cells.
-        double length = 0, diameter = 0;
+        // Two traps: the distance between the two node sets, the cell's
+        // extent along the axis joining them (what a microscope measures
+        // as its length when the force acts on patches), and its diameter
+        // across that axis (twice the largest distance of a node from
+        // it), averaged over cells.
+        double length = 0, diameter = 0, extent = 0;
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
             const Vec3 *x = p.positions.data () + p.first_node[c];
@@ -125,17 +127,22 @@ namespace cello
             for (const unsigned int i : opposite[c])
               b += x[i] / double (opposite[c].size ());
             const Vec3 axis = (a - b).normalized ();
-            double     r    = 0;
+            double     r = 0, lowest = 0, highest = 0;
             for (unsigned int i = 0; i < p.first_node[c + 1] - p.first_node[c];
                  ++i)
               {
-                const Vec3 d = x[i] - b;
-                r            = std::max (r, (d - d.dot (axis) * axis).norm ());
+                const Vec3   d     = x[i] - b;
+                const double along = d.dot (axis);
+                r                  = std::max (r, (d - along * axis).norm ());
+                lowest             = std::min (lowest, along);
+                highest            = std::max (highest, along);
               }
             length += (a - b).norm ();
             diameter += 2 * r;
+            extent += highest - lowest;
           }
         o.emplace_back ("pulled_length", length / p.n_cells ());
+        o.emplace_back ("axial_extent", extent / p.n_cells ());
         o.emplace_back ("transverse_diameter", diameter / p.n_cells ());
       }
 

@@ -146,6 +146,23 @@ namespace cello
 
 
   SurfaceMesh
+  make_red_cell (const unsigned int level, const double radius)
+  {
+    SurfaceMesh  mesh = make_icosphere (level, 1.0);
+    const double D    = 2 * radius;
+    for (Vec3 &v : mesh.vertices)
+      {
+        // On the unit sphere √(1 − x² − y²) = |z|, and r²/D² = (x² + y²)/4.
+        const double s = 0.25 * (v[0] * v[0] + v[1] * v[1]);
+        v              = Vec3 (radius * v[0],
+                  radius * v[1],
+                  D * v[2] * (0.0518 + 2.0026 * s - 4.491 * s * s));
+      }
+    return mesh;
+  }
+
+
+  SurfaceMesh
   make_icosphere (const unsigned int level, const double radius)
   {
     SurfaceMesh mesh = make_icosahedron (radius);

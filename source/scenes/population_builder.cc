@@ -21,7 +21,9 @@ namespace cello
                      "",
                      "Surface of every cell: 'icosahedron' (12 nodes, 20 "
                      "facets), 'icosphere N' (the icosahedron subdivided N "
-                     "times, 10·4^N + 2 nodes), or a triangle mesh file "
+                     "times, 10·4^N + 2 nodes), 'red cell N' (the "
+                     "biconcave Evans–Fung red cell on that icosphere, "
+                     "diameter 2 × Radius), or a triangle mesh file "
                      "(.off, .obj, .ply, .stl) relative to the directory of "
                      "the parameter file that names it.");
     section.declare ("Radius",
@@ -122,6 +124,22 @@ namespace cello
                         "expected 'icosphere N' with N from 0 to 7 "
                         "(10·4^N + 2 nodes)");
         return make_icosphere (static_cast<unsigned int> (level), radius);
+      }
+    if (spec.rfind ("red cell", 0) == 0)
+      {
+        if (!(radius > 0))
+          section.fail ("Radius", "must be positive for a generated mesh");
+        const std::string level_text = spec.substr (8);
+        char             *end        = nullptr;
+        const long        level = std::strtol (level_text.c_str (), &end, 10);
+        if (level_text.empty () || *end != '\0' || level < 1 || level > 7)
+          section.fail ("Mesh",
+                        "expected 'red cell N' with N from 1 to 7 (the "
+                        "icosphere of level N, 10·4^N + 2 nodes)");
+        SurfaceMesh mesh =
+          make_red_cell (static_cast<unsigned int> (level), radius);
+        mesh.validate ("red cell " + std::to_string (level));
+        return mesh;
       }
     const std::string path = section.get_path ("Mesh");
     try

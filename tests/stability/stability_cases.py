@@ -57,7 +57,10 @@ def column(rows, name):
 
 def limit_of(prm, settings):
     """The stability limit cello states when it refuses dt = 1 s."""
-    status, stderr, _, _, _ = run("limit", prm, settings + ["Scene/Time step=1", "Scene/End time=10"], 1)
+    # Output interval 0: the shipped intervals are shorter than 1 s, which
+    # is refused before the stability limit is known.
+    status, stderr, _, _, _ = run("limit", prm, settings + ["Scene/Time step=1", "Scene/End time=10",
+                                                       "Scene/Output interval=0"], 1)
     match = re.search(r"set Scene/Time step <= ([0-9.eE+-]+)", stderr)
     if not match:
         sys.exit(f"no allowed time step in the refusal:\n{stderr}")
@@ -98,7 +101,8 @@ def case_time_step_limit():
         expect(summary["steps"] >= 100000 and bounded(rows, summary, z_rest),
                f"dt = {fraction} × limit: {summary['steps']} steps, bounded")
     dt = 1.1 * limit
-    status, stderr, _, _, _ = run("refused", COMPRESSION, QUIET + [f"Scene/Time step={dt!r}"], 1)
+    status, stderr, _, _, _ = run("refused", COMPRESSION, QUIET + [f"Scene/Time step={dt!r}",
+                                                                 f"Scene/Output interval={1000 * dt!r}"], 1)
     expect(f"{limit:.3g}" in stderr, f"dt = 1.1 × limit refused, naming {limit:.3g}")
     _, _, summary, rows, _ = run("substep", COMPRESSION, QUIET + [
         f"Scene/Time step={dt!r}", "Scene/Time step control=substep",
@@ -108,8 +112,10 @@ def case_time_step_limit():
            "dt = 1.1 × limit with substep: bounded, 2 sub-steps per step")
     status, _, summary, rows, _ = run("broken-unchecked", COMPRESSION, QUIET + [
         f"Scene/Time step={2.5 * limit!r}", "Scene/Time step control=unchecked",
-        f"Scene/End time={2e4 * 2.5 * limit!r}"], None)
-    expect(not bounded(rows, summary, z_rest),
+        f"Scene/End time={2e4 * 2.5 * limit!r}",
+        f"Scene/Output interval={500 * 2.5 * limit!r}"], None)
+    # Caught by the check, not refused for another reason before it ran.
+    expect(status != 1 and not bounded(rows, summary, z_rest),
            f"broken variant (2.5 × limit, unchecked) is caught (exit {status})")
 
 

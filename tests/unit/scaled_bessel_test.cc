@@ -44,7 +44,9 @@ TEST (ScaledBessel, ProductIsFiniteWhereItsFactorsAreNot)
   EXPECT_TRUE (std::isfinite (p));
   EXPECT_GT (p, 0);
   // Against the leading asymptotics e^(a−b) / (2 √(a b)).
-  EXPECT_NEAR (p / (std::exp (-100.0) / (2 * std::sqrt (800.0 * 900))), 1, 1e-3);
+  EXPECT_NEAR (p / (std::exp (-100.0) / (2 * std::sqrt (800.0 * 900))),
+               1,
+               1e-3);
 }
 
 TEST (ScaledBessel, ShortDecayLengthGivesAContinuousFiniteDiscField)

@@ -29,8 +29,7 @@ namespace cello
       const double l = std::sqrt (diffusion / decay), alpha = radius / l;
       const double s = rate / (M_PI * radius * radius), rho = r / l;
       if (r <= radius)
-        return s / decay *
-               (1 - alpha * bessel_i_times_k (0, rho, 1, alpha));
+        return s / decay * (1 - alpha * bessel_i_times_k (0, rho, 1, alpha));
       return s / decay * alpha * bessel_i_times_k (1, alpha, 0, rho);
     }
 

@@ -50,6 +50,16 @@ namespace cello
    */
   SurfaceMesh
   make_icosphere (unsigned int level, double radius);
+
+  /**
+   * The biconcave red cell of Evans & Fung (1972), diameter D = 2 @p radius
+   * (7.82 µm for the average cell): the icosphere of @p level mapped to
+   * z = ±D √(1 − 4r²/D²) (0.0518 + 2.0026 r²/D² − 4.491 r⁴/D⁴), the
+   * sphere's (x, y) scaled by D/2. At D = 7.82 µm the area is about
+   * 135 µm² and the volume 94 µm³.
+   */
+  SurfaceMesh
+  make_red_cell (unsigned int level, double radius);
 } // namespace cello
 
 #endif
