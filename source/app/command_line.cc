@@ -286,13 +286,14 @@ namespace cello
       j["data"]             = o.data_file;
       j["parameter"]        = r.parameter;
       j["fitted value"]     = r.value;
+      j["standard error"]   = r.standard_error;
       j["rms residual"]     = r.rms_residual;
       j["observable"]       = scene.values.get ("Fit/Observable");
       j["simulated curves"] = r.evaluations;
       write_file_atomically (directory + "/fit.json", j.dump (2) + "\n");
       if (!o.quiet)
-        out << "cello fit: " << r.parameter << " = " << r.value
-            << " (rms residual " << r.rms_residual << " after " << r.evaluations
+        out << "cello fit: " << r.parameter << " = " << r.value << " ± "
+            << r.standard_error << " (rms residual " << r.rms_residual << " after " << r.evaluations
             << " curves); " << directory << "/fit.json\n";
       return exit_success;
     }

@@ -201,10 +201,30 @@ namespace cello
     for (std::size_t i = 0; i < result.simulated.size (); ++i)
       sum += std::pow (result.simulated[i] - result.measured[i], 2);
     result.rms_residual = std::sqrt (sum / result.simulated.size ());
-    if (std::abs (best.first - std::log (lower)) < 1e-3 ||
-        std::abs (best.first - std::log (upper)) < 1e-3)
-      log << "cello fit: warning: the best value lies at an end of the "
-             "bracket [Fit/Lower, Fit/Upper]; widen it\n";
+    // The standard error of the value from the residuals, linearised at
+    // the best value: σ² = s² / Σ J_i², s² = Σ r_i² / (n − 1), J_i the
+    // derivative of point i by the parameter (central differences, two
+    // more curves). It says how well the data fix the value, given the
+    // model; not how right the model is.
+    const std::size_t n = result.simulated.size ();
+    if (n > 1)
+      {
+        const double h  = 1e-3 * result.value;
+        const auto   up = curve (result.value + h),
+                   down = curve (result.value - h);
+        double jj       = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          jj += std::pow ((up[i] - down[i]) / (2 * h), 2);
+        result.standard_error =
+          jj > 0 ? std::sqrt (sum / double (n - 1) / jj) : INFINITY;
+      }
+    // Within 1 % of an end, the minimum may lie outside the bracket.
+    if (std::abs (best.first - std::log (lower)) < std::log (1.01) ||
+        std::abs (best.first - std::log (upper)) < std::log (1.01))
+      log << "cello fit: warning: the best value " << result.value
+          << " lies within 1 % of an end of the bracket [" << lower << ", "
+          << upper << "] (Fit/Lower, Fit/Upper); the minimum may lie "
+          << "outside it: widen it\n";
     return result;
   }
 } // namespace cello

@@ -7,8 +7,10 @@ a known answer (on a coarser sphere, to stay fast):
   them (D strictly decreasing in Fs);
 - over 0-10 pN, the linear regime of Hénon et al. 1999, D(Fs) departs from
   its straight-line fit by less than 3 % of the total change;
-- data simulated at a stiffness k = 7 pN/µm are fitted back to 7 within 1 %
-  (the fit is told nothing but the data and the bracket [1, 50]).
+- data simulated at a stiffness k = 7 pN/µm (with ±1 nm added, after a
+  comment line and a header) are fitted back to 7 within 1 %, and the
+  fit's standard error is positive and covers the distance to 7 three
+  times (the fit is told nothing but the data and the bracket [1, 50]).
 
 usage: tweezers_properties.py --cello EXE --prm SCENE --output DIR
 """
@@ -64,10 +66,13 @@ if worst > 0.03 * change:
     problems.append(f"D(Fs) is not linear over 0-10 pN ({worst:.3g} µm off)")
 
 data = os.path.join(args.output, "synthetic.csv")
+# A comment line, then a header; the points carry a known error of
+# ±1 nm, so that the standard error of the fit has something to measure.
 with open(data, "w") as f:
+    f.write("# simulated at k = 7 pN/µm, with ±0.001 µm added\n")
     f.write("force_pN,diameter_um\n")
-    for force in [0, 5, 10]:
-        f.write(f"{force},{diameter(force, 7)[0]!r}\n")
+    for force, error in [(0, 0.0), (5, 0.001), (10, -0.001)]:
+        f.write(f"{force},{diameter(force, 7)[0] + error!r}\n")
 fit_dir = os.path.join(args.output, "fit")
 subprocess.run([args.cello, "fit", args.prm, data, "--quiet", "--output", fit_dir,
                 "--set", "Fit/Lower=1", "--set", "Fit/Upper=50", *coarse], check=True)
@@ -75,6 +80,12 @@ fit = json.load(open(os.path.join(fit_dir, "fit.json")))
 print(f"fitted {fit['parameter']} = {fit['fitted value']:.5f} (rms {fit['rms residual']:.2e})")
 if abs(fit["fitted value"] - 7) > 0.07:
     problems.append(f"the fit found {fit['fitted value']}, not 7")
+# The standard error from the residuals: positive, and the true value
+# within three of it (the data were made at k = 7).
+se = fit["standard error"]
+print(f"standard error {se:.3g}")
+if not (0 < se < 0.05 * 7) or abs(fit["fitted value"] - 7) > 3 * se:
+    problems.append(f"standard error {se} does not cover |{fit['fitted value']} - 7|")
 if problems:
     sys.exit("FAILED:\n  " + "\n  ".join(problems))
 print("ok")
