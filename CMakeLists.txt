@@ -108,6 +108,7 @@ add_library(cello_core SHARED
   source/effects/surface_area.cc
   source/integrators/overdamped.cc
   source/integrators/semi_implicit_euler.cc
+  source/integrators/static.cc
   source/integrators/velocity_verlet.cc
   source/field/chemoattractant.cc
   source/field/fixed_central.cc

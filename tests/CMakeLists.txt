@@ -91,6 +91,13 @@ add_test(NAME run.one_step_of_1e12_s
           --set "Field/Diffusion/Time scheme=implicit Euler")
 set_tests_properties(run.short_last_step_and_output_grid run.one_step_of_1e12_s
   PROPERTIES LABELS unit)
+# The quasi-static solver against the overdamped relaxation of the red
+# cell, and cheaper than it (deterministic node-step counts).
+add_test(NAME scene.static_solver
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/static_solver.py
+          --cello ${CELLO_EXE} --prms ${CMAKE_SOURCE_DIR}/prms
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/static-solver)
+set_tests_properties(scene.static_solver PROPERTIES LABELS scene)
 # The memory estimate against the measured peak RSS (doc/stability.md).
 add_test(NAME scene.memory_estimate
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/memory_estimate.py

@@ -121,13 +121,7 @@ namespace cello
     StepContext context = step_context;
     context.force_time =
       scene.integrator->force_time (context.time, context.dt);
-    for (auto &f : p.forces)
-      f.setZero ();
-    for (std::size_t e = 0; e < scene.effects.size (); ++e)
-      {
-        ScopedTimer timer (timings, force_parts[e]);
-        scene.effects[e]->add_forces (p, context);
-      }
+    compute_forces (context);
     // The forces are checked before anything moves by them, so that a
     // non-finite force is reported as such, not as its consequences.
     if (scene.settings.step_guards)
@@ -140,43 +134,7 @@ namespace cello
       {
         ScopedTimer timer (timings, constraints_part);
         unconstrained_positions = p.positions;
-        for (auto &held : p.held_direction)
-          held.setZero ();
-        double        residual  = 0;
-        unsigned int  iteration = 0;
-        const Effect *worst     = nullptr;
-        do
-          {
-            residual = 0;
-            for (Effect *constraint : constraints)
-              {
-                const double r = constraint->impose (p, context);
-                if (r >= residual)
-                  {
-                    residual = r;
-                    worst    = constraint;
-                  }
-              }
-            ++iteration;
-        } while (residual > scene.settings.constraint_tolerance &&
-                 iteration < scene.settings.constraint_iterations);
-        constraint_passes += iteration;
-        ++constrained_steps;
-        if (residual > scene.settings.constraint_tolerance)
-          {
-            std::ostringstream message;
-            message << "step " << context.step << " (t = " << context.time
-                    << " s): the constraints did not converge in " << iteration
-                    << " iterations (residual " << residual << " of '"
-                    << worst->name << "'"
-                    << (worst->worst_place ().empty ()
-                          ? std::string ()
-                          : " at " + worst->worst_place ())
-                    << ", tolerance " << scene.settings.constraint_tolerance
-                    << "); shorten Scene/Time step or raise "
-                       "Constraints/Maximum iterations";
-            throw RunError (message.str ());
-          }
+        impose_constraints (context);
         // The imposed displacements become part of the velocity.
         const double inverse_dt = 1.0 / context.dt;
         for (unsigned int i = 0; i < p.n_nodes (); ++i)
@@ -190,6 +148,181 @@ namespace cello
   }
 
 
+  void
+  Simulator::compute_forces (const StepContext &context)
+  {
+    Population &p = scene.population;
+    for (auto &f : p.forces)
+      f.setZero ();
+    for (std::size_t e = 0; e < scene.effects.size (); ++e)
+      {
+        ScopedTimer timer (timings, force_parts[e]);
+        scene.effects[e]->add_forces (p, context);
+      }
+  }
+
+
+  void
+  Simulator::impose_constraints (const StepContext &context)
+  {
+    Population &p = scene.population;
+    for (auto &held : p.held_direction)
+      held.setZero ();
+    double        residual  = 0;
+    unsigned int  iteration = 0;
+    const Effect *worst     = nullptr;
+    do
+      {
+        residual = 0;
+        for (Effect *constraint : constraints)
+          {
+            const double r = constraint->impose (p, context);
+            if (r >= residual)
+              {
+                residual = r;
+                worst    = constraint;
+              }
+          }
+        ++iteration;
+    } while (residual > scene.settings.constraint_tolerance &&
+             iteration < scene.settings.constraint_iterations);
+    constraint_passes += iteration;
+    ++constrained_steps;
+    if (residual > scene.settings.constraint_tolerance)
+      {
+        std::ostringstream message;
+        message << "step " << context.step << " (t = " << context.time
+                << " s): the constraints did not converge in " << iteration
+                << " iterations (residual " << residual << " of '"
+                << worst->name << "'"
+                << (worst->worst_place ().empty ()
+                      ? std::string ()
+                      : " at " + worst->worst_place ())
+                << ", tolerance " << scene.settings.constraint_tolerance
+                << "); shorten Scene/Time step or raise "
+                   "Constraints/Maximum iterations";
+        throw RunError (message.str ());
+      }
+  }
+
+
+  // The largest force left after the constraints' reactions, F⊥: the constraints
+  // imposed after a small move ±ε F leave the moves ±ε F⊥ + O(ε²), and
+  // their central difference is F⊥ to O(ε²). ε moves the node with the
+  // largest force by 1e-6 of the population's extent: far below any mesh
+  // length, far above what the constraints' tolerances leave alone.
+  double
+  Simulator::projected_force_residual (const StepContext &context)
+  {
+    Population &p       = scene.population;
+    double      largest = 0;
+    Vec3        low = p.positions[0], high = p.positions[0];
+    for (unsigned int i = 0; i < p.n_nodes (); ++i)
+      {
+        if (p.mobility[i] > 0)
+          largest = std::max (largest, p.forces[i].norm ());
+        low  = low.cwiseMin (p.positions[i]);
+        high = high.cwiseMax (p.positions[i]);
+      }
+    if (largest == 0 || constraints.empty ())
+      return largest;
+    const double epsilon = 1e-6 * (high - low).norm () / largest;
+    saved_positions      = p.positions;
+    const auto moved     = [&] (const double e) {
+      p.positions = saved_positions;
+      for (unsigned int i = 0; i < p.n_nodes (); ++i)
+        if (p.mobility[i] > 0)
+          p.positions[i] += e * p.forces[i];
+      impose_constraints (context);
+      return p.positions;
+    };
+    unconstrained_positions = moved (epsilon); // scratch: the + move
+    moved (-epsilon);
+    double residual = 0;
+    for (unsigned int i = 0; i < p.n_nodes (); ++i)
+      residual = std::max (residual,
+                           (unconstrained_positions[i] - p.positions[i]).norm () /
+                             (2 * epsilon));
+    p.positions = saved_positions;
+    return residual;
+  }
+
+
+  // max_i Σ_effects |F_e,i|: the forces in play at a node, the scale of
+  // the static solver's tolerance (at equilibrium the total is zero, its
+  // parts are not). Leaves the total forces in population.forces.
+  double
+  Simulator::force_scale (const StepContext &context)
+  {
+    Population &p = scene.population;
+    force_norms.assign (p.n_nodes (), 0.0);
+    for (std::size_t e = 0; e < scene.effects.size (); ++e)
+      {
+        for (auto &f : p.forces)
+          f.setZero ();
+        scene.effects[e]->add_forces (p, context);
+        for (unsigned int i = 0; i < p.n_nodes (); ++i)
+          if (p.mobility[i] > 0)
+            force_norms[i] += p.forces[i].norm ();
+      }
+    compute_forces (context);
+    return force_norms.empty () ?
+             0 :
+             *std::max_element (force_norms.begin (), force_norms.end ());
+  }
+
+
+  // Scene/Integrator = static: the load step ending at context.time + dt,
+  // relaxed by the integrator's pseudo-dynamics until the force left
+  // after the constraints is below its tolerance times the forces in play
+  // (checked every 10 iterations).
+  void
+  Simulator::relax (const StepContext &context)
+  {
+    Integrator &integrator = *scene.integrator;
+    double      stiffness  = 0;
+    for (const auto &effect : scene.effects)
+      stiffness += effect->stiffness (scene.population);
+    integrator.start_relaxation (stiffness);
+    StepContext sub = context;
+    sub.time        = context.time + context.dt;
+    double        residual = 0;
+    unsigned long k        = 0;
+    for (k = 1; k <= integrator.maximum_iterations (); ++k)
+      {
+        sub.dt = integrator.pseudo_step ();
+        step_cells (sub);
+        if (k % 10 == 0)
+          {
+            sub.force_time     = integrator.force_time (sub.time, sub.dt);
+            const double scale = force_scale (sub);
+            residual = scale > 0 ? projected_force_residual (sub) / scale : 0;
+            if (residual <= integrator.force_tolerance ())
+              break;
+          }
+      }
+    relax_iterations += std::min (k, integrator.maximum_iterations ());
+    relax_iterations_largest = std::max (relax_iterations_largest, k);
+    if (residual > integrator.force_tolerance ())
+      {
+        std::ostringstream message;
+        message << "step " << context.step << " (t = " << context.time
+                << " s): the static solve did not reach Static/Relative "
+                   "force tolerance = "
+                << integrator.force_tolerance () << " in "
+                << integrator.maximum_iterations ()
+                << " iterations (the largest force left is " << residual
+                << " of the forces in play at a node); raise Static/Maximum "
+                   "iterations, or the scene has no equilibrium under this "
+                   "load";
+        throw RunError (message.str ());
+      }
+    for (auto &v : scene.population.velocities)
+      v.setZero ();
+    ++n_cell_steps;
+  }
+
+
   // Scene/Time step control: the step is cut into the fewest equal
   // sub-steps below Stability fraction × the stability limit (computed
   // once for substep, at every step for adaptive, where the fastest node
@@ -199,6 +332,11 @@ namespace cello
   void
   Simulator::advance_cells (const StepContext &context)
   {
+    if (scene.integrator->is_quasi_static ())
+      {
+        relax (context);
+        return;
+      }
     const SceneSettings &s = scene.settings;
     unsigned long        m = 1;
     if (s.time_step_control == TimeStepControl::substep ||
@@ -465,6 +603,15 @@ namespace cello
                           : 0.0);
         o.emplace_back ("substeps_largest", double (substeps_largest));
       }
+    if (scene.integrator->is_quasi_static ())
+      {
+        o.emplace_back ("static_iterations_per_step",
+                        n_cell_steps > 0 ? double (relax_iterations) /
+                                             double (n_cell_steps)
+                                         : 0.0);
+        o.emplace_back ("static_iterations_largest",
+                        double (relax_iterations_largest));
+      }
     if (!constraints.empty ())
       o.emplace_back ("constraint_passes_per_step",
                       constrained_steps > 0 ? double (constraint_passes) /
@@ -609,8 +756,9 @@ namespace cello
           iterations = value;
       }
     nlohmann::ordered_json work;
-    work["node-steps"] =
-      double (scene.population.n_nodes ()) * double (substeps_total);
+    // A static relaxation's iterations are node-steps too.
+    work["node-steps"] = double (scene.population.n_nodes ()) *
+                         double (substeps_total + relax_iterations);
     work["field steps"]                = field_steps;
     work["field DoF-steps"]            = field_dofs * double (field_steps);
     work["field solver iterations"]    = iterations;

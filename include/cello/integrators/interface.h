@@ -52,6 +52,47 @@ namespace cello
     {
       return false;
     }
+
+    /**
+     * True for a quasi-static solver: each step of the scene is then a
+     * load step, relaxed to equilibrium by repeated calls of advance()
+     * with the pseudo-time step pseudo_step() (Simulator::relax), not a
+     * step in time.
+     */
+    virtual bool
+    is_quasi_static () const
+    {
+      return false;
+    }
+
+    /// Quasi-static: a new relaxation begins, for a stiffness bound
+    /// @p stiffness (pN/µm).
+    virtual void
+    start_relaxation (double /*stiffness*/)
+    {}
+
+    /// Quasi-static: the pseudo-time step of the next advance().
+    virtual double
+    pseudo_step () const
+    {
+      return 0;
+    }
+
+    /// Quasi-static: equilibrium when no node feels more than this
+    /// fraction of the largest force once the constraints have taken
+    /// their part.
+    virtual double
+    force_tolerance () const
+    {
+      return 0;
+    }
+
+    /// Quasi-static: the most iterations a load step may take.
+    virtual unsigned long
+    maximum_iterations () const
+    {
+      return 0;
+    }
   };
 
   using IntegratorRegistry = PluginRegistry<Integrator>;

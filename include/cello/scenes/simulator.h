@@ -84,6 +84,22 @@ namespace cello
     /// One step of Scene/Time step, in sub-steps as Time step control says.
     void
     advance_cells (const StepContext &context);
+    /// A quasi-static integrator's load step: relaxed to equilibrium.
+    void
+    relax (const StepContext &context);
+    /// The largest force a node feels once the constraints have taken
+    /// their part (the forces must be current); positions unchanged.
+    double
+    projected_force_residual (const StepContext &context);
+    /// max over nodes of Σ over effects of |F_e|, the forces in play.
+    double
+    force_scale (const StepContext &context);
+    /// The forces of every effect at the current positions.
+    void
+    compute_forces (const StepContext &context);
+    /// Passes over the constraints until all hold (RunError otherwise).
+    void
+    impose_constraints (const StepContext &context);
     /// Stops the run (RunError) if a force or a field value is not finite.
     void
     guard_forces (const StepContext &context) const;
@@ -130,6 +146,11 @@ namespace cello
     unsigned int             n_outputs = 0;
     /// Passes over the constraints, and steps that had constraints.
     unsigned long constraint_passes = 0, constrained_steps = 0;
+    /// Quasi-static: relaxation iterations over all load steps, and the
+    /// most one load step took.
+    unsigned long relax_iterations = 0, relax_iterations_largest = 0;
+    std::vector<Vec3>   saved_positions;
+    std::vector<double> force_norms;
     StepGuard     guard;
     /// Sorting/Statistics: measured at every output time.
     SortingObserver sorting;
