@@ -293,8 +293,9 @@ namespace cello
       write_file_atomically (directory + "/fit.json", j.dump (2) + "\n");
       if (!o.quiet)
         out << "cello fit: " << r.parameter << " = " << r.value << " ± "
-            << r.standard_error << " (rms residual " << r.rms_residual << " after " << r.evaluations
-            << " curves); " << directory << "/fit.json\n";
+            << r.standard_error << " (rms residual " << r.rms_residual
+            << " after " << r.evaluations << " curves); " << directory
+            << "/fit.json\n";
       return exit_success;
     }
 

@@ -55,13 +55,17 @@ namespace cello
     const std::size_t mask = size - 1;
     for (unsigned int c = 0; c < n; ++c)
       {
-        const Vec3 centre = 0.5 * (lower[c] + upper[c]) / pitch;
-        key_x[c]          = long (std::floor (centre[0]));
-        key_y[c]          = long (std::floor (centre[1]));
-        key_z[c]          = long (std::floor (centre[2]));
-        const auto b      = bucket (key_x[c], key_y[c], key_z[c], mask);
-        next[c]           = head[b];
-        head[b]           = int (c);
+        // Keys clamped to ±2^40 (a cast of a larger or non-finite value
+        // is undefined); the population builder keeps nodes far inside.
+        const Vec3 centre = (0.5 * (lower[c] + upper[c]) / pitch)
+                              .cwiseMax (-0x1p40)
+                              .cwiseMin (0x1p40);
+        key_x[c]     = long (std::floor (centre[0]));
+        key_y[c]     = long (std::floor (centre[1]));
+        key_z[c]     = long (std::floor (centre[2]));
+        const auto b = bucket (key_x[c], key_y[c], key_z[c], mask);
+        next[c]      = head[b];
+        head[b]      = int (c);
       }
     for (unsigned int c = 0; c < n; ++c)
       for (long dx = -1; dx <= 1; ++dx)

@@ -10,6 +10,7 @@
 // constraint is met.
 #include <cello/base/exceptions.h>
 #include <cello/base/threads.h>
+#include <cello/effects/cell_projections.h>
 #include <cello/effects/interface.h>
 
 #include <algorithm>
@@ -62,51 +63,19 @@ namespace cello
         return 1;
       }
 
-      // Cells in parallel: each projection moves only its own cell's
-      // nodes, and the largest error does not depend on the order. An
-      // error cannot leave a parallel loop: the one of the lowest cell is
-      // thrown after it, the same whatever the number of threads.
+      // Cells in parallel (effects/cell_projections.h).
       double
       impose (Population &p, const StepContext &context) override
       {
-        double      worst       = 0;
-        long        failed_cell = -1;
-        std::string failure;
-        const long  n_cells = long (p.n_cells ());
-        cell_error.assign (p.n_cells (), 0.0);
-        parallel_for (n_cells, [&] (const long c) {
-          try
-            {
-              cell_error[c] = project (p, unsigned (c), context);
-            }
-          catch (const RunError &e)
-            {
-#pragma omp critical(cello_incompressibility_failure)
-              if (failed_cell < 0 || c < failed_cell)
-                {
-                  failed_cell = c;
-                  failure     = e.what ();
-                }
-            }
+        return project_cells (p.n_cells (), cell_error, [&] (unsigned c) {
+          return project (p, c, context);
         });
-        if (failed_cell >= 0)
-          throw RunError (failure);
-        for (const double e : cell_error)
-          worst = std::max (worst, e);
-        return worst;
       }
 
       std::string
       worst_place () const override
       {
-        const auto worst =
-          std::max_element (cell_error.begin (), cell_error.end ());
-        if (worst == cell_error.end ())
-          return "";
-        std::ostringstream place;
-        place << "cell " << worst - cell_error.begin ()
-              << ", relative volume error " << *worst;
-        return place.str ();
+        return worst_cell (cell_error, "volume");
       }
 
       void

@@ -6,6 +6,7 @@
 // volume. 'penalty': E = K/2 (A − A0)² / A0, forces −∇E.
 #include <cello/base/exceptions.h>
 #include <cello/base/threads.h>
+#include <cello/effects/cell_projections.h>
 #include <cello/effects/interface.h>
 
 #include <algorithm>
@@ -183,44 +184,19 @@ namespace cello
         return bound;
       }
 
+      // Cells in parallel (effects/cell_projections.h).
       double
       impose (Population &p, const StepContext &context) override
       {
-        long        failed_cell = -1;
-        std::string failure;
-        parallel_for (long (p.n_cells ()), [&] (const long c) {
-          try
-            {
-              cell_error[c] = project (p, unsigned (c), context);
-            }
-          catch (const RunError &e)
-            {
-#pragma omp critical(cello_surface_area_failure)
-              if (failed_cell < 0 || c < failed_cell)
-                {
-                  failed_cell = c;
-                  failure     = e.what ();
-                }
-            }
+        return project_cells (p.n_cells (), cell_error, [&] (unsigned c) {
+          return project (p, c, context);
         });
-        if (failed_cell >= 0)
-          throw RunError (failure);
-        return cell_error.empty ()
-                 ? 0
-                 : *std::max_element (cell_error.begin (), cell_error.end ());
       }
 
       std::string
       worst_place () const override
       {
-        const auto worst =
-          std::max_element (cell_error.begin (), cell_error.end ());
-        if (worst == cell_error.end ())
-          return "";
-        std::ostringstream place;
-        place << "cell " << worst - cell_error.begin ()
-              << ", relative area error " << *worst;
-        return place.str ();
+        return worst_cell (cell_error, "area");
       }
 
       void

@@ -52,12 +52,12 @@ namespace cello
       start_relaxation (const double stiffness) override
       {
         // Unit masses: the pseudo-dynamics is stable below 2/√k.
-        step_max = 0.5 / std::sqrt (std::max (stiffness, 1e-300));
-        step     = 0.1 * step_max;
+        step_max  = 0.5 / std::sqrt (std::max (stiffness, 1e-300));
+        step      = 0.1 * step_max;
         step_used = step;
-        alpha    = alpha_start;
-        positive = 0;
-        fresh    = true;
+        alpha     = alpha_start;
+        positive  = 0;
+        fresh     = true;
       }
 
       void

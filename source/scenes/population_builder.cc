@@ -105,40 +105,62 @@ namespace cello
   }
 
 
+  namespace
+  {
+    /// µm: cells are placed and sized within a km of the origin.
+    constexpr double max_coordinate = 1e9;
+
+    // The N of "<name> N" in Cells/Mesh, from lowest to 7 (10·4^N + 2
+    // nodes), or a located refusal.
+    unsigned int
+    mesh_level (const ParameterValues &section,
+                const std::string     &spec,
+                const std::string     &name,
+                const long             lowest)
+    {
+      const std::string level_text = spec.substr (name.size ());
+      char             *end        = nullptr;
+      const long        level = std::strtol (level_text.c_str (), &end, 10);
+      if (level_text.empty () || *end != '\0' || level < lowest || level > 7)
+        section.fail ("Mesh",
+                      "expected '" + name + " N' with N from " +
+                        std::to_string (lowest) +
+                        " to 7 (the icosphere of level N, 10·4^N + 2 nodes)");
+      return static_cast<unsigned int> (level);
+    }
+  } // namespace
+
+
   SurfaceMesh
   make_cell_shape (const ParameterValues &section)
   {
-    const std::string spec   = section.get ("Mesh");
-    const double      radius = section.get_double ("Radius");
-    if (spec == "icosahedron" || spec.rfind ("icosphere", 0) == 0)
+    const std::string spec      = section.get ("Mesh");
+    const double      radius    = section.get_double ("Radius");
+    const bool        icosphere = spec.rfind ("icosphere", 0) == 0;
+    const bool        red_cell  = spec.rfind ("red cell", 0) == 0;
+    if (spec == "icosahedron" || icosphere || red_cell)
       {
         if (!(radius > 0))
           section.fail ("Radius", "must be positive for a generated mesh");
+        if (!(radius <= max_coordinate))
+          section.fail ("Radius",
+                        "is larger than 1e9 µm (a km); a cell of that size "
+                        "leaves the range of its own arithmetic");
         if (spec == "icosahedron")
           return make_icosahedron (radius);
-        const std::string level_text = spec.substr (9);
-        char             *end        = nullptr;
-        const long        level = std::strtol (level_text.c_str (), &end, 10);
-        if (level_text.empty () || *end != '\0' || level < 0 || level > 7)
-          section.fail ("Mesh",
-                        "expected 'icosphere N' with N from 0 to 7 "
-                        "(10·4^N + 2 nodes)");
-        return make_icosphere (static_cast<unsigned int> (level), radius);
-      }
-    if (spec.rfind ("red cell", 0) == 0)
-      {
-        if (!(radius > 0))
-          section.fail ("Radius", "must be positive for a generated mesh");
-        const std::string level_text = spec.substr (8);
-        char             *end        = nullptr;
-        const long        level = std::strtol (level_text.c_str (), &end, 10);
-        if (level_text.empty () || *end != '\0' || level < 1 || level > 7)
-          section.fail ("Mesh",
-                        "expected 'red cell N' with N from 1 to 7 (the "
-                        "icosphere of level N, 10·4^N + 2 nodes)");
-        SurfaceMesh mesh =
-          make_red_cell (static_cast<unsigned int> (level), radius);
-        mesh.validate ("red cell " + std::to_string (level));
+        if (icosphere)
+          return make_icosphere (mesh_level (section, spec, "icosphere", 0),
+                                 radius);
+        const unsigned int level = mesh_level (section, spec, "red cell", 1);
+        SurfaceMesh        mesh  = make_red_cell (level, radius);
+        try
+          {
+            mesh.validate ("red cell " + std::to_string (level));
+          }
+        catch (const InputError &e)
+          {
+            section.fail ("Radius", e.what ());
+          }
         return mesh;
       }
     const std::string path = section.get_path ("Mesh");
@@ -228,6 +250,19 @@ namespace cello
     void
     refuse_overlaps (const ParameterValues &section, const Population &p)
     {
+      // First, every node within reach of the arithmetic that follows (the
+      // grid of the pair search, areas, volumes): a km from the origin.
+      for (const Vec3 &x : p.positions)
+        if (!(x.cwiseAbs ().maxCoeff () <= max_coordinate))
+          {
+            std::ostringstream where;
+            where.precision (3);
+            where << "places a node at (" << x[0] << ", " << x[1] << ", "
+                  << x[2]
+                  << ") µm, farther than 1e9 µm from the origin; check "
+                     "Spacing, Scatter radii, Height and Field/Clump centre";
+            section.fail ("Placement", where.str ());
+          }
       CellPairFinder                    finder;
       std::vector<CellPairFinder::Pair> pairs;
       finder.find (p, 0, pairs);

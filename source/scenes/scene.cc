@@ -583,12 +583,11 @@ namespace cello
                              ? e.field_dofs * ResourceEstimate::bytes_per_field_dof +
                             ResourceEstimate::bytes_per_field_solver
                              : 0;
-      // n × 4n points of the annulus at the end (Output/Field samples).
+      // n × 4n points of the annulus at the end (Output/Field samples),
+      // written whatever the field (Field/Type = none too).
       const double samples = double (s.field_samples);
       e.samples_bytes =
-        e.field_dofs > 0 || s.field_name != "none"
-          ? 4 * samples * samples * ResourceEstimate::bytes_per_sample
-          : 0;
+        4 * samples * samples * ResourceEstimate::bytes_per_sample;
       e.node_steps = e.nodes * double (s.n_steps);
       const double field_steps =
         e.field_dofs > 0

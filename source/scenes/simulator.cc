@@ -206,9 +206,9 @@ namespace cello
   }
 
 
-  // The largest force left after the constraints' reactions, F⊥: the constraints
-  // imposed after a small move ±ε F leave the moves ±ε F⊥ + O(ε²), and
-  // their central difference is F⊥ to O(ε²). ε moves the node with the
+  // The largest force left after the constraints' reactions, F⊥: the
+  // constraints imposed after a small move ±ε F leave the moves ±ε F⊥ + O(ε²),
+  // and their central difference is F⊥ to O(ε²). ε moves the node with the
   // largest force by 1e-6 of the population's extent: far below any mesh
   // length, far above what the constraints' tolerances leave alone.
   double
@@ -240,9 +240,10 @@ namespace cello
     moved (-epsilon);
     double residual = 0;
     for (unsigned int i = 0; i < p.n_nodes (); ++i)
-      residual = std::max (residual,
-                           (unconstrained_positions[i] - p.positions[i]).norm () /
-                             (2 * epsilon));
+      residual =
+        std::max (residual,
+                  (unconstrained_positions[i] - p.positions[i]).norm () /
+                    (2 * epsilon));
     p.positions = saved_positions;
     return residual;
   }
@@ -266,9 +267,9 @@ namespace cello
             force_norms[i] += p.forces[i].norm ();
       }
     compute_forces (context);
-    return force_norms.empty () ?
-             0 :
-             *std::max_element (force_norms.begin (), force_norms.end ());
+    return force_norms.empty ()
+             ? 0
+             : *std::max_element (force_norms.begin (), force_norms.end ());
   }
 
 
@@ -284,10 +285,11 @@ namespace cello
     for (const auto &effect : scene.effects)
       stiffness += effect->stiffness (scene.population);
     integrator.start_relaxation (stiffness);
-    StepContext sub = context;
-    sub.time        = context.time + context.dt;
-    double        residual = 0;
-    unsigned long k        = 0;
+    StepContext sub        = context;
+    sub.time               = context.time + context.dt;
+    double        residual = 0, best = INFINITY;
+    unsigned long k = 0, best_at = 0;
+    bool          stalled = false;
     for (k = 1; k <= integrator.maximum_iterations (); ++k)
       {
         sub.dt = integrator.pseudo_step ();
@@ -299,6 +301,20 @@ namespace cello
             residual = scale > 0 ? projected_force_residual (sub) / scale : 0;
             if (residual <= integrator.force_tolerance ())
               break;
+            // A solve that has not cut its best residual by 1 % in 5,000
+            // iterations makes no progress (a load with no equilibrium:
+            // gravity with nothing to hold the cells): stop it now rather
+            // than after Maximum iterations.
+            if (residual < 0.99 * best)
+              {
+                best    = residual;
+                best_at = k;
+              }
+            if (k - best_at >= 5000)
+              {
+                stalled = true;
+                break;
+              }
           }
       }
     relax_iterations += std::min (k, integrator.maximum_iterations ());
@@ -310,8 +326,10 @@ namespace cello
                 << " s): the static solve did not reach Static/Relative "
                    "force tolerance = "
                 << integrator.force_tolerance () << " in "
-                << integrator.maximum_iterations ()
-                << " iterations (the largest force left is " << residual
+                << std::min (k, integrator.maximum_iterations ())
+                << " iterations"
+                << (stalled ? " (no progress in the last 5000)" : "")
+                << " (the largest force left is " << residual
                 << " of the forces in play at a node); raise Static/Maximum "
                    "iterations, or the scene has no equilibrium under this "
                    "load";
@@ -606,9 +624,9 @@ namespace cello
     if (scene.integrator->is_quasi_static ())
       {
         o.emplace_back ("static_iterations_per_step",
-                        n_cell_steps > 0 ? double (relax_iterations) /
-                                             double (n_cell_steps)
-                                         : 0.0);
+                        n_cell_steps > 0
+                          ? double (relax_iterations) / double (n_cell_steps)
+                          : 0.0);
         o.emplace_back ("static_iterations_largest",
                         double (relax_iterations_largest));
       }

@@ -120,6 +120,11 @@ cello_bad_input(field_too_large_for_the_memory
 cello_bad_input(population_too_large_for_the_memory
   "entry 'Cells/Number of cells' = '10000000': the scene would need about"
   ${FIXED} --set "Cells/Number of cells=10000000")
+# why: the field samples are written at the end whatever the field (found
+#   by the schema fuzzer: 17 million samples of Field/Type = none took 3 GB)
+cello_bad_input(field_samples_too_many_for_the_memory
+  "entry 'Output/Field samples' = '2069': the scene would need about"
+  ${DEMO} --set "Output/Field samples=2069" --set "Scene/Memory limit=2")
 # why: Scene/Memory limit caps the estimate below the memory available
 cello_bad_input(memory_limit
   "entry 'Scene/Memory limit' = '0.001': the scene would need about"
@@ -183,3 +188,14 @@ cello_bad_output(output_directory_is_a_file
 cello_bad_output(output_directory_not_writable
   "--output: cannot write '/proc/cello-output'"
   --check ${DEMO} --output /proc/cello-output)
+# why: a cell larger than a km overflows its own areas and volumes (found
+#   by the schema fuzzer under UBSan: 1.7e308 µm reached the pair grid as
+#   an integer overflow)
+cello_bad_input(cell_radius_beyond_a_km
+  "entry 'Cells/Radius' = '1.7e308': is larger than 1e9 µm (a km)"
+  ${FIXED} --set "Cells/Radius=1.7e308")
+# why: the same for where the cells are put
+cello_bad_input(cells_placed_beyond_a_km
+  "entry 'Cells/Placement' = 'lattice': places a node at (-2.5e+300, -2.5e+300, 5) µm, farther than 1e9 µm from the origin"
+  ${FIXED} --set "Cells/Spacing=1e300" --set "Cells/Placement=lattice"
+  --set "Cells/Clump cells=0")

@@ -10,8 +10,9 @@ sections); the regression corpus (the cases of the issue that asked for
 this) comes first.
 
 Each scene is first checked (`cello --check`), then run for at most
---steps steps (`--max-steps`), both under a wall-time limit and an RSS
-limit (polled). It fails on:
+--steps steps (`--max-steps`), both under a wall-time limit (--time-limit,
+and for the run also what the scene's size legitimately costs in those
+steps: run_time_limit) and an RSS limit (polled). It fails on:
 - a hang (the wall-time limit) or memory beyond the limit;
 - a crash: a signal, or exit status 3 (an internal error);
 - a sanitizer report (with a cello built with -DCELLO_SANITIZE=ON);
@@ -261,6 +262,20 @@ def expected_steps(directory):
     return math.ceil(end / dt - 1e-9) if end > 0 else 0
 
 
+def run_time_limit(check_output):
+    """The wall-time limit of a run: --time-limit, plus what the scene's
+    size can legitimately cost in --steps steps (from the nodes and field
+    DoFs --check reports, at generous rates: 1e5 node-steps/s, 2e4
+    DoF-steps/s (a Jacobi-CG solve on a million DoFs takes hundreds of
+    iterations a step) and the field's set-up at 2e4 DoFs/s). A hang is a
+    run far slower than its size, not a large run."""
+    nodes = re.search(r"(\d+) nodes;", check_output)
+    dofs = re.search(r"\(([0-9.e+]+) DoFs\)", check_output)
+    nodes = float(nodes.group(1)) if nodes else 0.0
+    dofs = float(dofs.group(1)) if dofs else 0.0
+    return args.time_limit + args.steps * (nodes / 1e5 + dofs / 2e4) + dofs / 2e4
+
+
 def one(index, prm, sets):
     name = f"scene {index} ({os.path.basename(prm)} {sets})"
     common = ["--set", f"Scene/Memory limit={MEMORY_LIMIT_GB:g}"]
@@ -268,7 +283,7 @@ def one(index, prm, sets):
         common += ["--set", s]
     limit_bytes = args.rss_limit * 1e9
     check = [args.cello, "--check", prm] + common
-    status, _, err, seconds, peak, stopped = run(check, args.time_limit, limit_bytes)
+    status, check_out, err, seconds, peak, stopped = run(check, args.time_limit, limit_bytes)
     result = {"index": index, "scene": os.path.basename(prm), "sets": sets,
               "check status": status, "seconds": seconds, "peak": peak}
     problems = judge(name, check, status, err, stopped, "--check")
@@ -278,7 +293,8 @@ def one(index, prm, sets):
     out = os.path.join(args.output, f"run-{index:05d}")
     command = [args.cello, prm, "--quiet", "--output", out, "--max-steps",
                str(args.steps), "--set", "Output/VTK=false", "--set", "Output/Postprocess="] + common
-    status, _, err, seconds, peak, stopped = run(command, args.time_limit, limit_bytes)
+    status, _, err, seconds, peak, stopped = run(command, run_time_limit(check_out),
+                                                 limit_bytes)
     result.update({"run status": status, "seconds": seconds + result["seconds"],
                    "peak": max(peak, result["peak"])})
     problems = judge(name, command, status, err, stopped, "run")

@@ -20,12 +20,12 @@ namespace cello
 
   struct FitResult
   {
-    std::string         parameter;
-    double              value        = 0;
-    double              rms_residual = 0; ///< in the observable's unit
+    std::string parameter;
+    double      value        = 0;
+    double      rms_residual = 0; ///< in the observable's unit
     /// of the value, from the residuals (linearised; n ≥ 2 points)
     double              standard_error = 0;
-    unsigned int        evaluations  = 0; ///< simulated curves
+    unsigned int        evaluations    = 0; ///< simulated curves
     std::vector<double> loads, measured, simulated;
   };
 

@@ -148,10 +148,10 @@ namespace cello
     unsigned long constraint_passes = 0, constrained_steps = 0;
     /// Quasi-static: relaxation iterations over all load steps, and the
     /// most one load step took.
-    unsigned long relax_iterations = 0, relax_iterations_largest = 0;
+    unsigned long       relax_iterations = 0, relax_iterations_largest = 0;
     std::vector<Vec3>   saved_positions;
     std::vector<double> force_norms;
-    StepGuard     guard;
+    StepGuard           guard;
     /// Sorting/Statistics: measured at every output time.
     SortingObserver sorting;
     double          stability_limit = 0; ///< s; 0 until first computed
