@@ -318,7 +318,9 @@ namespace cello
           }
       }
     relax_iterations += std::min (k, integrator.maximum_iterations ());
-    relax_iterations_largest = std::max (relax_iterations_largest, k);
+    relax_iterations_largest =
+      std::max (relax_iterations_largest,
+                std::min (k, integrator.maximum_iterations ()));
     if (residual > integrator.force_tolerance ())
       {
         std::ostringstream message;
