@@ -89,6 +89,7 @@ add_library(cello_core SHARED
   source/cells/membrane_bending_kernel.cc
   source/cells/membrane_shear_kernel.cc
   source/cells/stiffness_bound.cc
+  source/cells/surface_gradients.cc
   source/analysis/sorting_statistics.cc
   source/analysis/sorting_observer.cc
   source/effects/adhesion.cc

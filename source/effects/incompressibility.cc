@@ -10,6 +10,7 @@
 // constraint is met.
 #include <cello/base/exceptions.h>
 #include <cello/base/threads.h>
+#include <cello/cells/surface_gradients.h>
 #include <cello/effects/cell_projections.h>
 #include <cello/effects/interface.h>
 
@@ -92,29 +93,6 @@ namespace cello
     private:
       std::vector<double> cell_error; ///< of the last pass, per cell
 
-      // ∇_i V = (1/6) Σ over the facets (i, j, k) around i of
-      // (x_j − o) × (x_k − o), for any fixed point o (Σ_i ∇_i V = 0); o is
-      // a node of the cell, against cancellation far from the origin.
-      void
-      volume_gradient (const Population &p, const unsigned int c, Vec3 *g) const
-      {
-        const unsigned int first = p.first_node[c];
-        const unsigned int n     = p.first_node[c + 1] - first;
-        const Vec3        *x     = p.positions.data () + first;
-        const Vec3         o     = x[0];
-        for (unsigned int i = 0; i < n; ++i)
-          g[i].setZero ();
-        for (const auto &f : p.facets_of (c))
-          {
-            const Vec3 a = x[f[0]] - o, b = x[f[1]] - o, d = x[f[2]] - o;
-            g[f[0]] += b.cross (d);
-            g[f[1]] += d.cross (a);
-            g[f[2]] += a.cross (b);
-          }
-        for (unsigned int i = 0; i < n; ++i)
-          g[i] /= 6.0;
-      }
-
       double
       project (Population &p, const unsigned int c, const StepContext &context)
       {
@@ -131,7 +109,7 @@ namespace cello
         if (std::abs (error) <= tolerance * V0)
           return initial_error;
 
-        volume_gradient (p, c, g);
+        volume_gradient (x, p.facets_of (c), n, g);
         double slope = 0;
         for (unsigned int i = 0; i < n; ++i)
           {

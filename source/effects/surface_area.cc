@@ -6,6 +6,7 @@
 // volume. 'penalty': E = K/2 (A − A0)² / A0, forces −∇E.
 #include <cello/base/exceptions.h>
 #include <cello/base/threads.h>
+#include <cello/cells/surface_gradients.h>
 #include <cello/effects/cell_projections.h>
 #include <cello/effects/interface.h>
 
@@ -17,59 +18,6 @@ namespace cello
 {
   namespace
   {
-    // A and ∇A of one cell (g sized n, overwritten).
-    double
-    area_and_gradient (const Vec3               *x,
-                       const std::vector<Facet> &facets,
-                       const unsigned int        n,
-                       Vec3                     *g)
-    {
-      for (unsigned int i = 0; i < n; ++i)
-        g[i].setZero ();
-      double area = 0;
-      for (const Facet &f : facets)
-        {
-          const Vec3   N     = (x[f[1]] - x[f[0]]).cross (x[f[2]] - x[f[0]]);
-          const double twice = N.norm ();
-          area += 0.5 * twice;
-          const Vec3 unit = N / twice;
-          for (int k = 0; k < 3; ++k)
-            g[f[k]] += 0.5 * unit.cross (x[f[(k + 2) % 3]] - x[f[(k + 1) % 3]]);
-        }
-      return area;
-    }
-
-
-    // ∇V = (1/6) Σ_facets (x_j − o) × (x_k − o) at node i (o = x[0]).
-    void
-    volume_gradient (const Vec3               *x,
-                     const std::vector<Facet> &facets,
-                     const unsigned int        n,
-                     Vec3                     *g)
-    {
-      for (unsigned int i = 0; i < n; ++i)
-        g[i].setZero ();
-      const Vec3 o = x[0];
-      for (const Facet &f : facets)
-        {
-          const Vec3 a = x[f[0]] - o, b = x[f[1]] - o, c = x[f[2]] - o;
-          g[f[0]] += b.cross (c) / 6;
-          g[f[1]] += c.cross (a) / 6;
-          g[f[2]] += a.cross (b) / 6;
-        }
-    }
-
-
-    double
-    area_of (const Vec3 *x, const std::vector<Facet> &facets)
-    {
-      double area = 0;
-      for (const Facet &f : facets)
-        area += 0.5 * (x[f[1]] - x[f[0]]).cross (x[f[2]] - x[f[0]]).norm ();
-      return area;
-    }
-
-
     class SurfaceArea : public Effect
     {
     public:
@@ -118,8 +66,8 @@ namespace cello
       {
         rest_area.resize (p.n_cells ());
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          rest_area[c] =
-            area_of (p.positions.data () + p.first_node[c], p.facets_of (c));
+          rest_area[c] = surface_area (p.positions.data () + p.first_node[c],
+                                       p.facets_of (c));
         gradient.resize (p.n_nodes ());
         direction.resize (p.n_nodes ());
         volume_direction.resize (p.n_nodes ());
@@ -131,10 +79,10 @@ namespace cello
             {
               const unsigned int first = p.first_node[c];
               const unsigned int n     = p.first_node[c + 1] - first;
-              area_and_gradient (p.positions.data () + first,
-                                 p.facets_of (c),
-                                 n,
-                                 gradient.data () + first);
+              surface_area_and_gradient (p.positions.data () + first,
+                                         p.facets_of (c),
+                                         n,
+                                         gradient.data () + first);
               double largest = 0, sum = 0;
               for (unsigned int i = 0; i < n; ++i)
                 {
@@ -168,10 +116,11 @@ namespace cello
           const unsigned int first = p.first_node[c];
           const unsigned int n     = p.first_node[c + 1] - first;
           Vec3              *g     = gradient.data () + first;
-          const double       A = area_and_gradient (p.positions.data () + first,
-                                              p.facets_of (unsigned (c)),
-                                              n,
-                                              g);
+          const double       A =
+            surface_area_and_gradient (p.positions.data () + first,
+                                       p.facets_of (unsigned (c)),
+                                       n,
+                                       g);
           const double tension = modulus * (A - rest_area[c]) / rest_area[c];
           for (unsigned int i = 0; i < n; ++i)
             p.forces[first + i] -= tension * g[i];
@@ -204,12 +153,12 @@ namespace cello
       {
         double worst = 0;
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          worst =
-            std::max (worst,
-                      std::abs (area_of (p.positions.data () + p.first_node[c],
-                                         p.facets_of (c)) -
-                                rest_area[c]) /
-                        rest_area[c]);
+          worst = std::max (worst,
+                            std::abs (surface_area (p.positions.data () +
+                                                      p.first_node[c],
+                                                    p.facets_of (c)) -
+                                      rest_area[c]) /
+                              rest_area[c]);
         o.emplace_back ("max_relative_area_error", worst);
       }
 
@@ -217,14 +166,14 @@ namespace cello
       double
       project (Population &p, const unsigned int c, const StepContext &context)
       {
-        const unsigned int first         = p.first_node[c];
-        const unsigned int n             = p.first_node[c + 1] - first;
-        const auto        &facets        = p.facets_of (c);
-        Vec3              *x             = p.positions.data () + first;
-        Vec3              *g             = gradient.data () + first;
-        Vec3              *d             = direction.data () + first;
-        const double       A0            = rest_area[c];
-        double             A             = area_and_gradient (x, facets, n, g);
+        const unsigned int first  = p.first_node[c];
+        const unsigned int n      = p.first_node[c + 1] - first;
+        const auto        &facets = p.facets_of (c);
+        Vec3              *x      = p.positions.data () + first;
+        Vec3              *g      = gradient.data () + first;
+        Vec3              *d      = direction.data () + first;
+        const double       A0     = rest_area[c];
+        double             A      = surface_area_and_gradient (x, facets, n, g);
         const double       initial_error = std::abs (A - A0) / A0;
         if (initial_error <= tolerance)
           return initial_error;
@@ -280,7 +229,7 @@ namespace cello
           for (unsigned int i = 0; i < n; ++i)
             x[i] += (lambda - applied) * d[i];
           applied = lambda;
-          return area_of (x, facets) - A0;
+          return surface_area (x, facets) - A0;
         };
         for (unsigned int it = 0; it < max_iterations; ++it)
           {
@@ -303,7 +252,7 @@ namespace cello
               break;
             if (slow)
               {
-                area_and_gradient (x, facets, n, g);
+                surface_area_and_gradient (x, facets, n, g);
                 derivative = 0;
                 for (unsigned int i = 0; i < n; ++i)
                   derivative += g[i].dot (d[i]);

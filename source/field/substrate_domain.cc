@@ -123,6 +123,24 @@ namespace cello
   }
 
 
+  void
+  SubstrateDomain::read_mesh_file (dealii::Triangulation<2> &serial) const
+  {
+    dealii::GridIn<2> in (serial);
+    std::ifstream     file (mesh_file);
+    try
+      {
+        in.read_msh (file);
+      }
+    catch (const std::exception &e)
+      {
+        section.fail ("Mesh file",
+                      "is not a readable 2D gmsh mesh of quadrilaterals (" +
+                        mesh_file + "): " + essence (e.what ()));
+      }
+  }
+
+
   double
   SubstrateDomain::estimated_cells (const double source_radius) const
   {
@@ -136,18 +154,7 @@ namespace cello
     else if (shape == Shape::mesh_file)
       {
         Triangulation<2> serial;
-        GridIn<2>        in (serial);
-        std::ifstream    file (mesh_file);
-        try
-          {
-            in.read_msh (file);
-          }
-        catch (const std::exception &e)
-          {
-            section.fail ("Mesh file",
-                          "is not a readable 2D gmsh mesh of quadrilaterals (" +
-                            mesh_file + "): " + essence (e.what ()));
-          }
+        read_mesh_file (serial);
         coarse = serial.n_active_cells ();
         area   = GridTools::volume (serial);
       }
@@ -182,19 +189,7 @@ namespace cello
             // GridIn cannot fill a distributed triangulation directly: read
             // into a serial one and copy the coarse mesh.
             Triangulation<2> serial;
-            GridIn<2>        in (serial);
-            std::ifstream    file (mesh_file);
-            try
-              {
-                in.read_msh (file);
-              }
-            catch (const std::exception &e)
-              {
-                section.fail ("Mesh file",
-                              "is not a readable 2D gmsh mesh of "
-                              "quadrilaterals (" +
-                                mesh_file + "): " + essence (e.what ()));
-              }
+            read_mesh_file (serial);
             GridTools::shift (Point<2> (-centre[0], -centre[1]), serial);
             tria.copy_triangulation (serial);
           }

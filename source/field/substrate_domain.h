@@ -64,6 +64,10 @@ namespace cello
     double       source_refinement_radius; ///< 0: twice the source radius
 
   private:
+    /// Reads Mesh file into @p serial; a located refusal if it cannot.
+    void
+    read_mesh_file (dealii::Triangulation<2> &serial) const;
+
     ParameterValues section;
   };
 } // namespace cello
