@@ -35,6 +35,8 @@ cello_require(Eigen3 libeigen3-dev 3.3 NO_MODULE)
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 cello_require(CGAL libcgal-dev)
 cello_require(nlohmann_json nlohmann-json3-dev 3)
+# zlib compresses the cells' binary .vtp (Output/VTK encoding = binary).
+cello_require(ZLIB zlib1g-dev)
 cello_require(deal.II libdeal.ii-dev 9.4 HINTS /usr/share/cmake/deal.II)
 if(NOT DEAL_II_WITH_PETSC OR NOT DEAL_II_WITH_P4EST OR NOT DEAL_II_WITH_MPI)
   message(FATAL_ERROR "cello needs deal.II with PETSc, p4est and MPI "
@@ -123,7 +125,7 @@ target_include_directories(cello_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 # Threads for the per-cell loops of the mechanics (cello --threads N).
 find_package(OpenMP REQUIRED)
 target_link_libraries(cello_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-                                 PRIVATE CGAL::CGAL)
+                                 PRIVATE CGAL::CGAL ZLIB::ZLIB)
 set_source_files_properties(source/base/version.cc PROPERTIES
   COMPILE_DEFINITIONS
   "CELLO_VERSION=\"${PROJECT_VERSION}\";CELLO_GIT_REVISION=\"${CELLO_GIT_REVISION}\"")
@@ -139,6 +141,7 @@ add_library(cello_lib SHARED
   source/scenes/scene.cc
   source/scenes/simulator.cc
   source/scenes/step_guard.cc
+  source/scenes/interruption.cc
   source/app/command_line.cc
 )
 set_target_properties(cello_lib PROPERTIES OUTPUT_NAME cello)

@@ -16,6 +16,11 @@ def setting(curve, knob_name, value):
     return (f"{curve}, " if curve else "") + f"{knob_name} = {value}"
 
 
+def knob_of(study, row):
+    """The entry a row's knob sets: its curve's own, or Study/Knob."""
+    return row.get("knob entry") or study["Knob"]
+
+
 def saving(result):
     """How many times the dearest run costs the recommended one, in wall
     time, or in the study's own cost where wall time is mostly noise."""
@@ -69,10 +74,11 @@ def section(study, curves, result, figure, doc):
     for label, points in curves.items():
         orders = [None] + result["curves"][label]["pairwise orders"]
         for p, q in zip(points, orders):
-            rows.append((label or "—", p["knob"], f"{p['error']:.3e}",
+            knob = p["knob"] if study["Curve knobs"] == "" else f"{knob_of(study, p)} = {p['knob']}"
+            rows.append((label or "—", knob, f"{p['error']:.3e}",
                          "—" if q is None else f"{q:.2f}", f"{p['wall time']:.3f}",
                          per_simulated_minute(p), constraint_share(p)))
-    text += [table(["curve", study["Knob"], "error", "order", "wall time [s]",
+    text += [table(["curve", study["Knob"] if study["Curve knobs"] == "" else "knob", "error", "order", "wall time [s]",
                     "per simulated minute [s]", "constraint share"], rows), ""]
     fitted = [f"{label or 'run'} {c['fitted order']:.2f}"
               for label, c in result["curves"].items() if c["fitted order"] is not None]
@@ -89,15 +95,15 @@ def section(study, curves, result, figure, doc):
         else:
             most = result["most expensive run"]
             text += [f"**Recommended** at an error of at most {result['tolerance']:g}: "
-                     f"{setting(best['curve'], study['Knob'], best['knob'])} "
+                     f"{setting(best['curve'], knob_of(study, best), best['knob'])} "
                      f"(error {best['error']:.2e}, {best['wall time']:.3f} s). The dearest "
-                     f"run of the study ({setting(most['curve'], study['Knob'], most['knob'])}: "
+                     f"run of the study ({setting(most['curve'], knob_of(study, most), most['knob'])}: "
                      f"error {most['error']:.2e}) takes {most['wall time']:.3f} s; "
                      f"it costs {saving(result)} the recommended run."]
             ship = shipped(study, curves)
             if ship is not None:
                 text += [f"The shipped `prms/{study['Shipped scene']}` runs "
-                         f"{setting(ship['curve'], study['Knob'], ship['knob'])}: error "
+                         f"{setting(ship['curve'], knob_of(study, ship), ship['knob'])}: error "
                          f"{ship['error']:.2e} in {ship['wall time']:.3f} s."]
             text += [""]
     return text
@@ -133,11 +139,11 @@ def recommendations(done):
         ship = shipped(study, curves)
         rows.append((f"`{study['Shipped scene']}`", f"{study['name']}",
                      f"{result['tolerance']:g}",
-                     setting(best["curve"], study["Knob"], best["knob"]),
+                     setting(best["curve"], knob_of(study, best), best["knob"]),
                      f"{best['wall time']:.3f}", f"{most['wall time']:.3f}",
                      saving(result),
                      "—" if ship is None else
-                     setting(ship["curve"], study["Knob"], ship["knob"]) +
+                     setting(ship["curve"], knob_of(study, ship), ship["knob"]) +
                      f" ({ship['error']:.1e})"))
     if not rows:
         return []

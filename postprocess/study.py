@@ -23,6 +23,11 @@ lies within Order tolerance of Expected orders. --doc DIR writes DIR/figures/stu
 DIR/accuracy.md from all the studies given (accuracy_report.py), each
 section's text from the study's Description.
 
+Curves whose accuracy knob is another entry (a quasi-static solver's
+tolerance against the relaxation time of a time-stepping run) name it in
+Curve knobs: 'label: ENTRY = v1, v2, ... (RULE)', RULE a Knob size rule;
+the figure's left panel is then the error against the deterministic work.
+
 Error measures (Error):
   observable NAME   the scene's own observable (an analytic error), final
   final NAME        |x − x_ref| of a final observable
@@ -56,8 +61,10 @@ ENTRIES = {
     "Error label": "", "Reference settings": "", "Expected orders": "",
     "Order tolerance": "0.25", "Tolerance": "", "Shipped scene": "",
     "Shipped setting": "", "Cost": "wall time", "Curves are": "methods",
+    "Curve knobs": "",
 }
-QUICK_ENTRIES = {"Knob values", "Reference settings", "Settings", "Curves"}
+QUICK_ENTRIES = {"Knob values", "Reference settings", "Settings", "Curves",
+                 "Curve knobs"}
 
 
 class StudyError(Exception):
@@ -142,6 +149,40 @@ def parse_orders(text, where):
                 raise StudyError(f"{where}: Expected orders: '{part}' is not "
                                  "'label: order' or 'label: >= order'")
     return orders
+
+
+def parse_curve_knobs(text, where):
+    """{label: (entry, [values], size rule)} from Curve knobs: 'label: ENTRY
+    = v1, v2, v3 (RULE) | ...', for curves whose knob is another entry than
+    Study/Knob (a solver tolerance against a relaxation time, say); RULE is
+    a Knob size rule, 'value' if omitted."""
+    knobs = {}
+    for part in text.split("|"):
+        if not part.strip():
+            continue
+        label, _, rest = part.partition(":")
+        entry, equals, values = rest.partition("=")
+        rule = "value"
+        values = values.strip()
+        if values.endswith(")") and "(" in values:
+            values, _, rule = values[:-1].rpartition("(")
+            rule = rule.strip()
+        values = [v.strip() for v in values.split(",") if v.strip()]
+        if not equals or not entry.strip() or not values or \
+                rule not in ("value", "2^-value", "1/value"):
+            raise StudyError(f"{where}: Curve knobs: '{part.strip()}' is not "
+                             "'label: ENTRY = v1, v2, ... (value|1/value|2^-value)'")
+        knobs[label.strip()] = (entry.strip(), values, rule)
+    return knobs
+
+
+def curve_knob(study, label, values, knobs):
+    """(entry, [(value, setting)], size rule) of the curve @p label."""
+    if label in knobs:
+        entry, own, rule = knobs[label]
+        return entry, [(v, f"{entry}={v}") for v in own], rule
+    return study["Knob"], [(v, f"{study['Knob']}={study['Knob template'].format(v)}")
+                           for v in values], study["Knob size"]
 
 
 def step_size(rule, value):
@@ -310,10 +351,11 @@ def validate_study(path, args):
     for variant in (study, dict(study, **quick)):
         base = settings_list(variant["Settings"])
         values = [v.strip() for v in variant["Knob values"].split("|")]
+        knobs = parse_curve_knobs(variant["Curve knobs"], path)
         for label, curve, own_reference in parse_curves(variant["Curves"]):
             # The coarsest knob value: the checks are the same for all, and
             # a --check of the finest would build its whole mesh.
-            runs = [[f"{study['Knob']}={study['Knob template'].format(values[0])}"]]
+            runs = [[curve_knob(study, label, values, knobs)[1][0][1]]]
             if variant["Reference settings"] or own_reference:
                 runs.append(settings_list(variant["Reference settings"]) + own_reference)
             for extra in runs:
@@ -345,29 +387,30 @@ def run_study(path, args):
     if study["Knob size"] not in ("value", "2^-value", "1/value"):
         raise StudyError(f"{path}: Knob size must be value, 2^-value or 1/value")
 
+    knobs = parse_curve_knobs(study["Curve knobs"], path)
     rows, curves, refused = [], {}, []
     for label, curve, own_reference in parse_curves(study["Curves"]):
         reference = None
         if reference_settings or own_reference:
             reference = runner.run(scene, base + curve + reference_settings + own_reference)
-        for value in values:
-            knob = f"{study['Knob']}={study['Knob template'].format(value)}"
+        entry, settings, rule = curve_knob(study, label, values, knobs)
+        for value, knob in settings:
             result = runner.run(scene, base + curve + [knob])
             if result is None:
-                print(f"{name}: {label or 'run'} {study['Knob']} = {value}: refused, "
+                print(f"{name}: {label or 'run'} {entry} = {value}: refused, "
                       "above the explicit stability limit", flush=True)
                 refused.append((label, value))
                 continue
             error = measure(study["Error"], result, reference)
             s = result["summary"]
-            row = {"curve": label, "knob": value,
-                   "step size": step_size(study["Knob size"], value),
+            row = {"curve": label, "knob": value, "knob entry": entry,
+                   "step size": step_size(rule, value),
                    "error": error, "wall time": s["wall time"],
                    "steps": s["steps"], "work": work_of(s), "output": result["output"]}
             row.update({"time/" + k: v for k, v in s["timings"].items()})
             rows.append(row)
             curves.setdefault(label, []).append(row)
-            print(f"{name}: {label or 'run'} {study['Knob']} = {value}: error "
+            print(f"{name}: {label or 'run'} {entry} = {value}: error "
                   f"{error:.3e}, {s['wall time']:.3f} s", flush=True)
 
     for points in curves.values():  # coarse to fine, whatever the knob
@@ -405,7 +448,7 @@ def run_study(path, args):
             finest = dict(finest, curve="every curve")
         if within:
             best = min(within, key=lambda r: (r[cost], r["wall time"]))
-            keys = ("curve", "knob", "error", "wall time")
+            keys = ("curve", "knob", "knob entry", "error", "wall time")
             result["cheapest within tolerance"] = dict({k: best[k] for k in keys},
                                                        cost=best[cost])
             result["most expensive run"] = dict({k: finest[k] for k in keys},
@@ -419,25 +462,29 @@ def run_study(path, args):
     write_text(os.path.join(work, "study.csv"), "\n".join(lines) + "\n")
     write_json(os.path.join(work, "study.json"), result)
     figure = os.path.join(work, "work_precision.png")
-    plot(study, curves, figure)
+    plot(study, curves, figure, bool(knobs))
     failures = check(study, curves, result) if args.check else []
     return study, rows, curves, result, figure, failures
 
 
-def plot(study, curves, path):
+def plot(study, curves, path, own_knobs=False):
+    """Error against the knob's step size (or, when curves sweep knobs of
+    their own, against the deterministic work) and against wall time."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
     for label, points in curves.items():
-        ax.loglog([p["step size"] for p in points], [p["error"] for p in points], "o-",
-                  label=label or "run")
+        ax.loglog([p["work"] if own_knobs else p["step size"] for p in points],
+                  [p["error"] for p in points], "o-",
+                  label=(f"{label}: {points[0]['knob entry']}" if own_knobs else label) or "run")
         bx.loglog([p["wall time"] for p in points], [p["error"] for p in points], "o-",
                   label=label or "run")
     if study["Tolerance"]:
         for a in (ax, bx):
             a.axhline(float(study["Tolerance"]), color="0.5", lw=0.8, ls="--")
-    ax.set_xlabel(study["Knob label"] or study["Knob"])
+    ax.set_xlabel("work: node-steps (+ field DoF-steps, solver iterations)" if own_knobs
+                  else study["Knob label"] or study["Knob"])
     bx.set_xlabel("wall time of the run [s] (set-up excluded)")
     for a in (ax, bx):
         a.set_ylabel(study["Error label"] or study["Error"])

@@ -1,6 +1,12 @@
-"""Reading cello's cell surfaces (.vtp, ASCII VTK XML) and .pvd series."""
+"""Reading cello's cell surfaces (.vtp VTK XML: zlib-compressed appended
+binary, cello's default, or ASCII) and .pvd series."""
 import os
+import struct
 import xml.etree.ElementTree as ET
+import zlib
+
+_TYPES = {"Float64": "d", "Float32": "f", "Int64": "q", "Int32": "i",
+          "UInt64": "Q", "UInt32": "I", "UInt8": "B", "Int8": "b"}
 
 
 def read_pvd(path):
@@ -11,17 +17,71 @@ def read_pvd(path):
             for d in root.findall("./Collection/DataSet")]
 
 
+class VtkXml:
+    """The XML tree of a VTK XML file and the values of its DataArrays,
+    inline (ascii) or in the appended section (raw, optionally zlib)."""
+
+    def __init__(self, path):
+        raw = open(path, "rb").read()
+        at = raw.find(b"<AppendedData")
+        if at < 0:
+            self.root, self.blob = ET.fromstring(raw), None
+        else:
+            # The header is valid XML once closed; the data follow '_'.
+            self.root = ET.fromstring(raw[:at] + b"</VTKFile>")
+            self.blob = raw[raw.index(b"_", at) + 1:]
+        self.compressed = self.root.get("compressor") == "vtkZLibDataCompressor"
+        if self.blob is not None and self.root.get("header_type", "UInt32") != "UInt64":
+            raise ValueError(f"{path}: appended data with header_type UInt64 only are read")
+
+    def values(self, array):
+        """The numbers of a DataArray element, flat."""
+        kind = _TYPES[array.get("type")]
+        if array.get("format") != "appended":
+            text = array.text or ""
+            return [float(v) for v in text.split()] if kind in "fd" else \
+                [int(v) for v in text.split()]
+        offset = int(array.get("offset"))
+        blob = self.blob
+        if not self.compressed:
+            (size,) = struct.unpack_from("<Q", blob, offset)
+            data = blob[offset + 8:offset + 8 + size]
+        else:
+            n, _, _ = struct.unpack_from("<QQQ", blob, offset)
+            sizes = struct.unpack_from(f"<{n}Q", blob, offset + 24)
+            at, parts = offset + 24 + 8 * n, []
+            for s in sizes:
+                parts.append(zlib.decompress(blob[at:at + s]))
+                at += s
+            data = b"".join(parts)
+        count = len(data) // struct.calcsize(kind)
+        return list(struct.unpack(f"<{count}{kind}", data))
+
+
 def read_vtp(path):
     """Points [(x, y, z)], triangles [(a, b, c)] and facet data {name: [..]}."""
-    piece = ET.parse(path).getroot().find("./PolyData/Piece")
-    values = [float(v) for v in piece.find("./Points/DataArray").text.split()]
+    vtk = VtkXml(path)
+    piece = vtk.root.find("./PolyData/Piece")
+    values = vtk.values(piece.find("./Points/DataArray"))
     points = [tuple(values[i:i + 3]) for i in range(0, len(values), 3)]
     polys = piece.find("./Polys")
-    connectivity = [int(v) for v in polys.find("./DataArray[@Name='connectivity']").text.split()]
+    connectivity = vtk.values(polys.find("./DataArray[@Name='connectivity']"))
     triangles = [tuple(connectivity[i:i + 3]) for i in range(0, len(connectivity), 3)]
-    facet_data = {a.get("Name"): [float(v) for v in a.text.split()]
+    facet_data = {a.get("Name"): [float(v) for v in vtk.values(a)]
                   for a in piece.findall("./CellData/DataArray")}
     return points, triangles, facet_data
+
+
+def type_names(path):
+    """{type index: name} from a .vtp's field data ('type 0' = 'A', ...)."""
+    root = VtkXml(path).root
+    names = {}
+    for array in root.findall("./PolyData/FieldData/Array"):
+        label = array.get("Name", "")
+        if label.startswith("type "):
+            codes = [int(v) for v in (array.text or "").split()]
+            names[int(label[5:])] = bytes(c for c in codes if c).decode()
+    return names
 
 
 def closest_output(series, time):

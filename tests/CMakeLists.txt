@@ -118,7 +118,7 @@ cello_scene_property_test(threads_bit_identical threads_bit_identical.py
 # --- quick work-precision studies (prms/studies/, postprocess/study.py):
 # the error falls as the cost rises, the observed orders are the expected
 foreach(study integrators-free-cell compression-cell1-integrators field-time
-        coupling-splitting tweezers-resolution)
+        coupling-splitting tweezers-resolution rbc-static-overdamped)
   add_test(NAME study.${study}
     COMMAND ${PY} ${CMAKE_SOURCE_DIR}/postprocess/study.py --quick --check
             --cello ${CELLO_EXE}
@@ -242,6 +242,13 @@ foreach(prm ${CELLO_SHIPPED_PRMS})
 endforeach()
 
 # --- the default run writes the whole output contract --------------------
+# SIGINT/SIGTERM stop a run at a step boundary with status "interrupted";
+# SIGKILL leaves whole frames; no .tmp or stale failure/ survives a new run.
+add_test(NAME output_contract.interruptions
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/interruptions.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/interruptions)
+set_tests_properties(output_contract.interruptions PROPERTIES LABELS scene)
 add_test(NAME output_contract.demo
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_contract.py
           --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm

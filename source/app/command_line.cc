@@ -6,6 +6,7 @@
 #include <cello/output/atomic_file.h>
 #include <cello/scenes/fit.h>
 #include <cello/scenes/scene.h>
+#include <cello/scenes/interruption.h>
 #include <cello/scenes/simulator.h>
 
 #include <nlohmann/json.hpp>
@@ -359,8 +360,17 @@ namespace cello
             << "': " << estimate_line (scene) << "\n";
       Simulator  simulator (scene, run_options);
       const auto start = std::chrono::steady_clock::now ();
-      simulator.run ();
+      const RunStatus      status   = simulator.run ();
       const SceneSettings &settings = scene.settings;
+      if (status.kind == RunStatus::interrupted)
+        {
+          if (is_output_rank ())
+            err << "cello: scene '" << settings.name << "' interrupted by "
+                << signal_name (status.signal) << " at t = " << status.time
+                << " s (step " << status.steps << " of " << settings.n_steps
+                << "); output in " << simulator.output_directory () << "/\n";
+          return exit_interrupted;
+        }
       const bool limited = o.max_steps > 0 && o.max_steps < settings.n_steps;
       if (!o.quiet && is_output_rank ())
         out << "cello: scene '" << settings.name << "' "

@@ -723,11 +723,28 @@ namespace cello
         DataOutBase::VtkFlags flags;
         flags.compression_level = DataOutBase::VtkFlags::best_speed;
         out.set_flags (flags);
-        return out.write_vtu_with_pvtu_record (directory + "/",
-                                               "field",
-                                               index,
-                                               communicator,
-                                               5);
+        const std::string record =
+          out.write_vtu_with_pvtu_record (directory + "/",
+                                          "field",
+                                          index,
+                                          communicator,
+                                          5);
+        // deal.II declares an active scalar "scalars" that does not exist,
+        // so ParaView colours nothing until c is picked: make c the one.
+        if (Utilities::MPI::this_mpi_process (communicator) == 0)
+          {
+            std::ifstream     in (directory + "/" + record);
+            std::stringstream text;
+            text << in.rdbuf ();
+            std::string  pvtu = text.str ();
+            const auto   at   = pvtu.find ("Scalars=\"scalars\"");
+            if (at != std::string::npos)
+              {
+                pvtu.replace (at, 17, "Scalars=\"c\"");
+                write_file_atomically (directory + "/" + record, pvtu);
+              }
+          }
+        return record;
       }
 
       void

@@ -92,13 +92,17 @@ namespace cello
           }
         else
           {
-            // Uphill: stop, and shorten the step. The ceiling comes down
-            // too, since the stiffness bound is the rest shape's and a
-            // strain-hardening membrane is stiffer under load (a ceiling
-            // above its limit would make FIRE stop and go for ever).
+            // Uphill: stop, and shorten the step. Going uphill at the
+            // ceiling is a sign the ceiling is above the stability limit
+            // (the stiffness bound is the rest shape's, and a strain-
+            // hardening membrane is stiffer under load): only then does
+            // the ceiling come down. Below it an uphill turn is FIRE's
+            // ordinary overshoot, and a ceiling lowered on every one of
+            // them would shrink geometrically and stall fine meshes.
             for (auto &v : p.velocities)
               v.setZero ();
-            step_max *= 0.95;
+            if (step >= step_max)
+              step_max *= 0.95;
             step *= 0.5;
             alpha    = alpha_start;
             positive = 0;

@@ -1,10 +1,68 @@
-#include <cello/output/atomic_file.h>
+#include <cello/base/exceptions.h>
 #include <cello/output/statistics_table.h>
 
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 namespace cello
 {
+  namespace
+  {
+    [[noreturn]] void
+    cannot_write (const std::string &path)
+    {
+      throw RunError ("cannot write '" + path + "': " + std::strerror (errno));
+    }
+  } // namespace
+
+
+  void
+  StatisticsTable::open (const std::string &path_,
+                         const double       keep_rows_until_time)
+  {
+    path = path_;
+    if (keep_rows_until_time < 0)
+      {
+        file.open (path, std::ios::binary | std::ios::trunc);
+        if (!file)
+          cannot_write (path);
+        return;
+      }
+    // A restart: the header and the rows up to the checkpoint's time stay,
+    // the rows a killed run wrote after it go.
+    std::ifstream in (path, std::ios::binary);
+    if (!in)
+      throw RunError ("cannot read '" + path +
+                      "' to continue it: " + std::strerror (errno));
+    std::string header, line;
+    std::getline (in, header);
+    std::ostringstream kept;
+    kept << header << '\n';
+    std::istringstream names (header);
+    for (std::string name; std::getline (names, name, ',');)
+      columns.push_back (name);
+    while (std::getline (in, line))
+      {
+        if (line.empty ())
+          continue;
+        const double time = std::strtod (line.c_str (), nullptr);
+        if (time > keep_rows_until_time * (1 + 1e-12) + 1e-300)
+          break;
+        kept << line << '\n';
+        ++rows;
+      }
+    in.close ();
+    file.open (path, std::ios::binary | std::ios::trunc);
+    if (!file || !(file << kept.str ()) || !file.flush ())
+      cannot_write (path);
+    header_written = true;
+  }
+
+
   void
   StatisticsTable::add_row (const Row &row)
   {
@@ -13,33 +71,28 @@ namespace cello
         columns.push_back (item.first);
     if (row.size () != columns.size ())
       throw std::logic_error ("statistics row with a different set of columns");
-    std::vector<double> values;
     for (std::size_t i = 0; i < row.size (); ++i)
-      {
-        if (row[i].first != columns[i])
-          throw std::logic_error ("statistics column '" + row[i].first +
-                                  "' where '" + columns[i] + "' was expected");
-        values.push_back (row[i].second);
-      }
-    rows.push_back (std::move (values));
-  }
-
-
-  void
-  StatisticsTable::write (const std::string &path) const
-  {
-    AtomicFile    file (path);
-    std::ostream &out = file.stream ();
+      if (row[i].first != columns[i])
+        throw std::logic_error ("statistics column '" + row[i].first +
+                                "' where '" + columns[i] + "' was expected");
+    ++rows;
+    if (!file.is_open ())
+      return;
+    std::ostringstream out;
     out.precision (12);
-    for (std::size_t i = 0; i < columns.size (); ++i)
-      out << (i ? "," : "") << columns[i];
-    out << '\n';
-    for (const auto &row : rows)
+    if (!header_written)
       {
-        for (std::size_t i = 0; i < row.size (); ++i)
-          out << (i ? "," : "") << row[i];
+        for (std::size_t i = 0; i < columns.size (); ++i)
+          out << (i ? "," : "") << columns[i];
         out << '\n';
+        header_written = true;
       }
-    file.commit ();
+    for (std::size_t i = 0; i < row.size (); ++i)
+      out << (i ? "," : "") << row[i].second;
+    out << '\n';
+    // One write of the whole row, then a flush: a reader (or a killed
+    // run) sees whole rows.
+    if (!(file << out.str ()) || !file.flush ())
+      cannot_write (path);
   }
 } // namespace cello

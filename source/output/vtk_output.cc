@@ -1,28 +1,135 @@
+#include <cello/base/exceptions.h>
 #include <cello/output/atomic_file.h>
 #include <cello/output/vtk_output.h>
 
+#include <zlib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <ostream>
+#include <sstream>
 
 namespace cello
 {
   namespace
   {
-    void
-    write_vectors (std::ostream            &out,
-                   const std::string       &name,
-                   const std::vector<Vec3> &data)
+    // The arrays of one .vtp, as text inline (ascii), or in the appended
+    // section with UInt64 headers: raw (binary) or as zlib blocks
+    // (compressed: vtkZLibDataCompressor).
+    class VtpArrays
     {
-      out << "<DataArray type=\"Float64\" Name=\"" << name
-          << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-      for (const auto &v : data)
-        out << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
-      out << "</DataArray>\n";
+    public:
+      explicit VtpArrays (const VtkEncoding encoding_)
+        : encoding (encoding_)
+      {}
+
+      // @p per_line: values per line of text (ascii), the components by
+      // default (a triangle's three nodes for the connectivity).
+      template <typename T>
+      void
+      add (std::ostream         &out,
+           const char           *type,
+           const std::string    &name,
+           const unsigned int    components,
+           const std::vector<T> &values,
+           unsigned int          per_line = 0)
+      {
+        if (per_line == 0)
+          per_line = components;
+        out << "<DataArray type=\"" << type << "\" Name=\"" << name << '"';
+        if (components > 1)
+          out << " NumberOfComponents=\"" << components << '"';
+        if (encoding == VtkEncoding::ascii)
+          {
+            out << " format=\"ascii\">\n";
+            for (std::size_t i = 0; i < values.size (); ++i)
+              out << values[i] << ((i + 1) % per_line ? ' ' : '\n');
+            out << "</DataArray>\n";
+            return;
+          }
+        out << " format=\"appended\" offset=\"" << appended.size ()
+            << "\"/>\n";
+        const auto *data = reinterpret_cast<const unsigned char *> (values.data ());
+        const std::size_t size = values.size () * sizeof (T);
+        if (encoding == VtkEncoding::compressed)
+          compress (data, size);
+        else
+          {
+            const uint64_t header = size;
+            const auto    *h      = reinterpret_cast<const unsigned char *> (&header);
+            appended.insert (appended.end (), h, h + 8);
+            appended.insert (appended.end (), data, data + size);
+          }
+      }
+
+      /// The appended section (binary) after the last array.
+      void
+      finish (std::ostream &out) const
+      {
+        if (encoding == VtkEncoding::ascii)
+          return;
+        out << "<AppendedData encoding=\"raw\">\n_";
+        out.write (reinterpret_cast<const char *> (appended.data ()),
+                   std::streamsize (appended.size ()));
+        out << "\n</AppendedData>\n";
+      }
+
+    private:
+      // Blocks of 64 KiB, each deflated; the header lists their number,
+      // the block size, the last partial block's size and each
+      // compressed size.
+      void
+      compress (const unsigned char *data, const std::size_t size)
+      {
+        constexpr std::size_t block = 1 << 16;
+        const std::size_t     n     = (size + block - 1) / block;
+        std::vector<uint64_t> header{n, block, size % block};
+        std::vector<unsigned char> blocks;
+        for (std::size_t b = 0; b < n; ++b)
+          {
+            const std::size_t length = std::min (block, size - b * block);
+            uLongf            bound  = compressBound (uLong (length));
+            const std::size_t at     = blocks.size ();
+            blocks.resize (at + bound);
+            if (compress2 (blocks.data () + at,
+                           &bound,
+                           data + b * block,
+                           uLong (length),
+                           Z_BEST_SPEED) != Z_OK)
+              throw RunError ("zlib could not compress a VTK array");
+            blocks.resize (at + bound);
+            header.push_back (bound);
+          }
+        const auto *h = reinterpret_cast<const unsigned char *> (header.data ());
+        appended.insert (appended.end (), h, h + header.size () * 8);
+        appended.insert (appended.end (), blocks.begin (), blocks.end ());
+      }
+
+      const VtkEncoding          encoding;
+      std::vector<unsigned char> appended;
+    };
+
+
+    std::vector<double>
+    flatten (const std::vector<Vec3> &vectors)
+    {
+      std::vector<double> flat;
+      flat.reserve (3 * vectors.size ());
+      for (const Vec3 &v : vectors)
+        flat.insert (flat.end (), {v[0], v[1], v[2]});
+      return flat;
     }
   } // namespace
 
 
   void
-  write_cells_vtp (const Population &population, const std::string &path)
+  write_cells_vtp (const Population  &population,
+                   const std::string &path,
+                   const VtkEncoding  encoding)
   {
     AtomicFile    file (path);
     std::ostream &out = file.stream ();
@@ -30,61 +137,137 @@ namespace cello
     const unsigned int n_facets = population.n_facets ();
     out << "<?xml version=\"1.0\"?>\n"
         << "<VTKFile type=\"PolyData\" version=\"1.0\" "
-           "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-        << "<PolyData>\n"
-        << "<Piece NumberOfPoints=\"" << population.n_nodes ()
+           "byte_order=\"LittleEndian\" header_type=\"UInt64\""
+        << (encoding == VtkEncoding::compressed
+              ? " compressor=\"vtkZLibDataCompressor\""
+              : "")
+        << ">\n<PolyData>\n";
+    // The names of the cell types, for a legend (ParaView: field data).
+    out << "<FieldData>\n";
+    // (VTK's ASCII strings: the character codes, each string ended by 0.)
+    for (std::size_t t = 0; t < population.type_names.size (); ++t)
+      {
+        out << "<Array type=\"String\" Name=\"type " << t
+            << "\" NumberOfTuples=\"1\" format=\"ascii\">";
+        for (const unsigned char ch : population.type_names[t])
+          out << int (ch) << ' ';
+        out << "0</Array>\n";
+      }
+    out << "</FieldData>\n";
+    out << "<Piece NumberOfPoints=\"" << population.n_nodes ()
         << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
            "NumberOfPolys=\""
         << n_facets << "\">\n";
+    VtpArrays arrays (encoding);
 
     out << "<PointData Vectors=\"velocity\">\n";
-    write_vectors (out, "velocity", population.velocities);
-    write_vectors (out, "force", population.forces);
+    arrays.add (out, "Float64", "velocity", 3, flatten (population.velocities));
+    arrays.add (out, "Float64", "force", 3, flatten (population.forces));
     out << "</PointData>\n";
 
-    out << "<CellData Scalars=\"cell_id\">\n"
-        << "<DataArray type=\"Int32\" Name=\"cell_id\" format=\"ascii\">\n";
-    for (unsigned int c = 0; c < population.n_cells (); ++c)
-      for (std::size_t f = 0; f < population.facets_of (c).size (); ++f)
-        out << c << '\n';
-    out << "</DataArray>\n"
-        << "<DataArray type=\"Int32\" Name=\"type\" format=\"ascii\">\n";
-    for (unsigned int c = 0; c < population.n_cells (); ++c)
-      for (std::size_t f = 0; f < population.facets_of (c).size (); ++f)
-        out << population.type[c] << '\n';
-    out << "</DataArray>\n"
-        << "<DataArray type=\"Int32\" Name=\"aggregate\" format=\"ascii\">\n";
-    for (unsigned int c = 0; c < population.n_cells (); ++c)
-      for (std::size_t f = 0; f < population.facets_of (c).size (); ++f)
-        out << (c < population.aggregate.size () ? population.aggregate[c] : -1)
-            << '\n';
-    out << "</DataArray>\n"
-        << "<DataArray type=\"Float64\" Name=\"volume\" format=\"ascii\">\n";
+    // Facet data: each facet carries its cell's values.
+    std::vector<int32_t> cell_id, type, aggregate;
+    std::vector<double>  volume;
+    cell_id.reserve (n_facets);
     for (unsigned int c = 0; c < population.n_cells (); ++c)
       {
-        const double volume = population.volume (c);
+        const double v = population.volume (c);
+        const int    a =
+          c < population.aggregate.size () ? population.aggregate[c] : -1;
         for (std::size_t f = 0; f < population.facets_of (c).size (); ++f)
-          out << volume << '\n';
+          {
+            cell_id.push_back (int32_t (c));
+            type.push_back (int32_t (population.type[c]));
+            aggregate.push_back (a);
+            volume.push_back (v);
+          }
       }
-    out << "</DataArray>\n</CellData>\n";
+    out << "<CellData Scalars=\"type\">\n";
+    arrays.add (out, "Int32", "cell_id", 1, cell_id);
+    arrays.add (out, "Int32", "type", 1, type);
+    arrays.add (out, "Int32", "aggregate", 1, aggregate);
+    arrays.add (out, "Float64", "volume", 1, volume);
+    out << "</CellData>\n";
 
     out << "<Points>\n";
-    write_vectors (out, "positions", population.positions);
+    arrays.add (out, "Float64", "positions", 3, flatten (population.positions));
     out << "</Points>\n";
 
-    out
-      << "<Polys>\n"
-      << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    std::vector<int64_t> connectivity, offsets;
+    connectivity.reserve (3 * std::size_t (n_facets));
     for (unsigned int c = 0; c < population.n_cells (); ++c)
       for (const auto &f : population.facets_of (c))
-        out << population.first_node[c] + f[0] << ' '
-            << population.first_node[c] + f[1] << ' '
-            << population.first_node[c] + f[2] << '\n';
-    out << "</DataArray>\n"
-        << "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+        for (int k = 0; k < 3; ++k)
+          connectivity.push_back (int64_t (population.first_node[c] + f[k]));
     for (unsigned int i = 1; i <= n_facets; ++i)
-      out << 3 * i << '\n';
-    out << "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+      offsets.push_back (3 * int64_t (i));
+    out << "<Polys>\n";
+    arrays.add (out, "Int64", "connectivity", 1, connectivity, 3);
+    arrays.add (out, "Int64", "offsets", 1, offsets);
+    out << "</Polys>\n</Piece>\n</PolyData>\n";
+    arrays.finish (out);
+    out << "</VTKFile>\n";
+    file.commit ();
+  }
+
+
+  namespace
+  {
+    constexpr const char *pvd_tail = "</Collection>\n</VTKFile>\n";
+
+    std::string
+    pvd_entry (const double time, const std::string &name)
+    {
+      std::ostringstream out;
+      out.precision (17);
+      out << "<DataSet timestep=\"" << time
+          << "\" group=\"\" part=\"0\" file=\"" << name << "\"/>\n";
+      return out.str ();
+    }
+  } // namespace
+
+
+  void
+  PvdSeries::open (const std::string &path_, const double keep_until_time)
+  {
+    path    = path_;
+    is_open = true;
+    items.clear ();
+    if (keep_until_time >= 0)
+      {
+        // The entries this writer wrote, one per line, up to the time.
+        std::ifstream in (path);
+        if (!in)
+          throw RunError ("cannot read '" + path +
+                          "' to continue it: " + std::strerror (errno));
+        for (std::string line; std::getline (in, line);)
+          {
+            const auto t = line.find ("timestep=\"");
+            const auto f = line.find ("file=\"");
+            if (t == std::string::npos || f == std::string::npos)
+              continue;
+            const double time = std::strtod (line.c_str () + t + 10, nullptr);
+            if (time > keep_until_time * (1 + 1e-12) + 1e-300)
+              break;
+            const auto end = line.find ('"', f + 6);
+            items.emplace_back (time, line.substr (f + 6, end - f - 6));
+          }
+      }
+    rewrite ();
+  }
+
+
+  void
+  PvdSeries::rewrite () const
+  {
+    AtomicFile    file (path);
+    std::ostream &out = file.stream ();
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"Collection\" version=\"0.1\" "
+           "byte_order=\"LittleEndian\">\n<Collection>\n";
+    for (const auto &[time, name] : items)
+      out << pvd_entry (time, name);
+    out << pvd_tail;
     file.commit ();
   }
 
@@ -93,21 +276,15 @@ namespace cello
   PvdSeries::add (const double time, const std::string &relative_file)
   {
     items.emplace_back (time, relative_file);
-  }
-
-
-  void
-  PvdSeries::write (const std::string &path) const
-  {
-    AtomicFile    file (path);
-    std::ostream &out = file.stream ();
-    out << "<?xml version=\"1.0\"?>\n"
-        << "<VTKFile type=\"Collection\" version=\"0.1\" "
-           "byte_order=\"LittleEndian\">\n<Collection>\n";
-    for (const auto &[time, name] : items)
-      out << "<DataSet timestep=\"" << time
-          << "\" group=\"\" part=\"0\" file=\"" << name << "\"/>\n";
-    out << "</Collection>\n</VTKFile>\n";
-    file.commit ();
+    if (!is_open)
+      return;
+    // Over the closing tags: the entry, then the tags again.
+    std::fstream file (path, std::ios::in | std::ios::out | std::ios::binary);
+    const long   tail = long (std::strlen (pvd_tail));
+    if (file)
+      file.seekp (-tail, std::ios::end);
+    if (!file || !(file << pvd_entry (time, relative_file) << pvd_tail) ||
+        !file.flush ())
+      throw RunError ("cannot write '" + path + "': " + std::strerror (errno));
   }
 } // namespace cello

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -30,11 +31,12 @@ namespace cello
     {
       SectionSpec &scene = schema.enter ("Scene");
       scene.declare ("Name",
-                     "demo",
+                     "",
                      Pattern::text (),
                      "",
                      "Name of the scene; the default output directory is "
-                     "output/<Name>.");
+                     "output/<Name>. Empty: the parameter file's name "
+                     "without .prm.");
       scene.declare ("Description",
                      "",
                      Pattern::text (),
@@ -247,6 +249,16 @@ namespace cello
                       "",
                       "Write cell surfaces (and the field) as VTK for "
                       "ParaView at every output time.");
+      output.declare ("VTK encoding",
+                      "compressed",
+                      Pattern::selection ({"compressed", "binary", "ascii"}),
+                      "",
+                      "How the cells' .vtp files store their arrays: "
+                      "'compressed', zlib blocks in the appended section "
+                      "(about a fifth of the raw size); 'binary', raw in "
+                      "the appended section (the fastest to write); or "
+                      "'ascii', as text (10 significant digits). ParaView "
+                      "and postprocess/vtk_surface.py read all three.");
       output.declare ("Field samples",
                       "0",
                       Pattern::integer (0, 4096),
@@ -446,11 +458,20 @@ namespace cello
 
     SceneSettings
     read_settings (const ParameterValues    &values,
+                   const std::string        &prm_file,
                    std::vector<std::string> &notes)
     {
       SceneSettings s;
       const auto    scene  = values.section ("Scene");
       s.name               = scene.get ("Name");
+      if (s.name.empty ())
+        {
+          // A scene without a Name writes where its file says, not into
+          // the output of another scene.
+          s.name = std::filesystem::path (prm_file).stem ().string ();
+          if (s.name.empty ())
+            s.name = "scene";
+        }
       s.description        = scene.get ("Description");
       s.end_time           = scene.get_double ("End time");
       s.time_step          = scene.get_double ("Time step");
@@ -500,6 +521,10 @@ namespace cello
         values.get_integer ("Constraints/Maximum iterations"));
       s.output_directory = values.get ("Output/Directory");
       s.write_vtk        = values.get_bool ("Output/VTK");
+      const std::string encoding = values.get ("Output/VTK encoding");
+      s.vtk_encoding             = encoding == "ascii"    ? VtkEncoding::ascii
+                                   : encoding == "binary" ? VtkEncoding::binary
+                                                          : VtkEncoding::compressed;
       s.field_samples =
         static_cast<unsigned int> (values.get_integer ("Output/Field samples"));
       s.field_sample_annulus = values.get_reals ("Output/Field sample annulus");
@@ -696,7 +721,7 @@ namespace cello
                                        assignments,
                                        unused_plugin_section,
                                        notes);
-    scene.settings = read_settings (scene.values, notes);
+    scene.settings = read_settings (scene.values, prm_file, notes);
 
     const auto create = [&] (const auto &registry, const std::string &name) {
       const auto &plugin = registry.get (name, "");

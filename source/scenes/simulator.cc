@@ -4,6 +4,7 @@
 #include <cello/output/atomic_file.h>
 #include <cello/output/progress_line.h>
 #include <cello/output/vtk_output.h>
+#include <cello/scenes/interruption.h>
 #include <cello/scenes/simulator.h>
 
 #include <nlohmann/json.hpp>
@@ -46,6 +47,21 @@ namespace cello
     {
       if (mpi_running ())
         MPI_Barrier (MPI_COMM_WORLD);
+    }
+
+    // The signal any rank received (mpirun forwards SIGINT and SIGTERM to
+    // every rank, not at the same instant), so that all stop after the
+    // same step.
+    int
+    signal_on_any_rank ()
+    {
+      int signal = InterruptionHandlers::received ();
+      int size   = 1;
+      if (mpi_running ())
+        MPI_Comm_size (MPI_COMM_WORLD, &size);
+      if (size > 1)
+        MPI_Allreduce (MPI_IN_PLACE, &signal, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+      return signal;
     }
   } // namespace
 
@@ -126,6 +142,16 @@ namespace cello
     // non-finite force is reported as such, not as its consequences.
     if (scene.settings.step_guards)
       guard_forces (context);
+    // A quasi-static relaxation moves by the forces the constraints leave
+    // (F⊥): the raw forces carry the constraints' reactions (a pressure, a
+    // tension), which the projection after the move takes off again but
+    // which would steer FIRE's power and mixing and leave it circling a
+    // residual of about 1e-5 of them.
+    if (scene.integrator->is_quasi_static () && !constraints.empty ())
+      {
+        project_forces (context);
+        std::swap (p.forces, projected_forces);
+      }
     {
       ScopedTimer timer (timings, integration_part);
       scene.integrator->advance (p, context.dt, scene.settings.drag);
@@ -206,13 +232,14 @@ namespace cello
   }
 
 
-  // The largest force left after the constraints' reactions, F⊥: the
-  // constraints imposed after a small move ±ε F leave the moves ±ε F⊥ + O(ε²),
-  // and their central difference is F⊥ to O(ε²). ε moves the node with the
-  // largest force by 1e-6 of the population's extent: far below any mesh
-  // length, far above what the constraints' tolerances leave alone.
+  // The forces left after the constraints' reactions, F⊥, into
+  // projected_forces: the constraints imposed after a small move ±ε F leave
+  // the moves ±ε F⊥ + O(ε²), and their central difference is F⊥ to O(ε²).
+  // ε moves the node with the largest force by 1e-6 of the population's
+  // extent: far below any mesh length, far above what the constraints'
+  // tolerances leave alone. Returns max |F⊥|; positions unchanged.
   double
-  Simulator::projected_force_residual (const StepContext &context)
+  Simulator::project_forces (const StepContext &context)
   {
     Population &p       = scene.population;
     double      largest = 0;
@@ -224,6 +251,7 @@ namespace cello
         low  = low.cwiseMin (p.positions[i]);
         high = high.cwiseMax (p.positions[i]);
       }
+    projected_forces = p.forces;
     if (largest == 0 || constraints.empty ())
       return largest;
     const double epsilon = 1e-6 * (high - low).norm () / largest;
@@ -234,16 +262,17 @@ namespace cello
         if (p.mobility[i] > 0)
           p.positions[i] += e * p.forces[i];
       impose_constraints (context);
-      return p.positions;
     };
-    unconstrained_positions = moved (epsilon); // scratch: the + move
+    moved (epsilon);
+    projected_forces = p.positions;
     moved (-epsilon);
     double residual = 0;
     for (unsigned int i = 0; i < p.n_nodes (); ++i)
-      residual =
-        std::max (residual,
-                  (unconstrained_positions[i] - p.positions[i]).norm () /
-                    (2 * epsilon));
+      {
+        projected_forces[i] =
+          (projected_forces[i] - p.positions[i]) / (2 * epsilon);
+        residual = std::max (residual, projected_forces[i].norm ());
+      }
     p.positions = saved_positions;
     return residual;
   }
@@ -298,19 +327,22 @@ namespace cello
           {
             sub.force_time     = integrator.force_time (sub.time, sub.dt);
             const double scale = force_scale (sub);
-            residual = scale > 0 ? projected_force_residual (sub) / scale : 0;
+            residual           = scale > 0 ? project_forces (sub) / scale : 0;
             if (residual <= integrator.force_tolerance ())
               break;
             // A solve that has not cut its best residual by 1 % in 5,000
-            // iterations makes no progress (a load with no equilibrium:
-            // gravity with nothing to hold the cells): stop it now rather
-            // than after Maximum iterations.
+            // iterations, nor in as many as it took to reach that best,
+            // makes no progress (a load with no equilibrium: gravity with
+            // nothing to hold the cells): stop it now rather than after
+            // Maximum iterations. The second window lets a slow but
+            // steady solve go on (a fine mesh near buckling, whose softest
+            // mode FIRE resolves last).
             if (residual < 0.99 * best)
               {
                 best    = residual;
                 best_at = k;
               }
-            if (k - best_at >= 5000)
+            if (k - best_at >= std::max (5000UL, best_at))
               {
                 stalled = true;
                 break;
@@ -330,7 +362,9 @@ namespace cello
                 << integrator.force_tolerance () << " in "
                 << std::min (k, integrator.maximum_iterations ())
                 << " iterations"
-                << (stalled ? " (no progress in the last 5000)" : "")
+                << (stalled ? " (no progress in the last " +
+                                std::to_string (k - best_at) + ")"
+                            : "")
                 << " (the largest force left is " << residual
                 << " of the forces in play at a node); raise Static/Maximum "
                    "iterations, or the scene has no equilibrium under this "
@@ -660,7 +694,9 @@ namespace cello
     if (error)
       throw RunError ("cannot create output directory '" + directory +
                       "': " + error.message ());
-    // Files of an earlier run in the same place would mix with this one.
+    // Files of an earlier run in the same place would mix with this one:
+    // its frames, its failure dump, the temporary files of a run killed
+    // while writing.
     for (const auto &entry :
          fs::directory_iterator (fs::path (directory) / "vtk"))
       {
@@ -668,13 +704,23 @@ namespace cello
         if (name.rfind ("cells_", 0) == 0 || name.rfind ("field_", 0) == 0)
           fs::remove (entry.path ());
       }
-    for (const char *stale :
-         {"cells.pvd", "field.pvd", "summary.json", "field_samples.csv"})
+    for (const auto &entry : fs::directory_iterator (fs::path (directory)))
+      if (entry.path ().extension () == ".tmp")
+        fs::remove (entry.path (), error);
+    fs::remove_all (fs::path (directory) / "failure", error);
+    for (const char *stale : {"cells.pvd",
+                              "field.pvd",
+                              "summary.json",
+                              "field_samples.csv",
+                              "statistics.csv"})
       fs::remove (fs::path (directory) / stale, error);
 
     std::ostringstream prm;
     print_parameters (scene.schema, &scene.values, ParameterFormat::prm, prm);
     write_file_atomically (directory + "/parameters.prm", prm.str ());
+    statistics.open (directory + "/statistics.csv");
+    if (scene.settings.write_vtk)
+      cells_series.open (directory + "/cells.pvd");
     mpi_barrier ();
   }
 
@@ -695,9 +741,6 @@ namespace cello
     StatisticsTable::Row row{{"time", time}, {"step", double (step)}};
     for (const auto &item : observe ())
       row.push_back (item);
-    statistics.add_row (row);
-    if (lead)
-      statistics.write (directory + "/statistics.csv");
 
     if (scene.settings.write_vtk)
       {
@@ -705,20 +748,23 @@ namespace cello
         name << "vtk/cells_" << std::setw (5) << std::setfill ('0') << n_outputs
              << ".vtp";
         if (lead)
-          write_cells_vtp (scene.population, directory + "/" + name.str ());
+          write_cells_vtp (scene.population,
+                           directory + "/" + name.str (),
+                           scene.settings.vtk_encoding);
         cells_series.add (time, name.str ());
-        if (lead)
-          cells_series.write (directory + "/cells.pvd");
 
         const std::string field_file =
           scene.field->write_output (directory + "/vtk", n_outputs, time);
         if (!field_file.empty ())
           {
+            if (lead && field_series.entries ().empty ())
+              field_series.open (directory + "/field.pvd");
             field_series.add (time, "vtk/" + field_file);
-            if (lead)
-              field_series.write (directory + "/field.pvd");
           }
       }
+    // The row last: a killed run's statistics.csv never runs ahead of its
+    // frames (each file is whole up to its last line or frame).
+    statistics.add_row (row);
     ++n_outputs;
   }
 
@@ -794,7 +840,7 @@ namespace cello
   }
 
 
-  void
+  RunStatus
   Simulator::run ()
   {
     const auto           start = Timings::Clock::now ();
@@ -817,8 +863,10 @@ namespace cello
     guard.remember (scene.population, 0, 0);
     write_output (0, 0);
 
-    ProgressLine  progress (show_progress, s.end_time);
-    unsigned long step = 0;
+    ProgressLine               progress (show_progress, s.end_time);
+    const InterruptionHandlers handlers;
+    unsigned long              step        = 0;
+    int                        interrupted = 0;
     try
       {
         for (step = 1; step <= limit; ++step)
@@ -849,10 +897,15 @@ namespace cello
             advance_cells (context);
             time = (step == n_steps) ? s.end_time : step * dt;
 
-            const bool last = (step == limit);
+            // SIGINT/SIGTERM: stop here, at a step boundary, with this
+            // step's frame written (all ranks agree on the step).
+            interrupted     = signal_on_any_rank ();
+            const bool last = (step == limit) || interrupted != 0;
             if (last || (s.output_every > 0 && step % s.output_every == 0))
               write_output (time, step);
             progress.update (time);
+            if (interrupted != 0)
+              break;
           }
       }
     catch (const RunError &e)
@@ -875,6 +928,21 @@ namespace cello
         throw RunError (message);
       }
     progress.finish ();
+    if (interrupted != 0)
+      {
+        std::ostringstream message;
+        message << "interrupted by " << signal_name (interrupted)
+                << " after step " << step << " of " << n_steps
+                << " (t = " << time << " s)";
+        write_summary ("interrupted",
+                       message.str (),
+                       step,
+                       time,
+                       std::chrono::duration<double> (Timings::Clock::now () -
+                                                      start)
+                         .count ());
+        return RunStatus{RunStatus::interrupted, step, time, interrupted};
+      }
     if (limit < n_steps)
       {
         write_summary ("step limit",
@@ -885,7 +953,7 @@ namespace cello
                        std::chrono::duration<double> (Timings::Clock::now () -
                                                       start)
                          .count ());
-        return;
+        return RunStatus{RunStatus::step_limit, limit, time, 0};
       }
     if (s.field_samples > 0)
       write_field_samples ();
@@ -895,5 +963,6 @@ namespace cello
       n_steps,
       time,
       std::chrono::duration<double> (Timings::Clock::now () - start).count ());
+    return RunStatus{RunStatus::completed, n_steps, time, 0};
   }
 } // namespace cello

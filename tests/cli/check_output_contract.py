@@ -17,6 +17,10 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "..", "..", "postprocess"))
+from vtk_surface import VtkXml  # noqa: E402
+
 parser = argparse.ArgumentParser()
 parser.add_argument("--cello", required=True)
 parser.add_argument("--prm", required=True)
@@ -70,7 +74,7 @@ def check_series(pvd):
         f = path(d.get("file"))
         if not check(os.path.isfile(f), f"{pvd} refers to missing {f}"):
             continue
-        root = ET.parse(f).getroot()
+        root = VtkXml(f).root
         check(root.tag == "VTKFile", f"{f} is not a VTK XML file")
         if root.get("type", "") in ("PUnstructuredGrid", "PPolyData", "PStructuredGrid",
                                     "PRectilinearGrid", "PImageData"):
@@ -81,16 +85,17 @@ def check_series(pvd):
                     check(ET.parse(source).getroot().tag == "VTKFile",
                           f"{source} is not a VTK XML file")
             continue
-        for piece in root.iter("Piece"):
+        vtk = VtkXml(f)
+        for piece in vtk.root.iter("Piece"):
             n_points = int(piece.get("NumberOfPoints"))
             n_polys = int(piece.get("NumberOfPolys", "0"))
-            points = piece.find("./Points/DataArray").text.split()
+            points = vtk.values(piece.find("./Points/DataArray"))
             check(len(points) == 3 * n_points, f"{f}: {len(points)} coordinates for {n_points} points")
             for array in piece.findall("./PointData/DataArray"):
                 n = int(array.get("NumberOfComponents", "1"))
-                check(len(array.text.split()) == n * n_points, f"{f}: size of {array.get('Name')}")
+                check(len(vtk.values(array)) == n * n_points, f"{f}: size of {array.get('Name')}")
             for array in piece.findall("./CellData/DataArray"):
-                check(len(array.text.split()) == n_polys, f"{f}: size of {array.get('Name')}")
+                check(len(vtk.values(array)) == n_polys, f"{f}: size of {array.get('Name')}")
     return len(datasets)
 
 check_series("cells.pvd")

@@ -13,7 +13,8 @@ namespace cello
     exit_success        = 0,
     exit_bad_input      = 1, ///< bad parameters, overrides, meshes, options
     exit_run_failed     = 2, ///< the run stopped (non-finite state, ...)
-    exit_internal_error = 3
+    exit_internal_error = 3,
+    exit_interrupted    = 4 ///< SIGINT or SIGTERM: stopped at a step boundary
   };
 
   int

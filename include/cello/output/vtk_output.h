@@ -11,23 +11,45 @@
 
 namespace cello
 {
+  /// How the arrays of a .vtp are stored: zlib-compressed binary in the
+  /// appended section (the default: a fifth of the raw size), raw binary
+  /// there (the fastest to write), or as text.
+  enum class VtkEncoding
+  {
+    compressed,
+    binary,
+    ascii
+  };
+
   /**
    * Writes all cell surfaces as one .vtp: node data velocity and force,
    * facet data cell_id, type, aggregate (−1 for a cell in none) and volume
-   * (of the facet's cell).
+   * (of the facet's cell), and the cell types' names as field data
+   * ("type 0" = A, ...), type the active scalar.
    */
   void
-  write_cells_vtp (const Population &population, const std::string &path);
+  write_cells_vtp (const Population  &population,
+                   const std::string &path,
+                   VtkEncoding        encoding = VtkEncoding::compressed);
 
-  /// A ParaView time series: (time, file relative to the .pvd) pairs.
+  /**
+   * A .pvd collection that stays valid as it grows, at a cost per frame
+   * that does not depend on how many it holds: each new entry is written
+   * over the closing tags, which follow it again, and flushed. A killed
+   * run can leave the last entry half-written only within that one small
+   * write; restarts rewrite the file from its entries.
+   */
   class PvdSeries
   {
   public:
+    /// Writes to @p path from now on: an empty collection, or, with
+    /// @p keep_until_time >= 0 (a restart), the entries of the existing
+    /// file up to and including that time. Only the output rank calls it.
+    void
+    open (const std::string &path, double keep_until_time = -1);
+    /// Records a frame; when the series is open, writes it to the file.
     void
     add (double time, const std::string &relative_file);
-    /// Rewrites the whole .pvd atomically.
-    void
-    write (const std::string &path) const;
     const std::vector<std::pair<double, std::string>> &
     entries () const
     {
@@ -35,6 +57,10 @@ namespace cello
     }
 
   private:
+    void
+    rewrite () const;
+    std::string                                 path;
+    bool                                        is_open = false;
     std::vector<std::pair<double, std::string>> items;
   };
 } // namespace cello

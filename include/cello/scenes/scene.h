@@ -11,6 +11,7 @@
 #include <cello/effects/interface.h>
 #include <cello/field/interface.h>
 #include <cello/integrators/interface.h>
+#include <cello/output/vtk_output.h>
 #include <cello/scenes/resource_estimate.h>
 
 #include <memory>
@@ -61,6 +62,7 @@ namespace cello
     unsigned int             constraint_iterations     = 0;
     std::string              output_directory;
     bool                     write_vtk     = true;
+    VtkEncoding              vtk_encoding  = VtkEncoding::compressed;
     unsigned int             field_samples = 0;
     std::vector<double>      field_sample_annulus{50, 400};
     std::vector<std::string> postprocess;

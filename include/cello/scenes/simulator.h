@@ -44,15 +44,30 @@ namespace cello
   };
 
 
+  /// How a run ended, when it did not fail.
+  struct RunStatus
+  {
+    enum Kind
+    {
+      completed,
+      step_limit,  ///< --max-steps
+      interrupted, ///< SIGINT or SIGTERM, at a step boundary
+    } kind;
+    unsigned long steps; ///< steps taken
+    double        time;  ///< simulated time reached
+    int           signal;
+  };
+
+
   class Simulator
   {
   public:
     Simulator (Scene &scene, const RunOptions &options);
 
-    /// Runs the scene to its end time and writes all output. Throws
-    /// RunError when the run cannot go on (after writing summary.json with
-    /// status "failed").
-    void
+    /// Runs the scene to its end time (or --max-steps, or a SIGINT or
+    /// SIGTERM) and writes all output. Throws RunError when the run cannot
+    /// go on (after writing summary.json with status "failed").
+    RunStatus
     run ();
 
     /// The output directory of this run.
@@ -87,10 +102,11 @@ namespace cello
     /// A quasi-static integrator's load step: relaxed to equilibrium.
     void
     relax (const StepContext &context);
-    /// The largest force a node feels once the constraints have taken
-    /// their part (the forces must be current); positions unchanged.
+    /// The forces left once the constraints have taken their part, into
+    /// projected_forces (the forces must be current); returns the largest.
+    /// Positions unchanged.
     double
-    projected_force_residual (const StepContext &context);
+    project_forces (const StepContext &context);
     /// max over nodes of Σ over effects of |F_e|, the forces in play.
     double
     force_scale (const StepContext &context);
@@ -149,7 +165,7 @@ namespace cello
     /// Quasi-static: relaxation iterations over all load steps, and the
     /// most one load step took.
     unsigned long       relax_iterations = 0, relax_iterations_largest = 0;
-    std::vector<Vec3>   saved_positions;
+    std::vector<Vec3>   saved_positions, projected_forces;
     std::vector<double> force_norms;
     StepGuard           guard;
     /// Sorting/Statistics: measured at every output time.

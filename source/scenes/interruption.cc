@@ -1,0 +1,64 @@
+#include <cello/scenes/interruption.h>
+
+#include <csignal>
+
+namespace cello
+{
+  namespace
+  {
+    volatile std::sig_atomic_t received_signal = 0;
+    using Handler                              = void (*) (int);
+    Handler previous_int = SIG_DFL, previous_term = SIG_DFL;
+
+    extern "C" void
+    ask_to_stop (const int signal)
+    {
+      // A second signal: the user means it; the default action ends the
+      // process now.
+      if (received_signal != 0)
+        {
+          std::signal (signal, SIG_DFL);
+          std::raise (signal);
+          return;
+        }
+      received_signal = signal;
+    }
+  } // namespace
+
+
+  InterruptionHandlers::InterruptionHandlers ()
+  {
+    received_signal = 0;
+    previous_int    = std::signal (SIGINT, ask_to_stop);
+    previous_term   = std::signal (SIGTERM, ask_to_stop);
+  }
+
+
+  InterruptionHandlers::~InterruptionHandlers ()
+  {
+    std::signal (SIGINT, previous_int == SIG_ERR ? SIG_DFL : previous_int);
+    std::signal (SIGTERM, previous_term == SIG_ERR ? SIG_DFL : previous_term);
+  }
+
+
+  int
+  InterruptionHandlers::received ()
+  {
+    return received_signal;
+  }
+
+
+  const char *
+  signal_name (const int signal)
+  {
+    switch (signal)
+      {
+        case SIGINT:
+          return "SIGINT";
+        case SIGTERM:
+          return "SIGTERM";
+        default:
+          return "a signal";
+      }
+  }
+} // namespace cello

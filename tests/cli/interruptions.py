@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""Interrupted runs say so and leave whole files (issue: long runs).
+
+1. SIGINT and SIGTERM: the run stops at the next step boundary, writes
+   that step's frame, records status "interrupted" in summary.json (with
+   the signal and the step), exits with status 4, and leaves no .tmp file;
+   statistics.csv has one row per .pvd entry, the last at the summary's
+   simulated time, and every frame parses.
+2. SIGKILL mid-run leaves every earlier frame whole; a new run in the same
+   directory removes the killed run's .tmp files and frames.
+3. A stale failure/ of an earlier failed run does not survive a later
+   successful run in the same directory.
+
+usage: interruptions.py --cello EXE --prm SCENE --output DIR
+"""
+import argparse
+import csv
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "postprocess"))
+from vtk_surface import read_pvd, read_vtp  # noqa: E402
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--cello", required=True)
+parser.add_argument("--prm", required=True)
+parser.add_argument("--output", required=True)
+args = parser.parse_args()
+
+# Long enough never to end by itself within the test; an output every
+# 100 steps.
+LONG = ["--set", "Scene/End time=100", "--set", "Scene/Output interval=1e-4"]
+problems = []
+
+
+def check(condition, message):
+    if not condition:
+        problems.append(message)
+    return condition
+
+
+def temporaries(directory):
+    return [os.path.join(d, f) for d, _, files in os.walk(directory)
+            for f in files if f.endswith(".tmp")]
+
+
+def start(directory, extra=()):
+    return subprocess.Popen([args.cello, args.prm, "--quiet", "--output", directory,
+                             *LONG, *extra], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def wait_for_frames(directory, process, n=5, limit=60):
+    """Waits until the run has written n frames (or ended)."""
+    deadline = time.time() + limit
+    while time.time() < deadline and process.poll() is None:
+        pvd = os.path.join(directory, "cells.pvd")
+        if os.path.exists(pvd) and open(pvd).read().count("<DataSet") >= n:
+            return
+        time.sleep(0.05)
+
+
+def frames_whole(directory, label):
+    rows = list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))
+    series = read_pvd(os.path.join(directory, "cells.pvd"))
+    for t, f in series:
+        try:
+            points, triangles, _ = read_vtp(f)
+            check(len(points) > 0 and len(triangles) > 0, f"{label}: {f} is empty")
+        except Exception as e:  # a half-written frame
+            check(False, f"{label}: {f} does not parse: {e}")
+    return rows, series
+
+
+for name, number in (("SIGINT", signal.SIGINT), ("SIGTERM", signal.SIGTERM)):
+    directory = os.path.join(args.output, name.lower())
+    shutil.rmtree(directory, ignore_errors=True)
+    process = start(directory)
+    wait_for_frames(directory, process)
+    process.send_signal(number)
+    out, err = process.communicate(timeout=60)
+    check(process.returncode == 4, f"{name}: exit status {process.returncode}, not 4 ({err.strip()})")
+    check(f"interrupted by {name}" in err, f"{name}: the closing line does not say so: {err.strip()}")
+    summary = json.load(open(os.path.join(directory, "summary.json")))
+    check(summary["status"] == "interrupted", f"{name}: status '{summary['status']}'")
+    check(name in summary.get("error", ""), f"{name}: summary does not name the signal")
+    rows, series = frames_whole(directory, name)
+    check(len(rows) == len(series) > 1,
+          f"{name}: {len(rows)} statistics rows for {len(series)} frames")
+    check(abs(float(rows[-1]["time"]) - summary["simulated time"]) <= 1e-12 and
+          abs(series[-1][0] - summary["simulated time"]) <= 1e-12,
+          f"{name}: the last row ({rows[-1]['time']}) and frame ({series[-1][0]}) "
+          f"are not at the summary's time {summary['simulated time']}")
+    check(int(float(rows[-1]["step"])) == summary["steps"],
+          f"{name}: last row at step {rows[-1]['step']}, summary {summary['steps']}")
+    check(not temporaries(directory), f"{name}: left {temporaries(directory)}")
+    print(f"{name}: stopped at step {summary['steps']} (t = {summary['simulated time']} s), "
+          f"{len(series)} frames, status {summary['status']}, exit {process.returncode}")
+
+# SIGKILL at several moments: every frame the .pvd lists is whole; a new
+# run in the same directory starts clean.
+directory = os.path.join(args.output, "sigkill")
+shutil.rmtree(directory, ignore_errors=True)
+for delay in (0.0, 0.013, 0.029):
+    process = start(directory)
+    wait_for_frames(directory, process, 3)
+    time.sleep(delay)
+    process.kill()
+    process.communicate()
+    frames_whole(directory, f"SIGKILL after {delay} s")
+# A failure dump of an earlier run, and the kill's leftovers, go.
+os.makedirs(os.path.join(directory, "failure"), exist_ok=True)
+open(os.path.join(directory, "failure", "cells_failed.vtp"), "w").write("stale")
+open(os.path.join(directory, "vtk", "cells_99999.vtp.tmp"), "w").write("stale")
+result = subprocess.run([args.cello, args.prm, "--quiet", "--output", directory],
+                        capture_output=True, text=True)
+check(result.returncode == 0, f"rerun after SIGKILL failed: {result.stderr}")
+check(not os.path.exists(os.path.join(directory, "failure")),
+      "a stale failure/ survived a successful run")
+check(not temporaries(directory), f"the rerun left {temporaries(directory)}")
+rows, series = frames_whole(directory, "rerun")
+names = sorted(os.listdir(os.path.join(directory, "vtk")))
+check(len(names) == len(series), f"rerun: {len(names)} files in vtk/ for {len(series)} frames")
+check(len(rows) == len(series), f"rerun: {len(rows)} rows for {len(series)} frames")
+
+if problems:
+    sys.exit("interruptions: " + "\n  ".join(problems))
+print("ok")
