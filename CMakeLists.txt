@@ -142,11 +142,25 @@ add_library(cello_lib SHARED
   source/scenes/simulator.cc
   source/scenes/step_guard.cc
   source/scenes/interruption.cc
+  source/scenes/checkpointing.cc
+  source/output/checkpoint_file.cc
+  source/output/hdf5_trajectory.cc
   source/app/command_line.cc
 )
 set_target_properties(cello_lib PROPERTIES OUTPUT_NAME cello)
 target_link_libraries(cello_lib PUBLIC cello_core
                                 PRIVATE nlohmann_json::nlohmann_json)
+# Checkpoints in HDF5: the OpenMPI build of Debian's libhdf5, the one
+# deal.II and PETSc link (two HDF5 libraries in one process would clash).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CELLO_HDF5 hdf5-openmpi)
+if(NOT CELLO_HDF5_FOUND)
+  message(FATAL_ERROR "cello needs HDF5 (OpenMPI build): install the Debian "
+                      "package 'libhdf5-openmpi-dev'")
+endif()
+target_include_directories(cello_lib SYSTEM PRIVATE ${CELLO_HDF5_INCLUDE_DIRS})
+target_link_directories(cello_lib PRIVATE ${CELLO_HDF5_LIBRARY_DIRS})
+target_link_libraries(cello_lib PRIVATE ${CELLO_HDF5_LIBRARIES} ZLIB::ZLIB)
 
 # deal.II reaches only the translation units that include it.
 set(CELLO_DEAL_II_SOURCES source/base/parameter_handler.cc

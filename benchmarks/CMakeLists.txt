@@ -17,4 +17,4 @@ target_compile_definitions(bench_population_step PRIVATE
 add_executable(bench_sorting bench_sorting.cc)
 target_link_libraries(bench_sorting PRIVATE cello_core benchmark::benchmark)
 add_executable(bench_output bench_output.cc)
-target_link_libraries(bench_output PRIVATE cello_core benchmark::benchmark)
+target_link_libraries(bench_output PRIVATE cello_lib benchmark::benchmark)

@@ -7,6 +7,7 @@
 // Wall time; the files go to a scratch directory under /tmp.
 #include <cello/cells/population.h>
 #include <cello/geometry/surface_mesh.h>
+#include <cello/output/hdf5_trajectory.h>
 #include <cello/output/statistics_table.h>
 #include <cello/output/vtk_output.h>
 
@@ -21,10 +22,11 @@ namespace
   population (const long n_cells, const long level)
   {
     cello::Population p;
-    p.type_names     = {"A", "B"};
-    const auto shape = p.add_shape (level == 0 ? cello::make_icosahedron (5)
-                                               : cello::make_icosphere (unsigned (level), 5));
-    const long side  = 100;
+    p.type_names = {"A", "B"};
+    const auto shape =
+      p.add_shape (level == 0 ? cello::make_icosahedron (5)
+                              : cello::make_icosphere (unsigned (level), 5));
+    const long side = 100;
     for (long i = 0; i < n_cells; ++i)
       p.add_cell (shape,
                   cello::Vec3 (11.0 * double (i % side),
@@ -61,16 +63,17 @@ namespace
   void
   output_frame (benchmark::State &state)
   {
-    const long frames = state.range (0), cells = state.range (1);
+    const long               frames = state.range (0), cells = state.range (1);
     const cello::VtkEncoding encodings[] = {cello::VtkEncoding::compressed,
                                             cello::VtkEncoding::binary,
                                             cello::VtkEncoding::ascii};
     const auto               encoding    = encodings[state.range (2)];
-    const cello::Population p = population (std::max (cells, 1L), state.range (3));
-    const std::string       directory = scratch (std::to_string (frames) + "_" +
-                                           std::to_string (cells));
-    cello::StatisticsTable  statistics;
-    cello::PvdSeries        series;
+    const cello::Population  p =
+      population (std::max (cells, 1L), state.range (3));
+    const std::string directory =
+      scratch (std::to_string (frames) + "_" + std::to_string (cells));
+    cello::StatisticsTable statistics;
+    cello::PvdSeries       series;
     statistics.open (directory + "/statistics.csv");
     series.open (directory + "/cells.pvd");
     long        frame = 0;
@@ -96,7 +99,51 @@ namespace
         double (std::filesystem::file_size (directory + "/" + name));
     std::filesystem::remove_all (directory);
   }
+
+  // The cells' frame in the HDF5 trajectory (Output/Format = hdf5): a
+  // group of five datasets in cells.h5 and an entry of cells.xdmf.
+  // range(0): frames written before; range(1): cells; range(2): level.
+  void
+  hdf5_frame (benchmark::State &state)
+  {
+    const long              frames = state.range (0), cells = state.range (1);
+    const cello::Population p = population (cells, state.range (2));
+    const std::string       directory =
+      scratch ("h5_" + std::to_string (frames) + "_" + std::to_string (cells));
+    cello::Hdf5Trajectory trajectory;
+    trajectory.open (directory, p);
+    unsigned int frame = 0;
+    for (; frame < frames; ++frame)
+      trajectory.write_frame (p, double (frame), frame);
+    const auto before = std::filesystem::file_size (directory + "/cells.h5");
+    for (auto _ : state)
+      {
+        trajectory.write_frame (p, double (frame), frame);
+        ++frame;
+      }
+    state.counters["frames before"] = double (frames);
+    state.counters["nodes"]         = double (p.n_nodes ());
+    state.counters["bytes per frame"] =
+      double (std::filesystem::file_size (directory + "/cells.h5") - before) /
+      double (state.iterations ());
+    std::filesystem::remove_all (directory);
+  }
 } // namespace
+
+// (The frames are raw float64: 15.5 MB per 1,000 cells of 162 nodes, so
+// the frames written before stay few enough for a scratch disk.)
+BENCHMARK (hdf5_frame)
+  ->ArgsProduct ({{10, 200}, {1000}, {2}})
+  ->UseRealTime ()
+  ->Unit (benchmark::kMillisecond);
+BENCHMARK (hdf5_frame)
+  ->ArgsProduct ({{10, 20}, {10000}, {2}})
+  ->UseRealTime ()
+  ->Unit (benchmark::kMillisecond);
+BENCHMARK (hdf5_frame)
+  ->ArgsProduct ({{10, 1000}, {10000}, {0}})
+  ->UseRealTime ()
+  ->Unit (benchmark::kMillisecond);
 
 // The per-frame cost of the row and the .pvd entry alone, flat in frames.
 BENCHMARK (output_frame)

@@ -207,6 +207,15 @@ if(CELLO_MPIRUN)
             --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi-coupled)
   set_tests_properties(mpi.same_coupled_run_on_two_ranks PROPERTIES LABELS mpi
     PROCESSORS 2)
+  # Checkpoints and restart: byte-identical continuation (threads 1/2,
+  # ranks 1/2), SIGKILL then restart, the refusals.
+  add_test(NAME mpi.restart_bit_identical
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/restart_bit_identical.py
+            --cello ${CELLO_EXE} --mpirun ${CELLO_MPIRUN}
+            --prms ${CMAKE_SOURCE_DIR}/prms
+            --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/restart)
+  set_tests_properties(mpi.restart_bit_identical PROPERTIES LABELS "mpi;scene"
+    PROCESSORS 2 RUN_SERIAL TRUE)
   # Bad input under mpirun: one rank prints the error, once.
   add_test(NAME mpi.one_error_line_on_two_ranks
     COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.py
@@ -249,6 +258,29 @@ add_test(NAME output_contract.interruptions
           --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm
           --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/interruptions)
 set_tests_properties(output_contract.interruptions PROPERTIES LABELS scene)
+# A full disk: the first file that could not be written is named, the
+# frames before it are whole (a tmpfs mounted for the test; skipped, 77,
+# where mounting is not allowed).
+add_test(NAME output_contract.disk_full
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/disk_full.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/disk-full)
+set_tests_properties(output_contract.disk_full PROPERTIES LABELS scene
+  SKIP_RETURN_CODE 77)
+# Output/Format = both: cells.h5 and cells.xdmf hold what the .vtp do.
+add_test(NAME output_contract.hdf5_trajectory
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hdf5_trajectory.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/hdf5-trajectory)
+set_tests_properties(output_contract.hdf5_trajectory PROPERTIES LABELS scene)
+# ParaView reads the .vtp (type names), the field's .pvtu and the HDF5
+# trajectory (skipped, 77, without Debian's paraview and python3-paraview).
+add_test(NAME output_contract.paraview_open
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/paraview_open.py
+          --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/aggregation-diffusion.prm
+          --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/paraview-open)
+set_tests_properties(output_contract.paraview_open PROPERTIES LABELS scene
+  SKIP_RETURN_CODE 77)
 add_test(NAME output_contract.demo
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_contract.py
           --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm

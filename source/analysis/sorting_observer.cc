@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <sstream>
 
 namespace cello
 {
@@ -145,5 +146,51 @@ namespace cello
     previous_centroids.swap (centroids);
     previous_time = time;
     have_previous = true;
+  }
+
+
+  void
+  SortingObserver::save_state (const std::string &prefix, StateArchive &a) const
+  {
+    std::vector<std::uint64_t> pairs;
+    for (const auto &[x, y] : previous_edges)
+      pairs.insert (pairs.end (), {x, y});
+    a.put (prefix + "previous contacts", std::move (pairs));
+    a.put (prefix + "previous centroids", previous_centroids);
+    a.put (prefix + "previous time", std::vector<double>{previous_time});
+    a.put_count (prefix + "have previous", have_previous);
+    std::vector<double> values;
+    std::string         names;
+    for (const auto &[name, value] : observables)
+      {
+        names += name + '\n';
+        values.push_back (value);
+      }
+    a.put (prefix + "last observables/names", names);
+    a.put (prefix + "last observables/values", std::move (values));
+  }
+
+
+  void
+  SortingObserver::load_state (const std::string &prefix, const StateArchive &a)
+  {
+    const auto &pairs = a.get_integers (prefix + "previous contacts");
+    previous_edges.clear ();
+    for (std::size_t k = 0; k + 1 < pairs.size (); k += 2)
+      previous_edges.emplace_back (unsigned (pairs[k]),
+                                   unsigned (pairs[k + 1]));
+    edges            = previous_edges;
+    const auto &flat = a.get_reals (prefix + "previous centroids");
+    previous_centroids =
+      a.get_vectors (prefix + "previous centroids", flat.size () / 3);
+    previous_time = a.get_scalar (prefix + "previous time");
+    have_previous = a.get_count (prefix + "have previous") != 0;
+    std::istringstream names (a.get_text (prefix + "last observables/names"));
+    const auto &values = a.get_reals (prefix + "last observables/values");
+    observables.clear ();
+    std::string name;
+    for (std::size_t k = 0; k < values.size () && std::getline (names, name);
+         ++k)
+      observables.emplace_back (name, values[k]);
   }
 } // namespace cello

@@ -4,9 +4,10 @@
 #include <cello/base/spelling.h>
 #include <cello/base/version.h>
 #include <cello/output/atomic_file.h>
+#include <cello/output/checkpoint_file.h>
 #include <cello/scenes/fit.h>
-#include <cello/scenes/scene.h>
 #include <cello/scenes/interruption.h>
+#include <cello/scenes/scene.h>
 #include <cello/scenes/simulator.h>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -80,7 +82,8 @@ namespace cello
       std::ostringstream      line;
       line.precision (3);
       line << "estimated peak memory " << describe_bytes (e.peak_bytes ())
-           << ", " << e.node_steps << " node-steps";
+           << ", " << (e.node_steps_bound ? "up to " : "") << e.node_steps
+           << " node-steps";
       if (e.field_dofs > 0)
         line << ", " << e.field_dof_steps << " field DoF-steps ("
              << e.field_dofs << " DoFs)";
@@ -105,9 +108,67 @@ namespace cello
         }
     }
 
+    // Every entry "Section/Entry" → value of a --print-parameters json text.
+    void
+    flatten_parameters (const nlohmann::json               &node,
+                        const std::string                  &path,
+                        std::map<std::string, std::string> &entries)
+    {
+      for (auto it = node.begin (); it != node.end (); ++it)
+        {
+          if (!it.value ().is_object ())
+            continue;
+          const std::string key =
+            path.empty () ? it.key () : path + "/" + it.key ();
+          if (it.value ().contains ("value") &&
+              it.value ()["value"].is_string ())
+            entries[key] = it.value ()["value"].get<std::string> ();
+          else
+            flatten_parameters (it.value (), key, entries);
+        }
+    }
+
+    // What may change on a restart: the end time, and the output.
+    bool
+    changeable_on_restart (const std::string &entry)
+    {
+      return entry == "Scene/End time" || entry.rfind ("Output/", 0) == 0;
+    }
+
+    void
+    check_restart_parameters (const std::string  &file,
+                              const StateArchive &checkpoint,
+                              const Scene        &scene)
+    {
+      std::ostringstream now;
+      print_parameters (scene.schema,
+                        &scene.values,
+                        ParameterFormat::json,
+                        now);
+      std::map<std::string, std::string> saved, current;
+      flatten_parameters (nlohmann::json::parse (
+                            checkpoint.get_text ("scene/parameters")),
+                          "",
+                          saved);
+      flatten_parameters (nlohmann::json::parse (now.str ()), "", current);
+      for (const auto &[entry, value] : current)
+        {
+          const auto        it = saved.find (entry);
+          const std::string before =
+            it == saved.end () ? "(unset)" : it->second;
+          if (before != value && !changeable_on_restart (entry))
+            throw InputError (file + ": " + entry + " = '" + value +
+                              "' differs from the checkpoint's '" + before +
+                              "'; a restart may change Scene/End time and "
+                              "Output entries only (the scene file " +
+                              scene.prm_file + " may have been edited)");
+        }
+    }
+
     const char *usage_text =
       "usage: cello SCENE.prm [--set \"Section/Entry=value\"]... "
       "[--output DIR] [--quiet] [--threads N]\n"
+      "       cello --restart CHECKPOINT.h5 [--set ...]... [--output DIR]\n"
       "       cello --check SCENE.prm [--set ...]...\n"
       "       cello --print-output-directory SCENE.prm [--set ...] "
       "[--output DIR]\n"
@@ -129,6 +190,10 @@ namespace cello
       "                       results are bit-identical for any N\n"
       "  --max-steps N        stop after N steps, status 'step limit' in\n"
       "                       summary.json (a testing aid)\n"
+      "  --restart FILE       continue the run a checkpoint (Output/Checkpoint\n"
+      "                       interval) saved, into its output directory, bit\n"
+      "                       for bit; --set may change Scene/End time and\n"
+      "                       Output entries only\n"
       "  --check              read and validate the scene (meshes included),\n"
       "                       print the estimated memory and work, run\n"
       "                       nothing, write nothing\n"
@@ -141,7 +206,7 @@ namespace cello
       "  --version            the version\n"
       "\n"
       "Exit status: 0 done, 1 bad input, 2 the run stopped, 3 internal "
-      "error.\n";
+      "error, 4 interrupted (SIGINT, SIGTERM).\n";
 
     struct Options
     {
@@ -152,6 +217,7 @@ namespace cello
       bool                     print_directory = false;
       bool                     fit             = false;
       std::string              data_file;
+      std::string              restart;
       int                      threads   = 1;
       unsigned long            max_steps = 0;
       bool quiet = false, check = false, help = false, version = false,
@@ -166,6 +232,7 @@ namespace cello
                                               "--quiet",
                                               "--threads",
                                               "--max-steps",
+                                              "--restart",
                                               "--check",
                                               "--print-parameters",
                                               "--print-output-directory",
@@ -216,6 +283,8 @@ namespace cello
                                   ": expected a whole number of at least 1");
               o.max_steps = static_cast<unsigned long> (n);
             }
+          else if (is ("--restart"))
+            o.restart = value_of ("--restart");
           else if (arg == "--check")
             o.check = true;
           else if (arg == "--print-output-directory")
@@ -322,14 +391,46 @@ namespace cello
           print_parameters (Scene::full_schema (), nullptr, format, out);
           return exit_success;
         }
-      if (o.prm_file.empty ())
+      if (!o.restart.empty () && !o.prm_file.empty ())
+        throw InputError ("--restart takes no scene file ('" + o.prm_file +
+                          "'): the checkpoint names its own");
+      if (o.prm_file.empty () && o.restart.empty ())
         throw InputError (std::string ("no scene given\n") + usage_text);
 
       if (o.fit)
         return run_fit (o, out, err);
 
+      // A restart: the scene the checkpoint was written by, its --set
+      // list and then the new one, which may change what can change
+      // mid-run only.
       std::vector<std::string> notes;
-      Scene scene = Scene::load (o.prm_file, o.overrides, notes);
+      StateArchive             checkpoint;
+      std::string              restart_directory;
+      std::string              prm_file  = o.prm_file;
+      std::vector<std::string> overrides = o.overrides;
+      if (!o.restart.empty ())
+        {
+          CheckpointHeader header;
+          checkpoint = read_checkpoint_file (o.restart, header);
+          if (header.version != version_string ())
+            throw InputError (o.restart + ": written by cello " +
+                              header.version + "; this is cello " +
+                              version_string () +
+                              " (continue it with the version that wrote it)");
+          prm_file = checkpoint.get_text ("scene/parameter file");
+          overrides.clear ();
+          std::istringstream saved (checkpoint.get_text ("scene/overrides"));
+          for (std::string line; std::getline (saved, line);)
+            if (!line.empty ())
+              overrides.push_back (line);
+          overrides.insert (overrides.end (),
+                            o.overrides.begin (),
+                            o.overrides.end ());
+          restart_directory = checkpoint.get_text ("scene/output directory");
+        }
+      Scene scene = Scene::load (prm_file, overrides, notes);
+      if (!o.restart.empty ())
+        check_restart_parameters (o.restart, checkpoint, scene);
       for (const auto &note : notes)
         err << "cello: note: " << note << "\n";
       if (o.print_directory)
@@ -345,21 +446,24 @@ namespace cello
           if (!o.quiet)
             out << "cello: " << o.prm_file << ": scene '" << scene.settings.name
                 << "' is valid (" << scene.population.n_cells () << " cells, "
-                << scene.population.n_nodes () << " nodes; "
-                << estimate_line (scene) << ")\n";
+                << scene.population.n_nodes () << " nodes, "
+                << scene.settings.n_steps << " steps; " << estimate_line (scene)
+                << ")\n";
           return exit_success;
         }
 
       RunOptions run_options;
-      run_options.output_directory = o.output;
-      run_options.max_steps        = o.max_steps;
+      run_options.output_directory =
+        o.output.empty () ? restart_directory : o.output;
+      run_options.restart   = o.restart.empty () ? nullptr : &checkpoint;
+      run_options.max_steps = o.max_steps;
       run_options.show_progress =
         !o.quiet && isatty (STDOUT_FILENO) && is_output_rank ();
       if (!o.quiet && is_lead_process ())
         out << "cello: scene '" << scene.settings.name
             << "': " << estimate_line (scene) << "\n";
-      Simulator  simulator (scene, run_options);
-      const auto start = std::chrono::steady_clock::now ();
+      Simulator            simulator (scene, run_options);
+      const auto           start    = std::chrono::steady_clock::now ();
       const RunStatus      status   = simulator.run ();
       const SceneSettings &settings = scene.settings;
       if (status.kind == RunStatus::interrupted)

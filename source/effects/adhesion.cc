@@ -298,6 +298,82 @@ namespace cello
                         links.empty () ? 0.0 : tension / links.size ());
       }
 
+      // The links, one row each: cells, facets, pair count and the
+      // twelve linked nodes (integers); stiffness and birth time (reals).
+      void
+      save_state (const std::string &prefix, StateArchive &a) const override
+      {
+        std::vector<std::uint64_t> nodes;
+        std::vector<double>        values;
+        for (const Link &link : links)
+          {
+            nodes.insert (
+              nodes.end (),
+              {link.a, link.b, link.facet_a, link.facet_b, link.n_pairs});
+            for (const auto &pair : link.pairs)
+              nodes.insert (nodes.end (), {pair[0], pair[1]});
+            values.insert (values.end (), {link.k, link.born});
+          }
+        a.put (prefix + "links/nodes", std::move (nodes));
+        a.put (prefix + "links/stiffness and birth", std::move (values));
+        a.put (prefix + "counts",
+               std::vector<std::uint64_t>{made,
+                                          broken_by[0],
+                                          broken_by[1],
+                                          broken_by[2],
+                                          re_anchored});
+        a.put (prefix + "lifetimes and last time",
+               std::vector<double>{lifetimes, last_time});
+      }
+
+      void
+      load_state (const std::string  &prefix,
+                  const StateArchive &a,
+                  Population         &p) override
+      {
+        const auto &nodes  = a.get_integers (prefix + "links/nodes");
+        const auto &values = a.get_reals (prefix + "links/stiffness and birth");
+        const std::size_t n = values.size () / 2;
+        if (nodes.size () != 17 * n)
+          throw RunError ("checkpoint entry '" + prefix +
+                          "links/nodes' does not match its links");
+        links.assign (n, Link{});
+        for (std::size_t l = 0; l < n; ++l)
+          {
+            const std::uint64_t *row  = nodes.data () + 17 * l;
+            Link                &link = links[l];
+            link.a                    = unsigned (row[0]);
+            link.b                    = unsigned (row[1]);
+            link.facet_a              = unsigned (row[2]);
+            link.facet_b              = unsigned (row[3]);
+            link.n_pairs              = unsigned (row[4]);
+            for (int q = 0; q < 6; ++q)
+              {
+                link.pairs[q][0] = unsigned (row[5 + 2 * q]);
+                link.pairs[q][1] = unsigned (row[6 + 2 * q]);
+              }
+            link.k    = values[2 * l];
+            link.born = values[2 * l + 1];
+            if (link.a >= p.n_cells () || link.b >= p.n_cells () ||
+                link.n_pairs > 6)
+              throw RunError ("checkpoint entry '" + prefix +
+                              "links/nodes' names cells this scene has not");
+          }
+        const auto &counts = a.get_integers (prefix + "counts");
+        const auto &times  = a.get_reals (prefix + "lifetimes and last time");
+        if (counts.size () != 5 || times.size () != 2)
+          throw RunError ("checkpoint entries of '" + prefix +
+                          "' are malformed");
+        made         = counts[0];
+        broken_by[0] = counts[1];
+        broken_by[1] = counts[2];
+        broken_by[2] = counts[3];
+        re_anchored  = counts[4];
+        lifetimes    = times[0];
+        last_time    = times[1];
+        update_aggregates (p);
+      }
+
     private:
       // The types a name of the table stands for: the types of the group
       // it names (Cells/Type groups), else the type itself.

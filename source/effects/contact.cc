@@ -142,6 +142,22 @@ namespace cello
         o.emplace_back ("contact_distance", delta);
       }
 
+      void
+      save_state (const std::string &prefix, StateArchive &a) const override
+      {
+        a.put_scalar (prefix + "max penetration", penetration);
+        a.put_scalar (prefix + "largest node step", largest_step);
+      }
+
+      void
+      load_state (const std::string  &prefix,
+                  const StateArchive &a,
+                  Population &) override
+      {
+        penetration  = a.get_scalar (prefix + "max penetration");
+        largest_step = a.get_scalar (prefix + "largest node step");
+      }
+
     private:
       // Per cell in a pair this step: a bounding sphere, and per facet its
       // centroid and the radius of the sphere about it that holds the facet.

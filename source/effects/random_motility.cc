@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <random>
+#include <sstream>
 
 namespace cello
 {
@@ -98,6 +99,33 @@ namespace cello
       report (const Population &, Observables &o) const override
       {
         o.emplace_back ("motility_direction_changes", double (changes));
+      }
+
+      void
+      save_state (const std::string &prefix, StateArchive &a) const override
+      {
+        std::ostringstream streams;
+        for (const auto &g : generators)
+          streams << g << '\n';
+        a.put (prefix + "generators", streams.str ());
+        a.put (prefix + "direction", direction);
+        a.put (prefix + "remaining", remaining);
+        a.put_count (prefix + "changes", changes);
+      }
+
+      void
+      load_state (const std::string  &prefix,
+                  const StateArchive &a,
+                  Population         &p) override
+      {
+        std::istringstream streams (a.get_text (prefix + "generators"));
+        for (auto &g : generators)
+          if (!(streams >> g))
+            throw RunError ("checkpoint entry '" + prefix +
+                            "generators' holds fewer generators than cells");
+        direction = a.get_vectors (prefix + "direction", p.n_cells ());
+        remaining = a.get_reals (prefix + "remaining");
+        changes   = a.get_count (prefix + "changes");
       }
 
     private:

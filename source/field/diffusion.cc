@@ -610,15 +610,15 @@ namespace cello
 
       // The state: time, step count, last dt and, per locally owned cell
       // (by its CellId, which does not depend on the partition), the DoF
-      // values of the solution and of the previous one (BDF2). One file
-      // per rank, PREFIX.field.RANK, and PREFIX.field with the scalars and
-      // the number of rank files; load() reads every rank file, so the
-      // number of ranks may change between save and load.
-      void
-      save (const std::string &prefix) const override
+      // values of the solution and of the previous one (BDF2), as text
+      // with 17 digits (which reads back to the same doubles). save()
+      // writes one file per rank, PREFIX.field.RANK, and PREFIX.field with
+      // the scalars and the number of rank files; a checkpoint holds the
+      // same texts, gathered on rank 0. Loading reads every rank's part,
+      // so the number of ranks may change between save and load.
+      std::string
+      owned_cells_text () const
       {
-        const unsigned int rank =
-          Utilities::MPI::this_mpi_process (communicator);
         const unsigned int         n = fe->dofs_per_cell;
         std::vector<double>        u (n), v (n);
         PETScWrappers::MPI::Vector previous_ghosted (owned,
@@ -637,46 +637,103 @@ namespace cello
                 cells << ' ' << u[k] << ' ' << v[k];
               cells << '\n';
             }
+        return cells.str ();
+      }
+
+      std::string
+      meta_text () const
+      {
+        std::ostringstream meta;
+        meta.precision (17);
+        meta << "cello diffusion field state\n"
+             << Utilities::MPI::n_mpi_processes (communicator) << ' '
+             << fe->dofs_per_cell << ' ' << dof_handler->n_dofs () << ' '
+             << current_time << ' ' << steps << ' ' << previous_dt << ' '
+             << iterations << ' ' << total_iterations << ' ' << outside << ' '
+             << step_start << '\n';
+        return meta.str ();
+      }
+
+      void
+      save (const std::string &prefix) const override
+      {
+        const unsigned int rank =
+          Utilities::MPI::this_mpi_process (communicator);
         write_file_atomically (prefix + ".field." + std::to_string (rank),
-                               cells.str ());
+                               owned_cells_text ());
         if (rank == 0)
-          {
-            std::ostringstream meta;
-            meta.precision (17);
-            meta << "cello diffusion field state\n"
-                 << Utilities::MPI::n_mpi_processes (communicator) << ' '
-                 << fe->dofs_per_cell << ' ' << dof_handler->n_dofs () << ' '
-                 << current_time << ' ' << steps << ' ' << previous_dt << '\n';
-            write_file_atomically (prefix + ".field", meta.str ());
-          }
+          write_file_atomically (prefix + ".field", meta_text ());
       }
 
       void
       load (const std::string &prefix) override
       {
-        std::ifstream meta (prefix + ".field");
-        std::string   title;
-        std::getline (meta, title);
+        std::ifstream     meta_file (prefix + ".field");
+        std::stringstream meta;
+        meta << meta_file.rdbuf ();
+        load_texts (prefix + ".field", meta.str (), [&] (const unsigned int f) {
+          std::ifstream in (prefix + ".field." + std::to_string (f));
+          if (!in)
+            throw InputError ("cannot read " + prefix + ".field." +
+                              std::to_string (f));
+          std::stringstream text;
+          text << in.rdbuf ();
+          return text.str ();
+        });
+      }
+
+      void
+      save_state (StateArchive &archive) const override
+      {
+        const auto texts =
+          Utilities::MPI::gather (communicator, owned_cells_text (), 0);
+        if (Utilities::MPI::this_mpi_process (communicator) != 0)
+          return;
+        archive.put ("field/state", meta_text ());
+        for (std::size_t r = 0; r < texts.size (); ++r)
+          archive.put ("field/cells of rank " + std::to_string (r), texts[r]);
+      }
+
+      void
+      load_state (const StateArchive &archive) override
+      {
+        load_texts ("the checkpoint's field/state",
+                    archive.get_text ("field/state"),
+                    [&] (const unsigned int f) {
+                      return archive.get_text ("field/cells of rank " +
+                                               std::to_string (f));
+                    });
+      }
+
+      // @p part(f): the cells' text of saved rank f.
+      template <typename Part>
+      void
+      load_texts (const std::string &where,
+                  const std::string &meta_text,
+                  const Part        &part)
+      {
+        std::istringstream      meta (meta_text);
+        std::string             title;
         unsigned int            files = 0, per_cell = 0;
         types::global_dof_index n_dofs = 0;
+        std::getline (meta, title);
         if (!(meta >> files >> per_cell >> n_dofs >> current_time >> steps >>
               previous_dt) ||
             title != "cello diffusion field state")
-          throw InputError (prefix + ".field: not a saved diffusion field");
+          throw InputError (where + ": not a saved diffusion field");
+        // The solver's counts and the points outside the domain, for the
+        // observables (not in the state of versions before checkpoints).
+        meta >> iterations >> total_iterations >> outside >> step_start;
         if (per_cell != fe->dofs_per_cell || n_dofs != dof_handler->n_dofs ())
-          throw InputError (prefix + ".field: saved with " +
-                            std::to_string (n_dofs) +
+          throw InputError (where + ": saved with " + std::to_string (n_dofs) +
                             " DoFs; this scene's field has " +
                             std::to_string (dof_handler->n_dofs ()) +
                             " (load it into the scene that saved it)");
         std::unordered_map<std::string, std::vector<double>> saved;
         for (unsigned int f = 0; f < files; ++f)
           {
-            std::ifstream in (prefix + ".field." + std::to_string (f));
-            if (!in)
-              throw InputError ("cannot read " + prefix + ".field." +
-                                std::to_string (f));
-            std::string id;
+            std::istringstream in (part (f));
+            std::string        id;
             while (in >> id)
               {
                 std::vector<double> values (2 * per_cell);
@@ -691,7 +748,7 @@ namespace cello
             {
               const auto it = saved.find (cell->id ().to_string ());
               if (it == saved.end ())
-                throw InputError (prefix + ": no state for cell " +
+                throw InputError (where + ": no state for cell " +
                                   cell->id ().to_string () +
                                   " (saved from another mesh)");
               cell->get_dof_indices (cell_dofs);
@@ -736,8 +793,8 @@ namespace cello
             std::ifstream     in (directory + "/" + record);
             std::stringstream text;
             text << in.rdbuf ();
-            std::string  pvtu = text.str ();
-            const auto   at   = pvtu.find ("Scalars=\"scalars\"");
+            std::string pvtu = text.str ();
+            const auto  at   = pvtu.find ("Scalars=\"scalars\"");
             if (at != std::string::npos)
               {
                 pvtu.replace (at, 17, "Scalars=\"c\"");

@@ -51,16 +51,16 @@ namespace cello
             out << "</DataArray>\n";
             return;
           }
-        out << " format=\"appended\" offset=\"" << appended.size ()
-            << "\"/>\n";
-        const auto *data = reinterpret_cast<const unsigned char *> (values.data ());
+        out << " format=\"appended\" offset=\"" << appended.size () << "\"/>\n";
+        const auto *data =
+          reinterpret_cast<const unsigned char *> (values.data ());
         const std::size_t size = values.size () * sizeof (T);
         if (encoding == VtkEncoding::compressed)
           compress (data, size);
         else
           {
             const uint64_t header = size;
-            const auto    *h      = reinterpret_cast<const unsigned char *> (&header);
+            const auto *h = reinterpret_cast<const unsigned char *> (&header);
             appended.insert (appended.end (), h, h + 8);
             appended.insert (appended.end (), data, data + size);
           }
@@ -85,9 +85,9 @@ namespace cello
       void
       compress (const unsigned char *data, const std::size_t size)
       {
-        constexpr std::size_t block = 1 << 16;
-        const std::size_t     n     = (size + block - 1) / block;
-        std::vector<uint64_t> header{n, block, size % block};
+        constexpr std::size_t      block = 1 << 16;
+        const std::size_t          n     = (size + block - 1) / block;
+        std::vector<uint64_t>      header{n, block, size % block};
         std::vector<unsigned char> blocks;
         for (std::size_t b = 0; b < n; ++b)
           {
@@ -104,7 +104,8 @@ namespace cello
             blocks.resize (at + bound);
             header.push_back (bound);
           }
-        const auto *h = reinterpret_cast<const unsigned char *> (header.data ());
+        const auto *h =
+          reinterpret_cast<const unsigned char *> (header.data ());
         appended.insert (appended.end (), h, h + header.size () * 8);
         appended.insert (appended.end (), blocks.begin (), blocks.end ());
       }

@@ -249,6 +249,38 @@ namespace cello
                       "",
                       "Write cell surfaces (and the field) as VTK for "
                       "ParaView at every output time.");
+      output.declare ("Format",
+                      "vtk",
+                      Pattern::selection ({"vtk", "hdf5", "both"}),
+                      "",
+                      "Where the cells' frames go when Output/VTK is true: "
+                      "'vtk', a .vtp per frame listed in cells.pvd; "
+                      "'hdf5', one cells.h5 for all frames (topology "
+                      "written once) indexed by cells.xdmf, for large "
+                      "populations; 'both'. The field is written as VTK.");
+      output.declare ("Checkpoint interval",
+                      "0",
+                      Pattern::real (0),
+                      "s",
+                      "Simulated time between checkpoints "
+                      "(checkpoints/checkpoint_STEP.h5, HDF5: everything "
+                      "the run needs to go on; cello --restart FILE "
+                      "continues it bit for bit); a whole multiple of "
+                      "Scene/Time step. 0: none by simulated time.");
+      output.declare ("Checkpoint wall interval",
+                      "0",
+                      Pattern::real (0),
+                      "min",
+                      "Minutes of wall time between checkpoints (at the "
+                      "first step boundary after each); 0: none by wall "
+                      "time. A SIGINT or SIGTERM also writes one when "
+                      "either interval is set.");
+      output.declare ("Checkpoints kept",
+                      "2",
+                      Pattern::integer (1, 1000000),
+                      "",
+                      "How many of the newest checkpoints stay; older ones "
+                      "are removed as new ones are written.");
       output.declare ("VTK encoding",
                       "compressed",
                       Pattern::selection ({"compressed", "binary", "ascii"}),
@@ -462,8 +494,8 @@ namespace cello
                    std::vector<std::string> &notes)
     {
       SceneSettings s;
-      const auto    scene  = values.section ("Scene");
-      s.name               = scene.get ("Name");
+      const auto    scene = values.section ("Scene");
+      s.name              = scene.get ("Name");
       if (s.name.empty ())
         {
           // A scene without a Name writes where its file says, not into
@@ -521,6 +553,34 @@ namespace cello
         values.get_integer ("Constraints/Maximum iterations"));
       s.output_directory = values.get ("Output/Directory");
       s.write_vtk        = values.get_bool ("Output/VTK");
+      s.checkpoint_wall_minutes =
+        values.get_double ("Output/Checkpoint wall interval");
+      s.checkpoints_kept = static_cast<unsigned int> (
+        values.get_integer ("Output/Checkpoints kept"));
+      {
+        const double interval =
+          values.get_double ("Output/Checkpoint interval");
+        const double every = interval / s.time_step;
+        if (interval > 0 && s.time_step > 0 &&
+            (every < 1 - 1e-9 ||
+             std::abs (every - std::round (every)) > 1e-9 * every))
+          values.fail (
+            "Output/Checkpoint interval",
+            "is not a whole multiple of Scene/Time step = " +
+              short_number (s.time_step) +
+              " s (checkpoints come at the end of steps); the "
+              "nearest are " +
+              short_number (std::max (1.0, std::floor (every)) * s.time_step) +
+              " and " +
+              short_number (std::max (1.0, std::ceil (every)) * s.time_step) +
+              " s");
+        s.checkpoint_every = interval > 0 && s.time_step > 0
+                               ? static_cast<unsigned long> (std::round (every))
+                               : 0;
+      }
+      const std::string format   = values.get ("Output/Format");
+      s.cells_vtk                = format != "hdf5";
+      s.cells_hdf5               = format != "vtk";
       const std::string encoding = values.get ("Output/VTK encoding");
       s.vtk_encoding             = encoding == "ascii"    ? VtkEncoding::ascii
                                    : encoding == "binary" ? VtkEncoding::binary
@@ -614,6 +674,14 @@ namespace cello
       e.samples_bytes =
         4 * samples * samples * ResourceEstimate::bytes_per_sample;
       e.node_steps = e.nodes * double (s.n_steps);
+      // A quasi-static step is a relaxation of up to Maximum iterations,
+      // each a node-step of every node: its bound, not a guess.
+      if (s.integrator_name == "static")
+        {
+          e.node_steps *=
+            double (scene.values.get_integer ("Static/Maximum iterations"));
+          e.node_steps_bound = true;
+        }
       const double field_steps =
         e.field_dofs > 0
           ? std::ceil (double (s.n_steps) / s.cell_steps_per_field_step)
@@ -710,7 +778,8 @@ namespace cello
       chosen_plugins<Field> (assignments, "Field/Type", "none", false);
 
     Scene scene;
-    scene.prm_file = prm_file;
+    scene.prm_file  = prm_file;
+    scene.overrides = overrides;
     declare_core (scene.schema);
     for (const auto &name : effect_names)
       declare_plugin<Effect> (scene.schema, name);

@@ -60,7 +60,12 @@ namespace cello
       if (mpi_running ())
         MPI_Comm_size (MPI_COMM_WORLD, &size);
       if (size > 1)
-        MPI_Allreduce (MPI_IN_PLACE, &signal, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        MPI_Allreduce (MPI_IN_PLACE,
+                       &signal,
+                       1,
+                       MPI_INT,
+                       MPI_MAX,
+                       MPI_COMM_WORLD);
       return signal;
     }
   } // namespace
@@ -101,6 +106,7 @@ namespace cello
     , guard (scene.population)
     , sorting (scene.values.section ("Sorting"))
   {
+    restart = options.restart;
     for (const auto &effect : scene.effects)
       force_parts.push_back (timings.part ("forces/" + effect->name));
     if (sorting.enabled ())
@@ -709,6 +715,8 @@ namespace cello
         fs::remove (entry.path (), error);
     fs::remove_all (fs::path (directory) / "failure", error);
     for (const char *stale : {"cells.pvd",
+                              "cells.h5",
+                              "cells.xdmf",
                               "field.pvd",
                               "summary.json",
                               "field_samples.csv",
@@ -719,8 +727,10 @@ namespace cello
     print_parameters (scene.schema, &scene.values, ParameterFormat::prm, prm);
     write_file_atomically (directory + "/parameters.prm", prm.str ());
     statistics.open (directory + "/statistics.csv");
-    if (scene.settings.write_vtk)
+    if (scene.settings.write_vtk && scene.settings.cells_vtk)
       cells_series.open (directory + "/cells.pvd");
+    if (scene.settings.write_vtk && scene.settings.cells_hdf5)
+      trajectory.open (directory, scene.population);
     mpi_barrier ();
   }
 
@@ -747,17 +757,22 @@ namespace cello
         std::ostringstream name;
         name << "vtk/cells_" << std::setw (5) << std::setfill ('0') << n_outputs
              << ".vtp";
-        if (lead)
-          write_cells_vtp (scene.population,
-                           directory + "/" + name.str (),
-                           scene.settings.vtk_encoding);
-        cells_series.add (time, name.str ());
+        if (scene.settings.cells_vtk)
+          {
+            if (lead)
+              write_cells_vtp (scene.population,
+                               directory + "/" + name.str (),
+                               scene.settings.vtk_encoding);
+            cells_series.add (time, name.str ());
+          }
+        if (scene.settings.cells_hdf5 && lead)
+          trajectory.write_frame (scene.population, time, n_outputs);
 
         const std::string field_file =
           scene.field->write_output (directory + "/vtk", n_outputs, time);
         if (!field_file.empty ())
           {
-            if (lead && field_series.entries ().empty ())
+            if (lead && !field_series.opened ())
               field_series.open (directory + "/field.pvd");
             field_series.add (time, "vtk/" + field_file);
           }
@@ -845,7 +860,7 @@ namespace cello
   {
     const auto           start = Timings::Clock::now ();
     const SceneSettings &s     = scene.settings;
-    if (write_files)
+    if (write_files && restart == nullptr)
       {
         ScopedTimer timer (timings, output_part);
         prepare_output_directory ();
@@ -858,18 +873,37 @@ namespace cello
     const unsigned long n_steps = s.n_steps;
     const unsigned long limit =
       max_steps > 0 ? std::min (max_steps, n_steps) : n_steps;
-    double time = 0;
-    sample_field ();
-    guard.remember (scene.population, 0, 0);
-    write_output (0, 0);
+    double        time  = 0;
+    unsigned long first = 1;
+    if (restart != nullptr)
+      {
+        // Continue from the checkpoint's step: its state, its sample of
+        // the field, the output files cut back to its time.
+        unsigned long done = 0;
+        restore_state (*restart, time, done);
+        if (write_files)
+          {
+            ScopedTimer timer (timings, output_part);
+            prepare_restart_directory (time, done);
+          }
+        guard.remember (scene.population, done, time);
+        first = done + 1;
+      }
+    else
+      {
+        sample_field ();
+        guard.remember (scene.population, 0, 0);
+        write_output (0, 0);
+      }
+    last_checkpoint_wall = Timings::Clock::now ();
 
     ProgressLine               progress (show_progress, s.end_time);
     const InterruptionHandlers handlers;
-    unsigned long              step        = 0;
+    unsigned long              step        = first - 1;
     int                        interrupted = 0;
     try
       {
-        for (step = 1; step <= limit; ++step)
+        for (step = first; step <= limit; ++step)
           {
             StepContext context;
             context.time  = time;
@@ -903,6 +937,10 @@ namespace cello
             const bool last = (step == limit) || interrupted != 0;
             if (last || (s.output_every > 0 && step % s.output_every == 0))
               write_output (time, step);
+            // A checkpoint after the frame, so that it counts it; also
+            // on an interruption, to go on from there.
+            if (checkpoint_due (step) || (interrupted != 0 && write_files))
+              write_checkpoint (time, step);
             progress.update (time);
             if (interrupted != 0)
               break;
@@ -912,19 +950,39 @@ namespace cello
       {
         // Whatever stopped the step (a guard, a constraint, a contact),
         // the state that last passed the guard goes to failure/.
+        // The first failure is the message; when the disk is full the
+        // dump and the summary may fail too, and say so after it.
         std::string message = e.what ();
         if (write_files)
-          message += "; the last good state (step " +
-                     std::to_string (guard.good_step) + ") is in " +
-                     write_failure_dump ();
+          {
+            try
+              {
+                message += "; the last good state (step " +
+                           std::to_string (guard.good_step) + ") is in " +
+                           write_failure_dump ();
+              }
+            catch (const RunError &dump_error)
+              {
+                message += "; the failure dump could not be written either (" +
+                           std::string (dump_error.what ()) + ")";
+              }
+          }
         progress.finish ();
-        write_summary ("failed",
-                       message,
-                       step,
-                       time,
-                       std::chrono::duration<double> (Timings::Clock::now () -
-                                                      start)
-                         .count ());
+        try
+          {
+            write_summary ("failed",
+                           message,
+                           step,
+                           time,
+                           std::chrono::duration<double> (
+                             Timings::Clock::now () - start)
+                             .count ());
+          }
+        catch (const RunError &summary_error)
+          {
+            message += "; summary.json could not be written (" +
+                       std::string (summary_error.what ()) + ")";
+          }
         throw RunError (message);
       }
     progress.finish ();

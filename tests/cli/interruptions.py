@@ -2,10 +2,11 @@
 """Interrupted runs say so and leave whole files (issue: long runs).
 
 1. SIGINT and SIGTERM: the run stops at the next step boundary, writes
-   that step's frame, records status "interrupted" in summary.json (with
-   the signal and the step), exits with status 4, and leaves no .tmp file;
-   statistics.csv has one row per .pvd entry, the last at the summary's
-   simulated time, and every frame parses.
+   that step's frame and a checkpoint, records status "interrupted" in
+   summary.json (with the signal and the step), exits with status 4, and
+   leaves no .tmp file; statistics.csv has one row per .pvd entry, the
+   last at the summary's simulated time, and every frame parses; the
+   checkpoint continues the run (cello --restart).
 2. SIGKILL mid-run leaves every earlier frame whole; a new run in the same
    directory removes the killed run's .tmp files and frames.
 3. A stale failure/ of an earlier failed run does not survive a later
@@ -100,8 +101,26 @@ for name, number in (("SIGINT", signal.SIGINT), ("SIGTERM", signal.SIGTERM)):
     check(int(float(rows[-1]["step"])) == summary["steps"],
           f"{name}: last row at step {rows[-1]['step']}, summary {summary['steps']}")
     check(not temporaries(directory), f"{name}: left {temporaries(directory)}")
+    # The checkpoint written at the interruption continues the run (here
+    # for 100 more steps: a restart may change the end time).
+    saved = sorted(os.listdir(os.path.join(directory, "checkpoints"))) \
+        if os.path.isdir(os.path.join(directory, "checkpoints")) else []
+    if check(len(saved) == 1, f"{name}: checkpoints {saved}, expected the interruption's"):
+        end = summary["simulated time"] + 100 * 1e-6
+        result = subprocess.run([args.cello, "--quiet", "--restart",
+                                 os.path.join(directory, "checkpoints", saved[0]),
+                                 "--set", f"Scene/End time={end!r}"],
+                                capture_output=True, text=True)
+        after = json.load(open(os.path.join(directory, "summary.json")))
+        check(result.returncode == 0 and after["status"] == "completed" and
+              after["steps"] == summary["steps"] + 100,
+              f"{name}: the restart from {saved[0]} ended with {result.returncode}, "
+              f"{after['status']} after {after['steps']} steps: {result.stderr.strip()}")
+        rows, series = frames_whole(directory, name + " restarted")
+        check(len(rows) == len(series), f"{name} restarted: {len(rows)} rows for {len(series)} frames")
     print(f"{name}: stopped at step {summary['steps']} (t = {summary['simulated time']} s), "
-          f"{len(series)} frames, status {summary['status']}, exit {process.returncode}")
+          f"{len(series)} frames, status {summary['status']}, exit {process.returncode}; "
+          f"restarted from its checkpoint to step {summary['steps'] + 100}")
 
 # SIGKILL at several moments: every frame the .pvd lists is whole; a new
 # run in the same directory starts clean.

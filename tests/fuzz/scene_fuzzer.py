@@ -54,6 +54,9 @@ parser.add_argument("--seed", type=int, default=1)
 parser.add_argument("--steps", type=int, default=20)
 parser.add_argument("--time-limit", type=float, default=180)
 parser.add_argument("--rss-limit", type=float, default=3.0, help="GB")
+parser.add_argument("--run-budget", type=float, default=600,
+                    help="s: a scene whose size allows a longer run (its "
+                    "time limit) is checked (--check) but not run")
 parser.add_argument("--workers", type=int, default=2)
 parser.add_argument("--report")
 args = parser.parse_args()
@@ -264,16 +267,21 @@ def expected_steps(directory):
 
 def run_time_limit(check_output):
     """The wall-time limit of a run: --time-limit, plus what the scene's
-    size can legitimately cost in --steps steps (from the nodes and field
-    DoFs --check reports, at generous rates: 1e5 node-steps/s, 2e4
-    DoF-steps/s (a Jacobi-CG solve on a million DoFs takes hundreds of
-    iterations a step) and the field's set-up at 2e4 DoFs/s). A hang is a
-    run far slower than its size, not a large run."""
-    nodes = re.search(r"(\d+) nodes;", check_output)
+    size can legitimately cost in --steps steps (from the node-steps per
+    step and field DoFs --check reports, at generous rates: 1e5
+    node-steps/s, 2e4 DoF-steps/s (a Jacobi-CG solve on a million DoFs
+    takes hundreds of iterations a step) and the field's set-up at 2e4
+    DoFs/s). A hang is a run far slower than its size, not a large run.
+    A quasi-static scene's node-steps are a bound (Static/Maximum
+    iterations per load step)."""
+    nodes = re.search(r"(\d+) nodes, (\d+) steps;", check_output)
+    work = re.search(r"(?:up to )?([0-9.e+]+) node-steps", check_output)
     dofs = re.search(r"\(([0-9.e+]+) DoFs\)", check_output)
-    nodes = float(nodes.group(1)) if nodes else 0.0
+    n_nodes = float(nodes.group(1)) if nodes else 0.0
+    n_steps = float(nodes.group(2)) if nodes else 0.0
+    per_step = float(work.group(1)) / n_steps if work and n_steps > 0 else n_nodes
     dofs = float(dofs.group(1)) if dofs else 0.0
-    return args.time_limit + args.steps * (nodes / 1e5 + dofs / 2e4) + dofs / 2e4
+    return args.time_limit + args.steps * (per_step / 1e5 + dofs / 2e4) + dofs / 2e4
 
 
 def one(index, prm, sets):
@@ -293,8 +301,15 @@ def one(index, prm, sets):
     out = os.path.join(args.output, f"run-{index:05d}")
     command = [args.cello, prm, "--quiet", "--output", out, "--max-steps",
                str(args.steps), "--set", "Output/VTK=false", "--set", "Output/Postprocess="] + common
-    status, _, err, seconds, peak, stopped = run(command, run_time_limit(check_out),
-                                                 limit_bytes)
+    limit = run_time_limit(check_out)
+    if limit > args.run_budget:
+        # Accepted and estimated, but larger than the fuzzer can afford
+        # to run (a quasi-static scene of 400,000 nodes may relax for
+        # days): counted, not run.
+        result["status"] = "beyond the run budget"
+        result["problems"] = problems
+        return result
+    status, _, err, seconds, peak, stopped = run(command, limit, limit_bytes)
     result.update({"run status": status, "seconds": seconds + result["seconds"],
                    "peak": max(peak, result["peak"])})
     problems = judge(name, command, status, err, stopped, "run")
@@ -335,6 +350,7 @@ problems = [p for r in results for p in r["problems"]]
 outcomes = {}
 for r in results:
     key = ("refused" if r["check status"] == 1 else
+           "not run: beyond the run budget" if r.get("status") == "beyond the run budget" else
            f"run: {r.get('status', 'exit ' + str(r.get('run status')))}")
     outcomes[key] = outcomes.get(key, 0) + 1
 longest = max(results, key=lambda r: r["seconds"])

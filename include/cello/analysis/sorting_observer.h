@@ -11,6 +11,7 @@
 
 #include <cello/base/parameter_schema.h>
 #include <cello/base/parameter_values.h>
+#include <cello/base/state_archive.h>
 #include <cello/cells/contact_graph.h>
 #include <cello/cells/population.h>
 
@@ -57,6 +58,13 @@ namespace cello
     {
       return edges;
     }
+
+    /// What the next measurement compares with (the previous output's
+    /// contacts, centroids and time, and its observables), for checkpoints.
+    void
+    save_state (const std::string &prefix, StateArchive &archive) const;
+    void
+    load_state (const std::string &prefix, const StateArchive &archive);
 
   private:
     bool         on;

@@ -7,6 +7,7 @@
 #define CELLO_EFFECTS_INTERFACE_H
 
 #include <cello/base/plugin_registry.h>
+#include <cello/base/state_archive.h>
 #include <cello/cells/population.h>
 
 #include <string>
@@ -123,6 +124,21 @@ namespace cello
     /// Adds scalar observables (statistics.csv columns, summary.json).
     virtual void
     report (const Population &, Observables &) const
+    {}
+
+    /**
+     * What the effect carries from step to step beyond what initialize()
+     * rebuilds from the scene (links and their ages, random generators,
+     * directions and timers, running maxima and counts), under @p prefix
+     * ("effects/NAME/"), so that a restart from a checkpoint continues
+     * bit for bit. Effects whose state is all rebuilt write nothing.
+     * load_state() is called after initialize().
+     */
+    virtual void
+    save_state (const std::string &, StateArchive &) const
+    {}
+    virtual void
+    load_state (const std::string &, const StateArchive &, Population &)
     {}
 
     /// The name the scene used; set by the factory.

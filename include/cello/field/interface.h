@@ -6,6 +6,7 @@
 #define CELLO_FIELD_INTERFACE_H
 
 #include <cello/base/plugin_registry.h>
+#include <cello/base/state_archive.h>
 #include <cello/cells/population.h>
 #include <cello/geometry/vec.h>
 
@@ -124,6 +125,18 @@ namespace cello
     {}
     virtual void
     load (const std::string &)
+    {}
+
+    /**
+     * The same state in a checkpoint: save_state() is collective over the
+     * field's MPI ranks and fills @p archive on rank 0; load_state() is
+     * called on every rank with the whole archive.
+     */
+    virtual void
+    save_state (StateArchive &) const
+    {}
+    virtual void
+    load_state (const StateArchive &)
     {}
 
     /// Scalar observables for statistics.csv and summary.json.

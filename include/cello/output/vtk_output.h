@@ -55,10 +55,15 @@ namespace cello
     {
       return items;
     }
+    bool
+    opened () const
+    {
+      return is_open;
+    }
 
   private:
     void
-    rewrite () const;
+                                                rewrite () const;
     std::string                                 path;
     bool                                        is_open = false;
     std::vector<std::pair<double, std::string>> items;

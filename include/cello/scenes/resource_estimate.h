@@ -21,6 +21,9 @@ namespace cello
     double nodes            = 0;
     double field_dofs       = 0;
     double node_steps       = 0; ///< nodes × steps (sub-steps come on top)
+    /// node_steps is an upper bound (quasi-static: nodes × steps ×
+    /// Static/Maximum iterations), not the expected work.
+    bool   node_steps_bound = false;
     double field_dof_steps  = 0; ///< DoFs × field steps
 
     /// Heap per node of a population with the aggregation scene's effects

@@ -61,9 +61,16 @@ namespace cello
     double                   constraint_tolerance      = 0;
     unsigned int             constraint_iterations     = 0;
     std::string              output_directory;
-    bool                     write_vtk     = true;
-    VtkEncoding              vtk_encoding  = VtkEncoding::compressed;
-    unsigned int             field_samples = 0;
+    bool                     write_vtk    = true;
+    VtkEncoding              vtk_encoding = VtkEncoding::compressed;
+    /// Output/Format: the cells' frames as .vtp, and/or in cells.h5.
+    bool cells_vtk = true, cells_hdf5 = false;
+    /// Steps between checkpoints (0: none by simulated time), minutes of
+    /// wall time between them (0: none), and how many are kept.
+    unsigned long            checkpoint_every        = 0;
+    double                   checkpoint_wall_minutes = 0;
+    unsigned int             checkpoints_kept        = 2;
+    unsigned int             field_samples           = 0;
     std::vector<double>      field_sample_annulus{50, 400};
     std::vector<std::string> postprocess;
 
@@ -96,6 +103,7 @@ namespace cello
     stable_time_step () const;
 
     std::string                          prm_file;
+    std::vector<std::string>             overrides; ///< the --set list
     SceneSettings                        settings;
     SectionSpec                          schema; ///< this run's sections
     ParameterValues                      values;

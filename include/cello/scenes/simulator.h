@@ -10,6 +10,7 @@
 #include <cello/analysis/sorting_observer.h>
 #include <cello/base/timer.h>
 #include <cello/effects/interface.h>
+#include <cello/output/hdf5_trajectory.h>
 #include <cello/output/statistics_table.h>
 #include <cello/output/vtk_output.h>
 #include <cello/scenes/scene.h>
@@ -41,6 +42,8 @@ namespace cello
     /// > 0: stop after this many steps, with status "step limit" (a
     /// testing aid: cello --max-steps).
     unsigned long max_steps = 0;
+    /// A checkpoint's state to continue from (cello --restart), or null.
+    const StateArchive *restart = nullptr;
   };
 
 
@@ -137,6 +140,30 @@ namespace cello
     void
     advance_field (double start, double dt);
 
+    // Checkpoints (scenes/checkpointing.cc).
+    /// Everything the run needs to go on from the end of @p step
+    /// (collective over MPI ranks; complete on rank 0).
+    StateArchive
+    capture_state (double time, unsigned long step) const;
+    /// The inverse, on every rank, after the scene is built; returns the
+    /// step and time to continue from.
+    void
+    restore_state (const StateArchive &archive,
+                   double             &time,
+                   unsigned long      &step);
+    /// Writes DIR/checkpoints/checkpoint_STEP.h5 and keeps the newest
+    /// Output/Checkpoints kept of them.
+    void
+    write_checkpoint (double time, unsigned long step);
+    /// Whether a checkpoint is due after @p step (by simulated or wall
+    /// time, agreed over MPI ranks).
+    bool
+    checkpoint_due (unsigned long step);
+    /// The output directory of a restart: files after the checkpoint's
+    /// time cut off, the frames after it removed.
+    void
+    prepare_restart_directory (double time, unsigned long step);
+
     Scene                &scene;
     std::string           directory;
     bool                  show_progress;
@@ -158,6 +185,7 @@ namespace cello
     std::vector<std::size_t> force_parts;
     StatisticsTable          statistics;
     PvdSeries                cells_series;
+    Hdf5Trajectory           trajectory; ///< Output/Format = hdf5, both
     PvdSeries                field_series;
     unsigned int             n_outputs = 0;
     /// Passes over the constraints, and steps that had constraints.
@@ -172,7 +200,9 @@ namespace cello
     SortingObserver sorting;
     double          stability_limit = 0; ///< s; 0 until first computed
     unsigned long   substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
-    unsigned long   field_steps = 0; ///< field.advance() calls
+    unsigned long   field_steps            = 0; ///< field.advance() calls
+    const StateArchive            *restart = nullptr;
+    Timings::Clock::time_point     last_checkpoint_wall;
     static constexpr unsigned long maximum_substeps_allowed = 1000000;
   };
 } // namespace cello

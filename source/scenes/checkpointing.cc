@@ -1,0 +1,275 @@
+// Checkpoints of a run and its restart: the state that the scene does not
+// rebuild by itself (scenes/simulator.h), into one HDF5 file per
+// checkpoint (output/checkpoint_file.h), and back.
+#include <cello/base/parameter_handler.h>
+#include <cello/base/version.h>
+#include <cello/output/atomic_file.h>
+#include <cello/output/checkpoint_file.h>
+#include <cello/scenes/simulator.h>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace cello
+{
+  namespace
+  {
+    bool
+    several_ranks ()
+    {
+      int initialised = 0, finalised = 0, size = 1;
+      MPI_Initialized (&initialised);
+      MPI_Finalized (&finalised);
+      if (initialised && !finalised)
+        MPI_Comm_size (MPI_COMM_WORLD, &size);
+      return size > 1;
+    }
+
+    std::string
+    checkpoint_name (const unsigned long step)
+    {
+      std::ostringstream name;
+      name << "checkpoint_" << std::setw (12) << std::setfill ('0') << step
+           << ".h5";
+      return name.str ();
+    }
+
+    // The time-loop counters, in this order in run/counters.
+    constexpr unsigned int n_counters = 8;
+  } // namespace
+
+
+  StateArchive
+  Simulator::capture_state (const double time, const unsigned long step) const
+  {
+    StateArchive      a;
+    const Population &p = scene.population;
+    a.put_scalar ("run/time", time);
+    a.put_count ("run/step", step);
+    a.put_count ("run/outputs", n_outputs);
+    a.put ("run/counters",
+           std::vector<std::uint64_t>{n_cell_steps,
+                                      substeps_total,
+                                      substeps_largest,
+                                      relax_iterations,
+                                      relax_iterations_largest,
+                                      field_steps,
+                                      constraint_passes,
+                                      constrained_steps});
+    a.put_scalar ("run/stability limit", stability_limit);
+    a.put_count ("population/cells", p.n_cells ());
+    a.put_count ("population/nodes", p.n_nodes ());
+    a.put ("population/positions", p.positions);
+    a.put ("population/velocities", p.velocities);
+    a.put ("population/aggregate",
+           std::vector<double> (p.aggregate.begin (), p.aggregate.end ()));
+    // The field as the splitting last sampled it: mid-way through a field
+    // step the cells go on with that sample, not a fresh one.
+    a.put ("coupling/sampled values", field_sample.values);
+    a.put ("coupling/sampled gradients", field_sample.gradients);
+    for (const auto &effect : scene.effects)
+      effect->save_state ("effects/" + effect->name + "/", a);
+    if (sorting.enabled ())
+      sorting.save_state ("sorting/", a);
+    scene.field->save_state (a);
+    std::ostringstream parameters;
+    print_parameters (scene.schema,
+                      &scene.values,
+                      ParameterFormat::json,
+                      parameters);
+    a.put ("scene/parameters", parameters.str ());
+    a.put ("scene/parameter file",
+           std::filesystem::absolute (scene.prm_file).string ());
+    std::string overrides;
+    for (const auto &o : scene.overrides)
+      overrides += o + '\n';
+    a.put ("scene/overrides", overrides);
+    a.put ("scene/output directory",
+           std::filesystem::absolute (directory).string ());
+    return a;
+  }
+
+
+  void
+  Simulator::restore_state (const StateArchive &a,
+                            double             &time,
+                            unsigned long      &step)
+  {
+    Population &p = scene.population;
+    if (a.get_count ("population/cells") != p.n_cells () ||
+        a.get_count ("population/nodes") != p.n_nodes ())
+      throw InputError (
+        "the checkpoint holds " +
+        std::to_string (a.get_count ("population/cells")) + " cells of " +
+        std::to_string (a.get_count ("population/nodes")) +
+        " nodes; this scene has " + std::to_string (p.n_cells ()) + " of " +
+        std::to_string (p.n_nodes ()));
+    time                 = a.get_scalar ("run/time");
+    step                 = a.get_count ("run/step");
+    n_outputs            = unsigned (a.get_count ("run/outputs"));
+    const auto &counters = a.get_integers ("run/counters");
+    if (counters.size () != n_counters)
+      throw InputError ("the checkpoint's run/counters are not this "
+                        "version's");
+    n_cell_steps             = counters[0];
+    substeps_total           = counters[1];
+    substeps_largest         = counters[2];
+    relax_iterations         = counters[3];
+    relax_iterations_largest = counters[4];
+    field_steps              = counters[5];
+    constraint_passes        = counters[6];
+    constrained_steps        = counters[7];
+    stability_limit          = a.get_scalar ("run/stability limit");
+    p.positions  = a.get_vectors ("population/positions", p.n_nodes ());
+    p.velocities = a.get_vectors ("population/velocities", p.n_nodes ());
+    const auto &aggregate = a.get_reals ("population/aggregate");
+    p.aggregate.assign (aggregate.begin (), aggregate.end ());
+    field_sample.values = a.get_reals ("coupling/sampled values");
+    field_sample.gradients =
+      a.get_vectors ("coupling/sampled gradients",
+                     a.get_reals ("coupling/sampled gradients").size () / 3);
+    for (auto &effect : scene.effects)
+      effect->load_state ("effects/" + effect->name + "/", a, p);
+    if (sorting.enabled ())
+      sorting.load_state ("sorting/", a);
+    scene.field->load_state (a);
+  }
+
+
+  bool
+  Simulator::checkpoint_due (const unsigned long step)
+  {
+    const SceneSettings &s = scene.settings;
+    if (!write_files)
+      return false;
+    if (s.checkpoint_every > 0 && step % s.checkpoint_every == 0)
+      return true;
+    if (s.checkpoint_wall_minutes <= 0)
+      return false;
+    // Wall clocks differ between ranks: rank 0's decides for all.
+    int due = std::chrono::duration<double> (Timings::Clock::now () -
+                                             last_checkpoint_wall)
+                .count () >= 60 * s.checkpoint_wall_minutes;
+    if (several_ranks ())
+      MPI_Bcast (&due, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    return due != 0;
+  }
+
+
+  void
+  Simulator::write_checkpoint (const double time, const unsigned long step)
+  {
+    ScopedTimer timer (timings, output_part);
+    namespace fs         = std::filesystem;
+    const StateArchive a = capture_state (time, step);
+    last_checkpoint_wall = Timings::Clock::now ();
+    if (!is_output_rank ())
+      return;
+    const fs::path  folder = fs::path (directory) / "checkpoints";
+    std::error_code error;
+    fs::create_directories (folder, error);
+    if (error)
+      throw RunError ("cannot create '" + folder.string () +
+                      "': " + error.message ());
+    CheckpointHeader header;
+    header.version = version_string ();
+    header.scene   = scene.settings.name;
+    write_checkpoint_file ((folder / checkpoint_name (step)).string (),
+                           a,
+                           header);
+    // The newest Checkpoints kept stay (names sort by step).
+    std::vector<fs::path> written;
+    for (const auto &entry : fs::directory_iterator (folder))
+      {
+        const std::string name = entry.path ().filename ().string ();
+        if (name.rfind ("checkpoint_", 0) == 0 &&
+            entry.path ().extension () == ".h5")
+          written.push_back (entry.path ());
+      }
+    std::sort (written.begin (), written.end ());
+    for (std::size_t k = 0;
+         k + scene.settings.checkpoints_kept < written.size ();
+         ++k)
+      fs::remove (written[k], error);
+  }
+
+
+  void
+  Simulator::prepare_restart_directory (const double        time,
+                                        const unsigned long step)
+  {
+    namespace fs = std::filesystem;
+    if (is_output_rank ())
+      {
+        std::error_code error;
+        const fs::path  root (directory);
+        fs::create_directories (root / "vtk", error);
+        if (error)
+          throw RunError ("cannot create output directory '" + directory +
+                          "': " + error.message ());
+        // What the interrupted run wrote after the checkpoint goes: its
+        // later frames, checkpoints, temporary files, failure dump and
+        // summary.
+        const auto index_of = [] (const std::string &name) {
+          const auto digits = name.find_first_of ("0123456789");
+          return digits == std::string::npos
+                   ? -1L
+                   : std::strtol (name.c_str () + digits, nullptr, 10);
+        };
+        for (const auto &entry : fs::directory_iterator (root / "vtk"))
+          {
+            const std::string name = entry.path ().filename ().string ();
+            if ((name.rfind ("cells_", 0) == 0 ||
+                 name.rfind ("field_", 0) == 0) &&
+                (entry.path ().extension () == ".tmp" ||
+                 index_of (name) >= long (n_outputs)))
+              fs::remove (entry.path (), error);
+          }
+        for (const auto &entry : fs::directory_iterator (root))
+          if (entry.path ().extension () == ".tmp")
+            fs::remove (entry.path (), error);
+        if (fs::is_directory (root / "checkpoints"))
+          for (const auto &entry :
+               fs::directory_iterator (root / "checkpoints"))
+            {
+              const std::string name = entry.path ().filename ().string ();
+              if (entry.path ().extension () == ".tmp" ||
+                  (name.rfind ("checkpoint_", 0) == 0 &&
+                   index_of (name) > long (step)))
+                fs::remove (entry.path (), error);
+            }
+        fs::remove_all (root / "failure", error);
+        fs::remove (root / "summary.json", error);
+        fs::remove (root / "field_samples.csv", error);
+
+        std::ostringstream prm;
+        print_parameters (scene.schema,
+                          &scene.values,
+                          ParameterFormat::prm,
+                          prm);
+        write_file_atomically (directory + "/parameters.prm", prm.str ());
+        if (!fs::exists (root / "statistics.csv"))
+          throw RunError ("cannot continue '" + directory +
+                          "/statistics.csv': it is missing (restart into the "
+                          "directory the run wrote, or give --output)");
+        statistics.open (directory + "/statistics.csv", time);
+        if (scene.settings.write_vtk && scene.settings.cells_hdf5)
+          trajectory.open (directory, scene.population, long (n_outputs));
+        if (scene.settings.write_vtk && scene.settings.cells_vtk)
+          {
+            if (fs::exists (root / "cells.pvd"))
+              cells_series.open (directory + "/cells.pvd", time);
+            else
+              cells_series.open (directory + "/cells.pvd");
+          }
+        if (scene.settings.write_vtk && fs::exists (root / "field.pvd"))
+          field_series.open (directory + "/field.pvd", time);
+      }
+    if (several_ranks ())
+      MPI_Barrier (MPI_COMM_WORLD);
+  }
+} // namespace cello
