@@ -8,7 +8,8 @@
    last at the summary's simulated time, and every frame parses; the
    checkpoint continues the run (cello --restart).
 2. SIGKILL mid-run leaves every earlier frame whole; a new run in the same
-   directory removes the killed run's .tmp files and frames.
+   directory removes the killed run's .tmp files and frames. Checkpoints
+   by wall time keep the newest Output/Checkpoints kept.
 3. A stale failure/ of an earlier failed run does not survive a later
    successful run in the same directory.
 
@@ -147,6 +148,16 @@ rows, series = frames_whole(directory, "rerun")
 names = sorted(os.listdir(os.path.join(directory, "vtk")))
 check(len(names) == len(series), f"rerun: {len(names)} files in vtk/ for {len(series)} frames")
 check(len(rows) == len(series), f"rerun: {len(rows)} rows for {len(series)} frames")
+
+# Checkpoints by wall time, the newest Checkpoints kept of them staying.
+directory = os.path.join(args.output, "wall")
+shutil.rmtree(directory, ignore_errors=True)
+subprocess.run([args.cello, args.prm, "--quiet", "--output", directory,
+                "--set", "Scene/End time=1", "--set", "Output/Checkpoint wall interval=0.002",
+                "--set", "Output/Checkpoints kept=2"], check=True)
+saved = sorted(os.listdir(os.path.join(directory, "checkpoints")))
+check(1 <= len(saved) <= 2, f"wall-time checkpoints: {saved} (at most 2 kept)")
+print(f"wall-time checkpoints kept: {saved}")
 
 if problems:
     sys.exit("interruptions: " + "\n  ".join(problems))

@@ -86,6 +86,13 @@ def restarted(a, name, checkpoint, ranks=0, threads=1):
 
 # (name, scene, settings, ranks of A, restarts as (ranks, threads))
 CASES = [
+    ("demo", "demo.prm", ["Scene/End time=0.05", "Output/Checkpoint interval=0.01"], 0,
+     [(0, 1)]),
+    ("optical-tweezers-membrane (static)", "optical-tweezers-membrane.prm",
+     ["Output/Checkpoint interval=1"], 0, [(0, 1), (0, 2)]),
+    ("rbc-stretching (sub-stepped)", "rbc-stretching.prm",
+     ["Scene/End time=0.2", "Output/Checkpoint interval=0.04", "Scene/Output interval=0.02",
+      "Cells/Mesh=red cell 2"], 0, [(0, 1)]),
     ("compression-cell1", "compression-cell1.prm",
      ["Scene/End time=0.4", "Output/Checkpoint interval=0.05"], 0, [(0, 1), (0, 2)]),
     ("aggregation-fixed", "aggregation-fixed.prm",
