@@ -281,6 +281,12 @@ add_test(NAME output_contract.paraview_open
           --output ${CMAKE_CURRENT_BINARY_DIR}/contract-output/paraview-open)
 set_tests_properties(output_contract.paraview_open PROPERTIES LABELS scene
   SKIP_RETURN_CODE 77)
+# The timings of summary.json add up to the loop's wall time (2 %).
+add_test(NAME scene.timing_sum
+  COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/timing_sum.py
+          --cello ${CELLO_EXE} --prms ${CMAKE_SOURCE_DIR}/prms
+          --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/timing-sum)
+set_tests_properties(scene.timing_sum PROPERTIES LABELS scene)
 add_test(NAME output_contract.demo
   COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_contract.py
           --cello ${CELLO_EXE} --prm ${CMAKE_SOURCE_DIR}/prms/demo.prm

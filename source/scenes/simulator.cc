@@ -108,7 +108,16 @@ namespace cello
   {
     restart = options.restart;
     for (const auto &effect : scene.effects)
-      force_parts.push_back (timings.part ("forces/" + effect->name));
+      {
+        force_parts.push_back (timings.part ("forces/" + effect->name));
+        after_parts.push_back (timings.part ("after step/" + effect->name));
+      }
+    guard_part = timings.part ("guards");
+    if (scene.integrator->is_quasi_static ())
+      static_part = timings.part ("static solver");
+    if (scene.settings.time_step_control == TimeStepControl::substep ||
+        scene.settings.time_step_control == TimeStepControl::adaptive)
+      stability_part = timings.part ("stability limit");
     if (sorting.enabled ())
       sorting_part = timings.part ("sorting");
     for (auto &effect : scene.effects)
@@ -147,7 +156,10 @@ namespace cello
     // The forces are checked before anything moves by them, so that a
     // non-finite force is reported as such, not as its consequences.
     if (scene.settings.step_guards)
-      guard_forces (context);
+      {
+        ScopedTimer timer (timings, guard_part);
+        guard_forces (context);
+      }
     // A quasi-static relaxation moves by the forces the constraints leave
     // (F⊥): the raw forces carry the constraints' reactions (a pressure, a
     // tension), which the projection after the move takes off again but
@@ -155,6 +167,7 @@ namespace cello
     // residual of about 1e-5 of them.
     if (scene.integrator->is_quasi_static () && !constraints.empty ())
       {
+        ScopedTimer timer (timings, static_part);
         project_forces (context);
         std::swap (p.forces, projected_forces);
       }
@@ -173,10 +186,16 @@ namespace cello
           p.velocities[i] +=
             (p.positions[i] - unconstrained_positions[i]) * inverse_dt;
       }
-    for (auto &effect : scene.effects)
-      effect->after_step (p, context);
+    for (std::size_t e = 0; e < scene.effects.size (); ++e)
+      {
+        ScopedTimer timer (timings, after_parts[e]);
+        scene.effects[e]->after_step (p, context);
+      }
     if (scene.settings.step_guards)
-      guard_step (context);
+      {
+        ScopedTimer timer (timings, guard_part);
+        guard_step (context);
+      }
   }
 
 
@@ -184,8 +203,11 @@ namespace cello
   Simulator::compute_forces (const StepContext &context)
   {
     Population &p = scene.population;
-    for (auto &f : p.forces)
-      f.setZero ();
+    {
+      ScopedTimer timer (timings, integration_part);
+      for (auto &f : p.forces)
+        f.setZero ();
+    }
     for (std::size_t e = 0; e < scene.effects.size (); ++e)
       {
         ScopedTimer timer (timings, force_parts[e]);
@@ -291,16 +313,19 @@ namespace cello
   Simulator::force_scale (const StepContext &context)
   {
     Population &p = scene.population;
-    force_norms.assign (p.n_nodes (), 0.0);
-    for (std::size_t e = 0; e < scene.effects.size (); ++e)
-      {
-        for (auto &f : p.forces)
-          f.setZero ();
-        scene.effects[e]->add_forces (p, context);
-        for (unsigned int i = 0; i < p.n_nodes (); ++i)
-          if (p.mobility[i] > 0)
-            force_norms[i] += p.forces[i].norm ();
-      }
+    {
+      ScopedTimer timer (timings, static_part);
+      force_norms.assign (p.n_nodes (), 0.0);
+      for (std::size_t e = 0; e < scene.effects.size (); ++e)
+        {
+          for (auto &f : p.forces)
+            f.setZero ();
+          scene.effects[e]->add_forces (p, context);
+          for (unsigned int i = 0; i < p.n_nodes (); ++i)
+            if (p.mobility[i] > 0)
+              force_norms[i] += p.forces[i].norm ();
+        }
+    }
     compute_forces (context);
     return force_norms.empty ()
              ? 0
@@ -333,7 +358,10 @@ namespace cello
           {
             sub.force_time     = integrator.force_time (sub.time, sub.dt);
             const double scale = force_scale (sub);
-            residual           = scale > 0 ? project_forces (sub) / scale : 0;
+            {
+              ScopedTimer timer (timings, static_part);
+              residual = scale > 0 ? project_forces (sub) / scale : 0;
+            }
             if (residual <= integrator.force_tolerance ())
               break;
             // A solve that has not cut its best residual by 1 % in 5,000
@@ -404,7 +432,10 @@ namespace cello
       {
         if (s.time_step_control == TimeStepControl::adaptive ||
             stability_limit == 0)
-          stability_limit = scene.stable_time_step ();
+          {
+            ScopedTimer timer (timings, stability_part);
+            stability_limit = scene.stable_time_step ();
+          }
         m = static_cast<unsigned long> (std::ceil (
           context.dt / (s.stability_fraction * stability_limit) - 1e-12));
         if (s.time_step_control == TimeStepControl::adaptive &&
@@ -880,7 +911,10 @@ namespace cello
         // Continue from the checkpoint's step: its state, its sample of
         // the field, the output files cut back to its time.
         unsigned long done = 0;
-        restore_state (*restart, time, done);
+        {
+          ScopedTimer timer (timings, output_part);
+          restore_state (*restart, time, done);
+        }
         if (write_files)
           {
             ScopedTimer timer (timings, output_part);

@@ -182,12 +182,13 @@ namespace cello
     // Timing parts, registered once (timing a step allocates nothing).
     std::size_t              field_part, integration_part, constraints_part;
     std::size_t              output_part, sorting_part = 0;
-    std::vector<std::size_t> force_parts;
-    StatisticsTable          statistics;
-    PvdSeries                cells_series;
-    Hdf5Trajectory           trajectory; ///< Output/Format = hdf5, both
-    PvdSeries                field_series;
-    unsigned int             n_outputs = 0;
+    std::vector<std::size_t> force_parts, after_parts;
+    std::size_t     guard_part = 0, static_part = 0, stability_part = 0;
+    StatisticsTable statistics;
+    PvdSeries       cells_series;
+    Hdf5Trajectory  trajectory; ///< Output/Format = hdf5, both
+    PvdSeries       field_series;
+    unsigned int    n_outputs = 0;
     /// Passes over the constraints, and steps that had constraints.
     unsigned long constraint_passes = 0, constrained_steps = 0;
     /// Quasi-static: relaxation iterations over all load steps, and the
