@@ -116,6 +116,7 @@ add_library(cello_core SHARED
   source/field/chemoattractant.cc
   source/field/fixed_central.cc
   source/field/none.cc
+  source/output/appended_file.cc
   source/output/atomic_file.cc
   source/output/progress_line.cc
   source/output/statistics_table.cc

@@ -1,14 +1,12 @@
 #include <cello/base/exceptions.h>
+#include <cello/output/appended_file.h>
 #include <cello/output/atomic_file.h>
 #include <cello/output/hdf5_trajectory.h>
 
 #include <hdf5.h>
 
-#include <cerrno>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -53,16 +51,6 @@ namespace cello
       H5Sclose (space);
       if (!good)
         throw RunError ("cannot write '" + path + "' (" + name + ")");
-    }
-
-    std::vector<double>
-    flat (const std::vector<Vec3> &v)
-    {
-      std::vector<double> out;
-      out.reserve (3 * v.size ());
-      for (const Vec3 &x : v)
-        out.insert (out.end (), {x[0], x[1], x[2]});
-      return out;
     }
 
     // DataItem of dataset @p path in the .h5 beside the index.
@@ -210,21 +198,21 @@ namespace cello
                  H5T_NATIVE_DOUBLE,
                  n_nodes,
                  3,
-                 flat (p.positions).data (),
+                 flatten (p.positions).data (),
                  h5_path);
     write_array (group,
                  "velocity",
                  H5T_NATIVE_DOUBLE,
                  n_nodes,
                  3,
-                 flat (p.velocities).data (),
+                 flatten (p.velocities).data (),
                  h5_path);
     write_array (group,
                  "force",
                  H5T_NATIVE_DOUBLE,
                  n_nodes,
                  3,
-                 flat (p.forces).data (),
+                 flatten (p.forces).data (),
                  h5_path);
     std::vector<std::int32_t> aggregate;
     std::vector<double>       volume;
@@ -316,12 +304,6 @@ namespace cello
   Hdf5Trajectory::append_index_entry (const double       time,
                                       const unsigned int index) const
   {
-    std::fstream out (xdmf_path,
-                      std::ios::in | std::ios::out | std::ios::binary);
-    if (out)
-      out.seekp (-long (std::strlen (xdmf_tail)), std::ios::end);
-    if (!out || !(out << grid (time, index) << xdmf_tail) || !out.flush ())
-      throw RunError ("cannot write '" + xdmf_path +
-                      "': " + std::strerror (errno));
+    append_before_tail (xdmf_path, grid (time, index), xdmf_tail);
   }
 } // namespace cello

@@ -1,4 +1,5 @@
 #include <cello/base/exceptions.h>
+#include <cello/output/appended_file.h>
 #include <cello/output/statistics_table.h>
 
 #include <cerrno>
@@ -50,7 +51,7 @@ namespace cello
         if (line.empty ())
           continue;
         const double time = std::strtod (line.c_str (), nullptr);
-        if (time > keep_rows_until_time * (1 + 1e-12) + 1e-300)
+        if (!written_by_the_checkpoint (time, keep_rows_until_time))
           break;
         kept << line << '\n';
         ++rows;

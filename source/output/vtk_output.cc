@@ -1,4 +1,5 @@
 #include <cello/base/exceptions.h>
+#include <cello/output/appended_file.h>
 #include <cello/output/atomic_file.h>
 #include <cello/output/vtk_output.h>
 
@@ -114,16 +115,6 @@ namespace cello
       std::vector<unsigned char> appended;
     };
 
-
-    std::vector<double>
-    flatten (const std::vector<Vec3> &vectors)
-    {
-      std::vector<double> flat;
-      flat.reserve (3 * vectors.size ());
-      for (const Vec3 &v : vectors)
-        flat.insert (flat.end (), {v[0], v[1], v[2]});
-      return flat;
-    }
   } // namespace
 
 
@@ -248,7 +239,7 @@ namespace cello
             if (t == std::string::npos || f == std::string::npos)
               continue;
             const double time = std::strtod (line.c_str () + t + 10, nullptr);
-            if (time > keep_until_time * (1 + 1e-12) + 1e-300)
+            if (!written_by_the_checkpoint (time, keep_until_time))
               break;
             const auto end = line.find ('"', f + 6);
             items.emplace_back (time, line.substr (f + 6, end - f - 6));
@@ -279,13 +270,6 @@ namespace cello
     items.emplace_back (time, relative_file);
     if (!is_open)
       return;
-    // Over the closing tags: the entry, then the tags again.
-    std::fstream file (path, std::ios::in | std::ios::out | std::ios::binary);
-    const long   tail = long (std::strlen (pvd_tail));
-    if (file)
-      file.seekp (-tail, std::ios::end);
-    if (!file || !(file << pvd_entry (time, relative_file) << pvd_tail) ||
-        !file.flush ())
-      throw RunError ("cannot write '" + path + "': " + std::strerror (errno));
+    append_before_tail (path, pvd_entry (time, relative_file), pvd_tail);
   }
 } // namespace cello

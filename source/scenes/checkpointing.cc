@@ -3,7 +3,6 @@
 // checkpoint (output/checkpoint_file.h), and back.
 #include <cello/base/parameter_handler.h>
 #include <cello/base/version.h>
-#include <cello/output/atomic_file.h>
 #include <cello/output/checkpoint_file.h>
 #include <cello/scenes/simulator.h>
 
@@ -205,53 +204,9 @@ namespace cello
     namespace fs = std::filesystem;
     if (is_output_rank ())
       {
-        std::error_code error;
-        const fs::path  root (directory);
-        fs::create_directories (root / "vtk", error);
-        if (error)
-          throw RunError ("cannot create output directory '" + directory +
-                          "': " + error.message ());
-        // What the interrupted run wrote after the checkpoint goes: its
-        // later frames, checkpoints, temporary files, failure dump and
-        // summary.
-        const auto index_of = [] (const std::string &name) {
-          const auto digits = name.find_first_of ("0123456789");
-          return digits == std::string::npos
-                   ? -1L
-                   : std::strtol (name.c_str () + digits, nullptr, 10);
-        };
-        for (const auto &entry : fs::directory_iterator (root / "vtk"))
-          {
-            const std::string name = entry.path ().filename ().string ();
-            if ((name.rfind ("cells_", 0) == 0 ||
-                 name.rfind ("field_", 0) == 0) &&
-                (entry.path ().extension () == ".tmp" ||
-                 index_of (name) >= long (n_outputs)))
-              fs::remove (entry.path (), error);
-          }
-        for (const auto &entry : fs::directory_iterator (root))
-          if (entry.path ().extension () == ".tmp")
-            fs::remove (entry.path (), error);
-        if (fs::is_directory (root / "checkpoints"))
-          for (const auto &entry :
-               fs::directory_iterator (root / "checkpoints"))
-            {
-              const std::string name = entry.path ().filename ().string ();
-              if (entry.path ().extension () == ".tmp" ||
-                  (name.rfind ("checkpoint_", 0) == 0 &&
-                   index_of (name) > long (step)))
-                fs::remove (entry.path (), error);
-            }
-        fs::remove_all (root / "failure", error);
-        fs::remove (root / "summary.json", error);
-        fs::remove (root / "field_samples.csv", error);
-
-        std::ostringstream prm;
-        print_parameters (scene.schema,
-                          &scene.values,
-                          ParameterFormat::prm,
-                          prm);
-        write_file_atomically (directory + "/parameters.prm", prm.str ());
+        // What the interrupted run wrote after the checkpoint goes.
+        clear_output_after (n_outputs, step);
+        const fs::path root (directory);
         if (!fs::exists (root / "statistics.csv"))
           throw RunError ("cannot continue '" + directory +
                           "/statistics.csv': it is missing (restart into the "

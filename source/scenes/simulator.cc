@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace cello
@@ -725,44 +726,71 @@ namespace cello
         mpi_barrier (); // until rank 0 has made the directory
         return;
       }
+    // Files of an earlier run in the same place would mix with this one.
+    clear_output_after (0, std::numeric_limits<unsigned long>::max ());
     namespace fs = std::filesystem;
     std::error_code error;
-    fs::create_directories (fs::path (directory) / "vtk", error);
-    if (error)
-      throw RunError ("cannot create output directory '" + directory +
-                      "': " + error.message ());
-    // Files of an earlier run in the same place would mix with this one:
-    // its frames, its failure dump, the temporary files of a run killed
-    // while writing.
-    for (const auto &entry :
-         fs::directory_iterator (fs::path (directory) / "vtk"))
-      {
-        const std::string name = entry.path ().filename ().string ();
-        if (name.rfind ("cells_", 0) == 0 || name.rfind ("field_", 0) == 0)
-          fs::remove (entry.path ());
-      }
-    for (const auto &entry : fs::directory_iterator (fs::path (directory)))
-      if (entry.path ().extension () == ".tmp")
-        fs::remove (entry.path (), error);
-    fs::remove_all (fs::path (directory) / "failure", error);
-    for (const char *stale : {"cells.pvd",
-                              "cells.h5",
-                              "cells.xdmf",
-                              "field.pvd",
-                              "summary.json",
-                              "field_samples.csv",
-                              "statistics.csv"})
+    for (const char *stale :
+         {"cells.pvd", "cells.h5", "cells.xdmf", "field.pvd", "statistics.csv"})
       fs::remove (fs::path (directory) / stale, error);
-
-    std::ostringstream prm;
-    print_parameters (scene.schema, &scene.values, ParameterFormat::prm, prm);
-    write_file_atomically (directory + "/parameters.prm", prm.str ());
     statistics.open (directory + "/statistics.csv");
     if (scene.settings.write_vtk && scene.settings.cells_vtk)
       cells_series.open (directory + "/cells.pvd");
     if (scene.settings.write_vtk && scene.settings.cells_hdf5)
       trajectory.open (directory, scene.population);
     mpi_barrier ();
+  }
+
+
+  // The output rank's part of preparing the directory, for a new run and
+  // a restart alike: it exists, holds the resolved parameters, and has
+  // none of what a run wrote from frame @p first_frame or after step
+  // @p last_step on (frames, checkpoints), nor its failure dump, summary,
+  // field samples or the temporary files of a run killed while writing.
+  void
+  Simulator::clear_output_after (const unsigned int  first_frame,
+                                 const unsigned long last_step)
+  {
+    namespace fs = std::filesystem;
+    std::error_code error;
+    const fs::path  root (directory);
+    fs::create_directories (root / "vtk", error);
+    if (error)
+      throw RunError ("cannot create output directory '" + directory +
+                      "': " + error.message ());
+    const auto index_of = [] (const std::string &name) {
+      const auto digits = name.find_first_of ("0123456789");
+      return digits == std::string::npos
+               ? 0UL
+               : std::strtoul (name.c_str () + digits, nullptr, 10);
+    };
+    for (const auto &entry : fs::directory_iterator (root / "vtk"))
+      {
+        const std::string name = entry.path ().filename ().string ();
+        if ((name.rfind ("cells_", 0) == 0 || name.rfind ("field_", 0) == 0) &&
+            (entry.path ().extension () == ".tmp" ||
+             index_of (name) >= first_frame))
+          fs::remove (entry.path (), error);
+      }
+    for (const auto &entry : fs::directory_iterator (root))
+      if (entry.path ().extension () == ".tmp")
+        fs::remove (entry.path (), error);
+    if (fs::is_directory (root / "checkpoints"))
+      for (const auto &entry : fs::directory_iterator (root / "checkpoints"))
+        {
+          const std::string name = entry.path ().filename ().string ();
+          if (entry.path ().extension () == ".tmp" ||
+              (name.rfind ("checkpoint_", 0) == 0 &&
+               index_of (name) > last_step))
+            fs::remove (entry.path (), error);
+        }
+    fs::remove_all (root / "failure", error);
+    fs::remove (root / "summary.json", error);
+    fs::remove (root / "field_samples.csv", error);
+
+    std::ostringstream prm;
+    print_parameters (scene.schema, &scene.values, ParameterFormat::prm, prm);
+    write_file_atomically (directory + "/parameters.prm", prm.str ());
   }
 
 

@@ -38,11 +38,7 @@ namespace cello
     void
     put (const std::string &key, const std::vector<Vec3> &vectors)
     {
-      std::vector<double> flat;
-      flat.reserve (3 * vectors.size ());
-      for (const Vec3 &v : vectors)
-        flat.insert (flat.end (), {v[0], v[1], v[2]});
-      put (key, std::move (flat));
+      put (key, flatten (vectors));
     }
     void
     put_scalar (const std::string &key, const double value)

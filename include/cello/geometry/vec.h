@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <vector>
 
 namespace cello
 {
@@ -21,6 +22,17 @@ namespace cello
   to_vec (const std::array<double, 3> &p)
   {
     return Vec3 (p[0], p[1], p[2]);
+  }
+
+  /// x0 y0 z0 x1 y1 z1 ...: for files and archives of plain arrays.
+  inline std::vector<double>
+  flatten (const std::vector<Vec3> &vectors)
+  {
+    std::vector<double> flat;
+    flat.reserve (3 * vectors.size ());
+    for (const Vec3 &v : vectors)
+      flat.insert (flat.end (), {v[0], v[1], v[2]});
+    return flat;
   }
 } // namespace cello
 

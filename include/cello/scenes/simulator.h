@@ -159,6 +159,12 @@ namespace cello
     /// time, agreed over MPI ranks).
     bool
     checkpoint_due (unsigned long step);
+    /// Makes the output directory, writes parameters.prm and removes
+    /// frames from @p first_frame and checkpoints after @p last_step on,
+    /// and the failure dump, summary, field samples and .tmp files of an
+    /// earlier run (output rank only).
+    void
+    clear_output_after (unsigned int first_frame, unsigned long last_step);
     /// The output directory of a restart: files after the checkpoint's
     /// time cut off, the frames after it removed.
     void
