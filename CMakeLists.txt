@@ -87,6 +87,7 @@ add_library(cello_core SHARED
   source/geometry/pseudo_normal.cc
   source/cells/population.cc
   source/cells/cell_pairs.cc
+  source/cells/cell_pair_list.cc
   source/cells/contact_graph.cc
   source/cells/membrane_bending_kernel.cc
   source/cells/membrane_shear_kernel.cc

@@ -24,11 +24,9 @@ namespace cello
                         const double       margin,
                         std::vector<Pair> &pairs)
   {
-    pairs.clear ();
     const unsigned int n = p.n_cells ();
     lower.resize (n);
     upper.resize (n);
-    double pitch = 0;
     for (unsigned int c = 0; c < n; ++c)
       {
         Vec3 lo = p.positions[p.first_node[c]], hi = lo;
@@ -39,8 +37,22 @@ namespace cello
           }
         lower[c] = lo;
         upper[c] = hi;
-        pitch    = std::max (pitch, (hi - lo).maxCoeff ());
       }
+    find (lower, upper, margin, pairs);
+  }
+
+
+  void
+  CellPairFinder::find (const std::vector<Vec3> &lower,
+                        const std::vector<Vec3> &upper,
+                        const double             margin,
+                        std::vector<Pair>       &pairs)
+  {
+    pairs.clear ();
+    const unsigned int n     = unsigned (lower.size ());
+    double             pitch = 0;
+    for (unsigned int c = 0; c < n; ++c)
+      pitch = std::max (pitch, (upper[c] - lower[c]).maxCoeff ());
     if (n < 2)
       return;
     pitch += margin;

@@ -33,7 +33,7 @@
 // measured on the contact graph by the Sorting section
 // (analysis/sorting_observer.h).
 #include <cello/base/counter_random.h>
-#include <cello/cells/cell_pairs.h>
+#include <cello/base/threads.h>
 #include <cello/effects/interface.h>
 
 #include <algorithm>
@@ -46,6 +46,14 @@ namespace cello
 {
   namespace
   {
+    // What one thread range of a parallel loop over links works with, on a
+    // cache line of its own.
+    struct alignas (64) Scratch
+    {
+      std::vector<Vec3> centroids_a, centroids_b;
+      unsigned long     count = 0;
+    };
+
     struct Link
     {
       unsigned int a, b;        ///< cells, a < b
@@ -192,14 +200,32 @@ namespace cello
       {
         const double now = context.time + context.dt;
         last_time        = now;
+        // Re-anchoring, each link on its own (in parallel).
         if (re_anchor)
-          for (Link &link : links)
-            {
-              const unsigned int fa = link.facet_a, fb = link.facet_b;
-              // Farther than the break length, the link breaks below.
-              if (closest_facets (p, link.a, link.b, break_length, link))
-                re_anchored += link.facet_a != fa || link.facet_b != fb;
-            }
+          {
+            scratch.resize (n_thread_ranges ());
+            parallel_ranges (
+              long (links.size ()),
+              [&] (const int r, const long begin, const long end) {
+                Scratch &s = scratch[r];
+                s.count    = 0;
+                for (long l = begin; l < end; ++l)
+                  {
+                    Link              &link = links[l];
+                    const unsigned int fa = link.facet_a, fb = link.facet_b;
+                    // Farther than the break length, the link breaks below.
+                    if (closest_facets (p,
+                                        link.a,
+                                        link.b,
+                                        break_length,
+                                        link,
+                                        s))
+                      s.count += link.facet_a != fa || link.facet_b != fb;
+                  }
+              });
+            for (const Scratch &s : scratch)
+              re_anchored += s.count;
+          }
         // Breaks.
         const double break2 = break_length * break_length;
         links.erase (std::remove_if (links.begin (),
@@ -217,8 +243,13 @@ namespace cello
                                        return true;
                                      }),
                      links.end ());
-        // New links between close cells not linked yet.
-        finder.find (p, link_distance, pairs);
+        // New links between close cells not linked yet: the candidates in
+        // pair order, their closest facets in parallel, the links made in
+        // candidate order.
+        CellPairList &list = context.pairs ? *context.pairs : own_pairs;
+        if (!context.pairs)
+          own_pairs.update (p);
+        const auto &pairs = list.within (p, link_distance);
         linked.clear ();
         for (const Link &link : links)
           linked.emplace_back (link.a, link.b);
@@ -226,25 +257,45 @@ namespace cello
         const unsigned int n_types = unsigned (p.type_names.size ());
         const double       p_bind =
           binding_time > 0 ? -std::expm1 (-context.dt / binding_time) : 1.0;
+        candidates.clear ();
         for (const auto &[a, b] : pairs)
           {
             const double k = table[p.type[a] * n_types + p.type[b]];
             if (k == 0 || std::binary_search (linked.begin (),
                                               linked.end (),
-                                              CellPairFinder::Pair (a, b)))
+                                              CellPairList::Pair (a, b)))
               continue;
             if (p_bind < 1 &&
                 !(draw (binding_stream, a, b, context.step) < p_bind))
               continue;
             Link link;
-            if (closest_facets (p, a, b, link_distance, link))
-              {
-                link.k    = k;
-                link.born = now;
-                links.push_back (link);
-                ++made;
-              }
+            link.a = a;
+            link.b = b;
+            link.k = k;
+            candidates.push_back (link);
           }
+        made_here.assign (candidates.size (), 0);
+        scratch.resize (n_thread_ranges ());
+        parallel_ranges (long (candidates.size ()),
+                         [&] (const int r, const long begin, const long end) {
+                           for (long q = begin; q < end; ++q)
+                             {
+                               Link &link   = candidates[q];
+                               made_here[q] = closest_facets (p,
+                                                              link.a,
+                                                              link.b,
+                                                              link_distance,
+                                                              link,
+                                                              scratch[r]);
+                             }
+                         });
+        for (std::size_t q = 0; q < candidates.size (); ++q)
+          if (made_here[q])
+            {
+              candidates[q].born = now;
+              links.push_back (candidates[q]);
+              ++made;
+            }
         update_aggregates (p);
       }
 
@@ -480,9 +531,11 @@ namespace cello
                       const unsigned int a,
                       const unsigned int b,
                       const double       within,
-                      Link              &link)
+                      Link              &link,
+                      Scratch           &s) const
       {
         const auto &fa = p.facets_of (a), &fb = p.facets_of (b);
+        auto       &centroids_a = s.centroids_a, &centroids_b = s.centroids_b;
         centroids_a.resize (fa.size ());
         centroids_b.resize (fb.size ());
         for (unsigned int i = 0; i < fa.size (); ++i)
@@ -568,17 +621,19 @@ namespace cello
         // size[] is kept per root for report().
       }
 
-      const ParameterValues section;
-      const double          link_distance, break_length, binding_time;
-      const bool            re_anchor;
-      const double          bell_rate, bell_length, maximum_age;
-      std::vector<double>   table;
-      std::vector<Link>     links;
-      std::vector<CellPairFinder::Pair> pairs, linked;
-      CellPairFinder                    finder;
-      std::vector<unsigned int>         parent, size;
-      std::vector<Vec3>                 centroids_a, centroids_b;
-      std::uint64_t                     random_seed = 0;
+      const ParameterValues           section;
+      const double                    link_distance, break_length, binding_time;
+      const bool                      re_anchor;
+      const double                    bell_rate, bell_length, maximum_age;
+      std::vector<double>             table;
+      std::vector<Link>               links;
+      std::vector<CellPairList::Pair> linked;
+      CellPairList                    own_pairs;  ///< outside the time loop
+      std::vector<Link>               candidates; ///< for new links
+      std::vector<char>               made_here;
+      std::vector<Scratch>            scratch; ///< per thread range
+      std::vector<unsigned int>       parent, size;
+      std::uint64_t                   random_seed = 0;
       unsigned long made = 0, broken_by[3] = {0, 0, 0}, re_anchored = 0;
       double        lifetimes = 0, last_time = 0;
     };

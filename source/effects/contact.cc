@@ -1,8 +1,8 @@
 // Cell–cell contact: cells do not interpenetrate. Broad phase: the pairs
 // of cells whose bounding boxes, grown by the contact distance δ, overlap
-// (CellPairFinder, O(N)). Narrow phase: every node of one cell against
-// every facet of the other; the closest facet gives the distance, and the
-// winding number of the other cell's surface says whether the node is
+// (the step's shared CellPairList, O(N)). Narrow phase: every node of one cell
+// against every facet of the other; the closest facet gives the distance, and
+// the winding number of the other cell's surface says whether the node is
 // inside (s = −distance) or outside (s = distance); n is the closest
 // facet's outward normal. A
 // documented repulsion, not a constraint: where s < δ the node is pushed
@@ -13,8 +13,11 @@
 // entering is not seen, which is why the effect reports the largest
 // penetration and the largest node step, and stops the run when a node
 // steps more than δ at once (it may then jump a repulsion layer unseen).
+// The narrow phase runs over the pairs in parallel; each thread range
+// records its pushes and they are added in pair order, so a run is the
+// same bit for bit on any number of threads.
 #include <cello/base/exceptions.h>
-#include <cello/cells/cell_pairs.h>
+#include <cello/base/threads.h>
 #include <cello/effects/interface.h>
 #include <cello/geometry/closest_point.h>
 #include <cello/geometry/pseudo_normal.h>
@@ -28,6 +31,26 @@ namespace cello
 {
   namespace
   {
+    // A node pushed out of another cell: +force on the node, −weight ×
+    // force on each node of the facet (global indices).
+    struct Push
+    {
+      unsigned int node;
+      unsigned int facet[3];
+      double       weights[3];
+      Vec3         force;
+    };
+
+    // What one range of pairs of the parallel narrow phase finds; a cache
+    // line of its own, so that the threads do not share one.
+    struct alignas (64) RangeWork
+    {
+      std::vector<Push>   pushes;
+      std::vector<double> centre_d2; ///< scratch
+      unsigned long       touching    = 0;
+      double              penetration = 0;
+    };
+
     class Contact : public Effect
     {
     public:
@@ -64,9 +87,14 @@ namespace cello
       }
 
       void
-      add_forces (Population &p, const StepContext &) override
+      add_forces (Population &p, const StepContext &context) override
       {
-        finder.find (p, delta, pairs);
+        CellPairList &list = context.pairs ? *context.pairs : own_pairs;
+        if (!context.pairs)
+          own_pairs.update (p);
+        const auto &pairs = list.within (p, delta);
+        box_lower         = &list.lower ();
+        box_upper         = &list.upper ();
         // Two pinned cells (the clump) cannot be moved apart: skip them.
         pinned.resize (p.n_cells ());
         for (unsigned int c = 0; c < p.n_cells (); ++c)
@@ -74,18 +102,42 @@ namespace cello
                                    p.mobility.begin () + p.first_node[c + 1],
                                    [] (const double m) { return m == 0; });
         needed.assign (p.n_cells (), 0);
-        for (const auto &[a, b] : pairs)
-          if (!(pinned[a] && pinned[b]))
-            needed[a] = needed[b] = 1;
+        active.clear ();
+        for (const auto &pair : pairs)
+          if (!(pinned[pair.first] && pinned[pair.second]))
+            {
+              needed[pair.first] = needed[pair.second] = 1;
+              active.push_back (pair);
+            }
         compute_bounds (p);
+        // The narrow phase in parallel, each range of pairs into its own
+        // list of pushes; the forces are then added range by range, so in
+        // pair order whatever the number of threads.
+        work.resize (n_thread_ranges ());
+        parallel_ranges (long (active.size ()),
+                         [&] (const int r, const long begin, const long end) {
+                           RangeWork &w = work[r];
+                           w.pushes.clear ();
+                           w.touching = 0;
+                           for (long q = begin; q < end; ++q)
+                             {
+                               const auto [a, b] = active[q];
+                               bool touch        = push_nodes_out (p, a, b, w);
+                               touch = push_nodes_out (p, b, a, w) || touch;
+                               w.touching += touch;
+                             }
+                         });
         touching = 0;
-        for (const auto &[a, b] : pairs)
+        for (const RangeWork &w : work)
           {
-            if (pinned[a] && pinned[b])
-              continue;
-            bool touch = push_nodes_out (p, a, b);
-            touch      = push_nodes_out (p, b, a) || touch;
-            touching += touch;
+            touching += w.touching;
+            penetration = std::max (penetration, w.penetration);
+            for (const Push &push : w.pushes)
+              {
+                p.forces[push.node] += push.force;
+                for (int v = 0; v < 3; ++v)
+                  p.forces[push.facet[v]] -= push.weights[v] * push.force;
+              }
           }
       }
 
@@ -177,10 +229,10 @@ namespace cello
             facet_centre.resize (facet_start.back ());
             facet_radius.resize (facet_start.back ());
           }
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
+        parallel_for (long (p.n_cells ()), [&] (const long c) {
           if (needed[c])
             {
-              const Vec3 middle = 0.5 * (finder.lower[c] + finder.upper[c]);
+              const Vec3 middle = 0.5 * ((*box_lower)[c] + (*box_upper)[c]);
               double     r2     = 0;
               for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1];
                    ++i)
@@ -202,25 +254,30 @@ namespace cello
                                           (C - m).squaredNorm ()}));
                 }
             }
+        });
       }
 
-      // Nodes of cell a against the facets of cell b; true if any is
-      // within δ.
+      // Nodes of cell a against the facets of cell b, the pushes into
+      // @p w; true if any is within δ.
       bool
-      push_nodes_out (Population &p, const unsigned int a, const unsigned int b)
+      push_nodes_out (const Population  &p,
+                      const unsigned int a,
+                      const unsigned int b,
+                      RangeWork         &w) const
       {
-        const auto        &facets = p.facets_of (b);
-        const unsigned int base   = p.first_node[b];
-        const Vec3        *fc     = facet_centre.data () + facet_start[b];
-        const double      *fr     = facet_radius.data () + facet_start[b];
-        bool               touch  = false;
+        std::vector<double> &centre_d2 = w.centre_d2;
+        const auto          &facets    = p.facets_of (b);
+        const unsigned int   base      = p.first_node[b];
+        const Vec3          *fc        = facet_centre.data () + facet_start[b];
+        const double        *fr        = facet_radius.data () + facet_start[b];
+        bool                 touch     = false;
         for (unsigned int i = p.first_node[a]; i < p.first_node[a + 1]; ++i)
           {
             const Vec3 &x = p.positions[i];
             // Quick reject: farther than δ from b's box or from the sphere
             // about it (b's whole surface is inside both).
-            if (((x.array () < finder.lower[b].array () - delta) ||
-                 (x.array () > finder.upper[b].array () + delta))
+            if (((x.array () < (*box_lower)[b].array () - delta) ||
+                 (x.array () > (*box_upper)[b].array () + delta))
                   .any ())
               continue;
             const double reach = radius[b] + delta;
@@ -296,8 +353,8 @@ namespace cello
             bool         inside   = false;
             if (on_facet)
               inside = (x - closest.point).dot (n) < 0;
-            else if ((x.array () >= finder.lower[b].array ()).all () &&
-                     (x.array () <= finder.upper[b].array ()).all ())
+            else if ((x.array () >= (*box_lower)[b].array ()).all () &&
+                     (x.array () <= (*box_upper)[b].array ()).all ())
               inside = is_inside_by_pseudo_normal (x,
                                                    closest.point,
                                                    closest.weights,
@@ -309,27 +366,30 @@ namespace cello
             const double s = inside ? -distance : distance;
             if (s >= delta)
               continue;
-            touch        = true;
-            penetration  = std::max (penetration, -s);
-            const Vec3 F = k * (delta - s) * n;
-            p.forces[i] += F;
-            for (int v = 0; v < 3; ++v)
-              p.forces[base + t[v]] -= closest.weights[v] * F;
+            touch         = true;
+            w.penetration = std::max (w.penetration, -s);
+            w.pushes.push_back (
+              {i,
+               {base + t[0], base + t[1], base + t[2]},
+               {closest.weights[0], closest.weights[1], closest.weights[2]},
+               k * (delta - s) * n});
           }
         return touch;
       }
 
-      const double                      k, delta;
-      CellPairFinder                    finder;
-      std::vector<CellPairFinder::Pair> pairs;
-      std::vector<char>                 pinned, needed;
-      std::vector<Vec3>                 centre, facet_centre;
-      std::vector<double>               radius, facet_radius, centre_d2;
-      std::vector<unsigned int>         facet_start;
-      std::vector<FacetAdjacency>       adjacency; ///< per shape
-      unsigned long                     touching     = 0;
-      double                            penetration  = 0;
-      double                            largest_step = 0;
+      const double                    k, delta;
+      CellPairList                    own_pairs; ///< outside the time loop
+      const std::vector<Vec3>        *box_lower = nullptr, *box_upper = nullptr;
+      std::vector<CellPairList::Pair> active; ///< pairs not both pinned
+      std::vector<RangeWork>          work;   ///< per thread range
+      std::vector<char>               pinned, needed;
+      std::vector<Vec3>               centre, facet_centre;
+      std::vector<double>             radius, facet_radius;
+      std::vector<unsigned int>       facet_start;
+      std::vector<FacetAdjacency>     adjacency; ///< per shape
+      unsigned long                   touching     = 0;
+      double                          penetration  = 0;
+      double                          largest_step = 0;
     };
   } // namespace
 

@@ -9,6 +9,7 @@
 // - "linear": c = −|r|²/2 (a gradient growing with the distance, as a
 //   spring to the centre).
 // r is the distance from the clump centre in the substrate plane.
+#include <cello/base/threads.h>
 #include <cello/field/disc_source.h>
 #include <cello/field/interface.h>
 
@@ -60,32 +61,31 @@ namespace cello
       {
         values.resize (points.size ());
         gradients.resize (points.size ());
-        for (std::size_t i = 0; i < points.size (); ++i)
-          {
-            const Vec3   d (points[i][0] - centre[0],
-                          points[i][1] - centre[1],
-                          0);
-            const double r = d.norm ();
-            if (profile == Profile::linear)
-              {
-                values[i]    = -0.5 * r * r;
-                gradients[i] = -d;
-                continue;
-              }
-            double dc_dr;
-            if (profile == Profile::constant_pull)
-              {
-                values[i] = -r;
-                dc_dr     = -1;
-              }
-            else
-              {
-                values[i] = steady.value (r);
-                dc_dr     = steady.radial_derivative (r);
-              }
-            // At the centre itself the gradient of a radial field is zero.
-            gradients[i] = r > 0 ? Vec3 (dc_dr * d / r) : Vec3::Zero ();
-          }
+        // Each point on its own (in parallel: a Bessel function or two per
+        // node is a tenth of an aggregation step on one thread).
+        parallel_for (long (points.size ()), [&] (const long i) {
+          const Vec3 d (points[i][0] - centre[0], points[i][1] - centre[1], 0);
+          const double r = d.norm ();
+          if (profile == Profile::linear)
+            {
+              values[i]    = -0.5 * r * r;
+              gradients[i] = -d;
+              return;
+            }
+          double dc_dr;
+          if (profile == Profile::constant_pull)
+            {
+              values[i] = -r;
+              dc_dr     = -1;
+            }
+          else
+            {
+              values[i] = steady.value (r);
+              dc_dr     = steady.radial_derivative (r);
+            }
+          // At the centre itself the gradient of a radial field is zero.
+          gradients[i] = r > 0 ? Vec3 (dc_dr * d / r) : Vec3::Zero ();
+        });
       }
 
     private:

@@ -114,6 +114,7 @@ namespace cello
         after_parts.push_back (timings.part ("after step/" + effect->name));
       }
     guard_part = timings.part ("guards");
+    pair_part  = timings.part ("pair search");
     if (scene.integrator->is_quasi_static ())
       static_part = timings.part ("static solver");
     if (scene.settings.time_step_control == TimeStepControl::substep ||
@@ -153,6 +154,7 @@ namespace cello
     StepContext context = step_context;
     context.force_time =
       scene.integrator->force_time (context.time, context.dt);
+    context.pairs = &pair_list;
     compute_forces (context);
     // The forces are checked before anything moves by them, so that a
     // non-finite force is reported as such, not as its consequences.
@@ -187,6 +189,7 @@ namespace cello
           p.velocities[i] +=
             (p.positions[i] - unconstrained_positions[i]) * inverse_dt;
       }
+    update_pairs ();
     for (std::size_t e = 0; e < scene.effects.size (); ++e)
       {
         ScopedTimer timer (timings, after_parts[e]);
@@ -201,6 +204,14 @@ namespace cello
 
 
   void
+  Simulator::update_pairs ()
+  {
+    ScopedTimer timer (timings, pair_part);
+    pair_list.update (scene.population);
+  }
+
+
+  void
   Simulator::compute_forces (const StepContext &context)
   {
     Population &p = scene.population;
@@ -209,6 +220,7 @@ namespace cello
       for (auto &f : p.forces)
         f.setZero ();
     }
+    update_pairs ();
     for (std::size_t e = 0; e < scene.effects.size (); ++e)
       {
         ScopedTimer timer (timings, force_parts[e]);
@@ -311,9 +323,12 @@ namespace cello
   // the static solver's tolerance (at equilibrium the total is zero, its
   // parts are not). Leaves the total forces in population.forces.
   double
-  Simulator::force_scale (const StepContext &context)
+  Simulator::force_scale (const StepContext &step_context)
   {
-    Population &p = scene.population;
+    Population &p       = scene.population;
+    StepContext context = step_context;
+    context.pairs       = &pair_list;
+    update_pairs ();
     {
       ScopedTimer timer (timings, static_part);
       force_norms.assign (p.n_nodes (), 0.0);

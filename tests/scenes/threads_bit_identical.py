@@ -2,11 +2,16 @@
 """`cello --threads 2` gives the same run as `--threads 1`, bit for bit:
 the aggregation scene for 300 s (cells meet and link by then), its
 statistics.csv and every cell .vtp byte-identical. Each parallel loop
-writes only its own cells' nodes, each cell draws from its own random
-stream, and the one reduction (the largest volume error) does not depend
-on the order.
+over cells writes only its own cells' nodes, each cell draws from its own
+random stream, the parallel loops over cell pairs (contact's narrow phase,
+adhesion's new and re-anchored links) write into per-range buffers read in
+pair order, and the reductions (largest volume error, penetration) do not
+depend on the order. With --set the scene is changed (a packed lattice,
+where every cell is in contact: the contact forces of many pairs meet at
+the same nodes).
 
 usage: threads_bit_identical.py --cello EXE --prm SCENE --output DIR
+           [--end-time S] [--set ENTRY=VALUE ...]
 """
 import argparse
 import filecmp
@@ -18,13 +23,16 @@ parser = argparse.ArgumentParser()
 parser.add_argument("--cello", required=True)
 parser.add_argument("--prm", required=True)
 parser.add_argument("--output", required=True)
+parser.add_argument("--end-time", default="300")
+parser.add_argument("--set", action="append", default=[])
 args = parser.parse_args()
+changes = [a for entry in args.set for a in ("--set", entry)]
 runs = {}
 for threads in [1, 2]:
     out = os.path.join(args.output, f"threads-{threads}")
     subprocess.run([args.cello, args.prm, "--quiet", "--threads", str(threads),
-                    "--output", out, "--set", "Scene/End time=300",
-                    "--set", "Output/Postprocess="], check=True)
+                    "--output", out, "--set", f"Scene/End time={args.end_time}",
+                    "--set", "Output/Postprocess="] + changes, check=True)
     runs[threads] = out
 problems = []
 files = ["statistics.csv"] + sorted(os.path.join("vtk", f) for f in
@@ -32,6 +40,11 @@ files = ["statistics.csv"] + sorted(os.path.join("vtk", f) for f in
 for name in files:
     if not filecmp.cmp(os.path.join(runs[1], name), os.path.join(runs[2], name), shallow=False):
         problems.append(f"{name} differs between 1 and 2 threads")
+last = open(os.path.join(runs[1], "statistics.csv")).read().splitlines()
+header, final = last[0].split(","), last[-1].split(",")
+for column in ("contact_pairs", "links"):
+    if column in header:
+        print(f"{column} at the end: {final[header.index(column)]}")
 print(f"{len(files)} files compared")
 if problems:
     sys.exit("FAILED:\n  " + "\n  ".join(problems))

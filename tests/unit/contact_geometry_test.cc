@@ -2,7 +2,9 @@
 // closest point on a triangle against CGAL's squared_distance, the side of
 // a point (winding number against half-spaces, the pseudo-normal against
 // the winding number on a non-convex surface), and the hashed-grid broad
-// phase against the all-pairs bounding-box test.
+// phase against the all-pairs bounding-box test, also when the list is
+// kept over steps (a Verlet list with a skin).
+#include <cello/cells/cell_pair_list.h>
 #include <cello/cells/cell_pairs.h>
 #include <cello/geometry/closest_point.h>
 #include <cello/geometry/pseudo_normal.h>
@@ -163,5 +165,56 @@ namespace
     std::sort (pairs.begin (), pairs.end ());
     EXPECT_GT (brute.size (), 50u);
     EXPECT_EQ (pairs, brute);
+  }
+
+  // The kept list answers exactly what a fresh search does, at every step
+  // of cells that move and deform, for two margins asked in turn (as
+  // contact and adhesion do), and runs the broad phase only when a box
+  // has moved far enough: the skin changes the cost, not the pairs.
+  TEST (CellPairList, EqualsAFreshSearchAtEveryStep)
+  {
+    cello::Population p;
+    const auto        shape = p.add_shape (cello::make_icosahedron (5));
+    p.type_names            = {"A"};
+    std::mt19937                           random (7);
+    std::uniform_real_distribution<double> u (-60, 60), jitter (-1, 1);
+    for (int c = 0; c < 300; ++c)
+      p.add_cell (shape,
+                  cello::Vec3 (u (random), u (random), 0.1 * u (random)),
+                  0,
+                  1);
+    std::vector<cello::Vec3> drift (p.n_cells ());
+    for (auto &v : drift)
+      v = cello::Vec3 (jitter (random), jitter (random), 0) * 0.05;
+    cello::CellPairList                      list;
+    cello::CellPairFinder                    finder;
+    std::vector<cello::CellPairFinder::Pair> fresh;
+    std::size_t                              compared = 0;
+    const unsigned int                       steps    = 400;
+    for (unsigned int step = 0; step < steps; ++step)
+      {
+        // Cells drift, and each node jitters (the boxes change shape).
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+            p.positions[i] += drift[c] + 0.01 * cello::Vec3 (jitter (random),
+                                                             jitter (random),
+                                                             jitter (random));
+        list.update (p);
+        for (const double margin : {0.5, 1.5})
+          {
+            const auto answer = list.within (p, margin);
+            finder.find (p, margin, fresh);
+            std::sort (fresh.begin (), fresh.end ());
+            ASSERT_EQ (answer, fresh)
+              << "step " << step << ", margin " << margin;
+            compared += fresh.size ();
+          }
+      }
+    EXPECT_GT (compared, 20000u);
+    // Cells drift up to 0.07 µm a step against a skin of 1.5 µm: the
+    // broad phase runs a few dozen times, not at every one of the 400
+    // steps (and at least twice: the second margin rebuilds it).
+    EXPECT_GE (list.n_builds (), 2u);
+    EXPECT_LT (list.n_builds (), steps / 4);
   }
 } // namespace

@@ -22,6 +22,14 @@ namespace cello
     void
     find (const Population &p, double margin, std::vector<Pair> &pairs);
 
+    /// The same for given boxes, one per cell (lower and upper are not
+    /// kept).
+    void
+    find (const std::vector<Vec3> &box_lower,
+          const std::vector<Vec3> &box_upper,
+          double                   margin,
+          std::vector<Pair>       &pairs);
+
     /// The bounding boxes of the last find(), per cell.
     std::vector<Vec3> lower, upper;
 

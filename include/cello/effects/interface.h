@@ -8,6 +8,7 @@
 
 #include <cello/base/plugin_registry.h>
 #include <cello/base/state_archive.h>
+#include <cello/cells/cell_pair_list.h>
 #include <cello/cells/population.h>
 
 #include <string>
@@ -38,6 +39,10 @@ namespace cello
     /// When time-dependent forces (a load ramp) are taken, s: the
     /// integrator's choice (Integrator::force_time).
     double force_time = 0;
+    /// The pairs of cells in range, shared by the effects of the step and
+    /// updated by the time loop; null outside it (an effect then keeps
+    /// its own).
+    CellPairList *pairs = nullptr;
   };
 
   /// Named scalar results, in the order they were added.

@@ -125,6 +125,10 @@ namespace cello
     /// Stops the run (RunError) if the step left a bad state.
     void
     guard_step (const StepContext &context);
+
+    /// The pair list brought up to the nodes' positions now.
+    void
+    update_pairs ();
     /// Writes DIR/failure/ and returns its path.
     std::string
     write_failure_dump ();
@@ -189,7 +193,10 @@ namespace cello
     std::size_t              field_part, integration_part, constraints_part;
     std::size_t              output_part, sorting_part = 0;
     std::vector<std::size_t> force_parts, after_parts;
-    std::size_t     guard_part = 0, static_part = 0, stability_part = 0;
+    std::size_t guard_part = 0, static_part = 0, stability_part = 0;
+    std::size_t pair_part = 0;
+    /// The cell pairs in range, shared by the effects (StepContext::pairs).
+    CellPairList    pair_list;
     StatisticsTable statistics;
     PvdSeries       cells_series;
     Hdf5Trajectory  trajectory; ///< Output/Format = hdf5, both

@@ -1,0 +1,90 @@
+#include <cello/cells/cell_pair_list.h>
+
+#include <algorithm>
+
+namespace cello
+{
+  namespace
+  {
+    // The skin, relative to the largest margin asked for: wider means
+    // fewer broad-phase searches and more candidates to filter
+    // (doc/performance.md has the measurement behind the choice).
+    constexpr double skin_per_margin = 1.0;
+  } // namespace
+
+
+  void
+  CellPairList::compute_boxes (const Population &p)
+  {
+    const unsigned int n = p.n_cells ();
+    box_lower.resize (n);
+    box_upper.resize (n);
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        Vec3 lo = p.positions[p.first_node[c]], hi = lo;
+        for (unsigned int i = p.first_node[c] + 1; i < p.first_node[c + 1]; ++i)
+          {
+            lo = lo.cwiseMin (p.positions[i]);
+            hi = hi.cwiseMax (p.positions[i]);
+          }
+        box_lower[c] = lo;
+        box_upper[c] = hi;
+      }
+  }
+
+
+  void
+  CellPairList::build ()
+  {
+    skin = skin_per_margin * largest_margin;
+    // A little over margin + skin, so that rounding in the comparisons
+    // below can never drop a pair the filter would keep.
+    built_margin = largest_margin + 1.01 * skin;
+    finder.find (box_lower, box_upper, built_margin, candidates);
+    std::sort (candidates.begin (), candidates.end ());
+    built_lower = box_lower;
+    built_upper = box_upper;
+    ++builds;
+  }
+
+
+  void
+  CellPairList::update (const Population &p)
+  {
+    if (!used)
+      return;
+    compute_boxes (p);
+    bool moved = built_lower.size () != box_lower.size ();
+    // A pair within m now was within m + skin at the build if no face of
+    // either box has moved more than skin/2 since (per coordinate).
+    const double half_skin = 0.5 * skin;
+    for (std::size_t c = 0; c < box_lower.size () && !moved; ++c)
+      moved =
+        ((box_lower[c] - built_lower[c]).cwiseAbs ().maxCoeff () > half_skin ||
+         (box_upper[c] - built_upper[c]).cwiseAbs ().maxCoeff () > half_skin);
+    if (moved)
+      build ();
+  }
+
+
+  const std::vector<CellPairList::Pair> &
+  CellPairList::within (const Population &p, const double margin)
+  {
+    if (!used || margin > largest_margin)
+      {
+        used           = true;
+        largest_margin = std::max (largest_margin, margin);
+        compute_boxes (p);
+        build ();
+      }
+    answer.clear ();
+    for (const Pair &pair : candidates)
+      {
+        const auto a = pair.first, b = pair.second;
+        if ((box_lower[a].array () <= box_upper[b].array () + margin).all () &&
+            (box_lower[b].array () <= box_upper[a].array () + margin).all ())
+          answer.push_back (pair);
+      }
+    return answer;
+  }
+} // namespace cello
