@@ -79,6 +79,7 @@ add_library(cello_core SHARED
   source/base/parameter_markdown.cc
   source/base/prm_reader.cc
   source/base/version.cc
+  source/base/wait_policy.cc
   source/geometry/surface_mesh.cc
   source/geometry/mesh_io.cc
   source/geometry/text_mesh_readers.cc

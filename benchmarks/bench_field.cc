@@ -7,8 +7,13 @@
 // - batched value-and-gradient evaluation at spatially coherent points
 //   (clusters of 12 "nodes" a few µm apart, moved a little between calls)
 //   on a 512² (262k-cell) mesh, and VectorTools::point_gradient per point
-//   (the field's reference path) on the same points for the speed-up.
-// Run under `mpirun -np 2` for two ranks (the triad then runs on both).
+//   (the field's reference path) on the same points for the speed-up;
+// - point evaluation on every domain type (the uniform square, the square
+//   refined at the source, the disc, a gmsh mesh file) at 40,000 points,
+//   points per second of wall time, to compare 1 and 2 ranks per point.
+// Run under `mpirun -np 2` for two ranks (the triad then runs on both;
+// the point evaluations run a fixed number of iterations, so that the
+// ranks meet in every MPI sum).
 #include <cello/scenes/scene.h>
 
 #include <benchmark/benchmark.h>
@@ -92,6 +97,54 @@ namespace
   }
 
   const char *preconditioners[] = {"Jacobi", "BoomerAMG"};
+
+  // A field scene on one of the domain types, 65,536 cells or so each.
+  const char *domain_names[] = {"square",
+                                "refined square",
+                                "disc",
+                                "mesh file"};
+
+  cello::Scene &
+  domain_scene (const int domain)
+  {
+    const std::string key = std::string ("domain ") + domain_names[domain];
+    auto             &s   = scenes[key];
+    if (s)
+      return *s;
+    const std::string dir =
+      "/tmp/cello-bench-field-" + std::to_string (getpid ());
+    std::system (("mkdir -p " + dir).c_str ());
+    const std::string path =
+      dir + "/domain-" + std::to_string (domain) + ".prm";
+    {
+      std::ofstream prm (path);
+      prm << "subsection Scene\n  set Time step = 0.01\nend\n"
+             "subsection Cells\n  set Number of cells = 0\nend\n"
+             "subsection Field\n  set Type = diffusion\n"
+             "  set Source radius = 40\n"
+             "  set Diffusion coefficient = 1000\n  set Decay rate = 0.1\n"
+             "  subsection Diffusion\n";
+      if (domain != 2)
+        prm << "    set Error annulus = 399, 400\n";
+      if (domain == 0)
+        prm << "    set Refinement = 8\n";
+      else if (domain == 1)
+        prm << "    set Refinement = 7\n    set Source refinement = 1\n"
+               "    set Source refinement radius = 300\n";
+      else if (domain == 2)
+        prm << "    set Domain = disc\n    set Refinement = 6\n"
+               "    set Error annulus = 299, 300\n";
+      else
+        prm << "    set Domain = mesh file\n    set Mesh file = "
+            << CELLO_SOURCE_DIR << "/meshes/substrate-square.msh\n"
+            << "    set Refinement = 7\n";
+      prm << "  end\nend\n";
+    }
+    std::vector<std::string> notes;
+    s = std::make_unique<cello::Scene> (cello::Scene::load (path, {}, notes));
+    s->field->advance (0, 0.01);
+    return *s;
+  }
 
   void
   crank_nicolson_step (benchmark::State &state)
@@ -216,6 +269,33 @@ namespace
     state.SetItemsProcessed (state.iterations () * points.size ());
   }
   BENCHMARK (point_gradient_reference)->Unit (benchmark::kMillisecond);
+
+  void
+  point_evaluation (benchmark::State &state)
+  {
+    cello::Scene &scene = domain_scene (int (state.range (0)));
+    std::mt19937  random (11);
+    // 3,334 cells of 12 nodes over the inner half of the domain (the disc's
+    // radius is 300 µm, so its points are drawn inside 250 µm).
+    const auto               points = clustered_points (3334, random);
+    std::vector<double>      c;
+    std::vector<cello::Vec3> g;
+    for (auto _ : state)
+      {
+        scene.field->values_and_gradients (points, c, g);
+        benchmark::DoNotOptimize (g.data ());
+      }
+    state.SetItemsProcessed (state.iterations () * points.size ());
+    state.counters["dofs"] = observable (*scene.field, "field_dofs");
+    state.counters["outside"] =
+      observable (*scene.field, "field_points_outside");
+    state.SetLabel (domain_names[state.range (0)]);
+  }
+  BENCHMARK (point_evaluation)
+    ->DenseRange (0, 3)
+    ->Iterations (20)
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ();
 } // namespace
 
 int

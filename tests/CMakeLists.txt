@@ -208,6 +208,14 @@ if(CELLO_MPIRUN)
             --cello ${CELLO_EXE} --mpirun ${CELLO_MPIRUN}
             --prm ${CMAKE_SOURCE_DIR}/prms/aggregation-diffusion.prm
             --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi-coupled)
+  # Point evaluation on two ranks, every domain type.
+  add_test(NAME mpi.same_samples_on_two_ranks
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/mpi_same_samples.py
+            --cello ${CELLO_EXE} --mpirun ${CELLO_MPIRUN}
+            --prm ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm
+            --mesh ${CMAKE_SOURCE_DIR}/meshes/substrate-square.msh
+            --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi-samples)
+  set_tests_properties(mpi.same_samples_on_two_ranks PROPERTIES LABELS mpi)
   set_tests_properties(mpi.same_coupled_run_on_two_ranks PROPERTIES LABELS mpi
     PROCESSORS 2)
   # Checkpoints and restart: byte-identical continuation (threads 1/2,

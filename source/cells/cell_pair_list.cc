@@ -7,9 +7,12 @@ namespace cello
   namespace
   {
     // The skin, relative to the largest margin asked for: wider means
-    // fewer broad-phase searches and more candidates to filter
-    // (doc/performance.md has the measurement behind the choice).
-    constexpr double skin_per_margin = 1.0;
+    // fewer broad-phase searches and more candidates to filter. On 10,000
+    // packed aggregation cells (margins 0.5 and 1.5 µm) over 200 steps the
+    // search ran 45, 17, 8, 5 and 3 times for 0.1, 0.25, 0.5, 1 and 2,
+    // and from 0.25 up its cost (~0.4 ms a step) was lost in the noise of
+    // the step (doc/performance.md).
+    constexpr double skin_per_margin = 0.5;
   } // namespace
 
 

@@ -203,9 +203,14 @@ namespace cello
         // Re-anchoring, each link on its own (in parallel).
         if (re_anchor)
           {
-            scratch.resize (n_thread_ranges ());
+            // ~1 µs a link on one thread (400 centroid distances).
+            const double cost   = 1000.0 * links.size ();
+            const int    ranges = n_ranges_for (cost);
+            scratch.resize (ranges);
             parallel_ranges (
               long (links.size ()),
+              ranges,
+              cost,
               [&] (const int r, const long begin, const long end) {
                 Scratch &s = scratch[r];
                 s.count    = 0;
@@ -275,8 +280,12 @@ namespace cello
             candidates.push_back (link);
           }
         made_here.assign (candidates.size (), 0);
-        scratch.resize (n_thread_ranges ());
+        const double cost   = 1000.0 * candidates.size ();
+        const int    ranges = n_ranges_for (cost);
+        scratch.resize (ranges);
         parallel_ranges (long (candidates.size ()),
+                         ranges,
+                         cost,
                          [&] (const int r, const long begin, const long end) {
                            for (long q = begin; q < end; ++q)
                              {

@@ -86,7 +86,8 @@ namespace cello
         const FieldSample *field   = context.field;
         const long         n_cells = long (p.n_cells ());
         // Cells in parallel, each writing its own nodes.
-        parallel_for (n_cells, [&] (const long c) {
+        // ~4 ns a node on one thread.
+        parallel_for (n_cells, 4.0 * p.n_nodes (), [&] (const long c) {
           const double k = stiffness_of_type[p.type[c]];
           if (k == 0)
             return;

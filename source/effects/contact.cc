@@ -113,8 +113,14 @@ namespace cello
         // The narrow phase in parallel, each range of pairs into its own
         // list of pushes; the forces are then added range by range, so in
         // pair order whatever the number of threads.
-        work.resize (n_thread_ranges ());
+        // ~950 ns a pair on one thread (10,000 packed aggregation cells,
+        // 12,131 pairs).
+        const double cost   = 950.0 * active.size ();
+        const int    ranges = n_ranges_for (cost);
+        work.resize (ranges);
         parallel_ranges (long (active.size ()),
+                         ranges,
+                         cost,
                          [&] (const int r, const long begin, const long end) {
                            RangeWork &w = work[r];
                            w.pushes.clear ();
@@ -229,32 +235,36 @@ namespace cello
             facet_centre.resize (facet_start.back ());
             facet_radius.resize (facet_start.back ());
           }
-        parallel_for (long (p.n_cells ()), [&] (const long c) {
-          if (needed[c])
-            {
-              const Vec3 middle = 0.5 * ((*box_lower)[c] + (*box_upper)[c]);
-              double     r2     = 0;
-              for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1];
-                   ++i)
-                r2 = std::max (r2, (p.positions[i] - middle).squaredNorm ());
-              centre[c]               = middle;
-              radius[c]               = std::sqrt (r2);
-              const auto        &fs   = p.facets_of (c);
-              const unsigned int base = p.first_node[c];
-              for (unsigned int f = 0; f < fs.size (); ++f)
-                {
-                  const Vec3 &A = p.positions[base + fs[f][0]],
-                             &B = p.positions[base + fs[f][1]],
-                             &C = p.positions[base + fs[f][2]];
-                  const Vec3 m  = (A + B + C) / 3.0;
-                  facet_centre[facet_start[c] + f] = m;
-                  facet_radius[facet_start[c] + f] =
-                    std::sqrt (std::max ({(A - m).squaredNorm (),
-                                          (B - m).squaredNorm (),
-                                          (C - m).squaredNorm ()}));
-                }
-            }
-        });
+        // ~8 ns a node on one thread.
+        parallel_for (
+          long (p.n_cells ()),
+          8.0 * p.n_nodes (),
+          [&] (const long c) {
+            if (needed[c])
+              {
+                const Vec3 middle = 0.5 * ((*box_lower)[c] + (*box_upper)[c]);
+                double     r2     = 0;
+                for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1];
+                     ++i)
+                  r2 = std::max (r2, (p.positions[i] - middle).squaredNorm ());
+                centre[c]               = middle;
+                radius[c]               = std::sqrt (r2);
+                const auto        &fs   = p.facets_of (c);
+                const unsigned int base = p.first_node[c];
+                for (unsigned int f = 0; f < fs.size (); ++f)
+                  {
+                    const Vec3 &A = p.positions[base + fs[f][0]],
+                               &B = p.positions[base + fs[f][1]],
+                               &C = p.positions[base + fs[f][2]];
+                    const Vec3 m  = (A + B + C) / 3.0;
+                    facet_centre[facet_start[c] + f] = m;
+                    facet_radius[facet_start[c] + f] =
+                      std::sqrt (std::max ({(A - m).squaredNorm (),
+                                            (B - m).squaredNorm (),
+                                            (C - m).squaredNorm ()}));
+                  }
+              }
+          });
       }
 
       // Nodes of cell a against the facets of cell b, the pushes into

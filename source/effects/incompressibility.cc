@@ -68,9 +68,14 @@ namespace cello
       double
       impose (Population &p, const StepContext &context) override
       {
-        return project_cells (p.n_cells (), cell_error, [&] (unsigned c) {
-          return project (p, c, context);
-        });
+        // ~35 ns a node and pass on one thread (10,000 packed
+        // aggregation cells).
+        return project_cells (p.n_cells (),
+                              35.0 * p.n_nodes (),
+                              cell_error,
+                              [&] (unsigned c) {
+                                return project (p, c, context);
+                              });
       }
 
       std::string

@@ -86,18 +86,23 @@ namespace cello
       void
       add_forces (Population &p, const StepContext &) override
       {
-        parallel_for (long (p.n_cells ()), [&] (const long c) {
-          thread_local CurvatureState state;
-          const unsigned int          first = p.first_node[c];
-          add_membrane_bending_forces (p.positions.data () + first,
-                                       p.first_node[c + 1] - first,
-                                       p.facets_of (unsigned (c)),
-                                       hinges[p.shape[c]],
-                                       kappa,
-                                       curvature[p.shape[c]],
-                                       state,
-                                       p.forces.data () + first);
-        });
+        // ~180 ns a node on one thread (cell1 with the membrane).
+        parallel_for (long (p.n_cells ()),
+                      180.0 * p.n_nodes (),
+                      [&] (const long c) {
+                        thread_local CurvatureState state;
+                        const unsigned int          first = p.first_node[c];
+                        add_membrane_bending_forces (p.positions.data () +
+                                                       first,
+                                                     p.first_node[c + 1] -
+                                                       first,
+                                                     p.facets_of (unsigned (c)),
+                                                     hinges[p.shape[c]],
+                                                     kappa,
+                                                     curvature[p.shape[c]],
+                                                     state,
+                                                     p.forces.data () + first);
+                      });
       }
 
       double

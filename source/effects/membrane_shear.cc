@@ -82,14 +82,17 @@ namespace cello
       void
       add_forces (Population &p, const StepContext &) override
       {
-        parallel_for (long (p.n_cells ()), [&] (const long c) {
-          const unsigned int first = p.first_node[c];
-          add_membrane_shear_forces (p.positions.data () + first,
-                                     p.facets_of (unsigned (c)),
-                                     rest[p.shape[c]],
-                                     law,
-                                     p.forces.data () + first);
-        });
+        // ~40 ns a node on one thread (cell1 with the membrane).
+        parallel_for (long (p.n_cells ()),
+                      40.0 * p.n_nodes (),
+                      [&] (const long c) {
+                        const unsigned int first = p.first_node[c];
+                        add_membrane_shear_forces (p.positions.data () + first,
+                                                   p.facets_of (unsigned (c)),
+                                                   rest[p.shape[c]],
+                                                   law,
+                                                   p.forces.data () + first);
+                      });
       }
 
       // At the rest shape; Skalak's law stiffens with strain, which the

@@ -143,7 +143,8 @@ namespace cello
         if (p.shapes.size () == 1)
           {
             const long blocks = long (p.n_cells () / 4);
-            parallel_for (blocks, [&] (const long b) {
+            // ~30 ns a node on one thread (10,000 aggregation cells).
+            parallel_for (blocks, 30.0 * p.n_nodes (), [&] (const long b) {
               add_forces_of_block (p, unsigned (4 * b), 4);
             });
             add_forces_of_block (p, unsigned (4 * blocks), p.n_cells () % 4);

@@ -112,19 +112,23 @@ namespace cello
       {
         if (constraint)
           return;
-        parallel_for (long (p.n_cells ()), [&] (const long c) {
-          const unsigned int first = p.first_node[c];
-          const unsigned int n     = p.first_node[c + 1] - first;
-          Vec3              *g     = gradient.data () + first;
-          const double       A =
-            surface_area_and_gradient (p.positions.data () + first,
-                                       p.facets_of (unsigned (c)),
-                                       n,
-                                       g);
-          const double tension = modulus * (A - rest_area[c]) / rest_area[c];
-          for (unsigned int i = 0; i < n; ++i)
-            p.forces[first + i] -= tension * g[i];
-        });
+        parallel_for (long (p.n_cells ()),
+                      35.0 * p.n_nodes (),
+                      [&] (const long c) {
+                        const unsigned int first = p.first_node[c];
+                        const unsigned int n     = p.first_node[c + 1] - first;
+                        Vec3              *g     = gradient.data () + first;
+                        const double       A =
+                          surface_area_and_gradient (p.positions.data () +
+                                                       first,
+                                                     p.facets_of (unsigned (c)),
+                                                     n,
+                                                     g);
+                        const double tension =
+                          modulus * (A - rest_area[c]) / rest_area[c];
+                        for (unsigned int i = 0; i < n; ++i)
+                          p.forces[first + i] -= tension * g[i];
+                      });
       }
 
       double
@@ -137,9 +141,13 @@ namespace cello
       double
       impose (Population &p, const StepContext &context) override
       {
-        return project_cells (p.n_cells (), cell_error, [&] (unsigned c) {
-          return project (p, c, context);
-        });
+        // ~35 ns a node on one thread (a volume projection's cost).
+        return project_cells (p.n_cells (),
+                              35.0 * p.n_nodes (),
+                              cell_error,
+                              [&] (unsigned c) {
+                                return project (p, c, context);
+                              });
       }
 
       std::string

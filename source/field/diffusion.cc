@@ -9,13 +9,15 @@
 // dt stays the same; PETSc solves with CG, preconditioned by Jacobi or
 // BoomerAMG. The mesh lives on a parallel::distributed::Triangulation.
 //
-// Points are located with GridTools::Cache and the cell found for the
-// previous point as a hint, then the FE field is evaluated at the
-// reference point (directly on the square's axis-parallel cells, through
-// FEPointEvaluation on others): never VectorTools::point_gradient per
-// node, which searches the whole mesh each call. Every rank holds every
-// cell of the population, so each evaluates the points in its own part of
-// the mesh and one MPI sum gives all ranks every value.
+// Points are located by arithmetic on the uniform square, elsewhere by an
+// R-tree of the cells' bounding boxes (locate()), then the FE field is
+// evaluated at the reference point (directly on the square's
+// axis-parallel cells, through FEPointEvaluation on others): never
+// VectorTools::point_gradient per node, which searches the whole mesh each
+// call. Every rank holds every cell of the population, so each evaluates
+// the points in its own part of the mesh — a point of another rank's part
+// is dismissed in O(log cells), never searched for — and one MPI sum gives
+// all ranks every value.
 #include <cello/base/exceptions.h>
 #include <cello/field/interface.h>
 #include <cello/field/scaled_bessel.h>
@@ -44,6 +46,7 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/matrix_free/fe_point_evaluation.h>
 #include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/rtree.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include "bessel_k0_table.h"
@@ -391,12 +394,10 @@ namespace cello
           {
             const Point<dim> p (points[i][0] - chemo.centre[0],
                                 points[i][1] - chemo.centre[1]);
-            const auto       found =
-              GridTools::find_active_cell_around_point (*cache, p, hint);
-            if (found.first.state () != IteratorState::valid ||
-                !found.first->is_locally_owned ())
+            std::pair<Triangulation<dim>::active_cell_iterator, Point<dim>>
+              found;
+            if (!locate (p, found))
               continue;
-            hint = found.first;
             const DoFHandler<dim>::active_cell_iterator dof_cell (
               triangulation.get (),
               found.first->level (),
@@ -520,12 +521,10 @@ namespace cello
                 evaluate_by_lookup (p, &evaluation[4 * i]);
                 continue;
               }
-            const auto found =
-              GridTools::find_active_cell_around_point (*cache, p, hint);
-            if (found.first.state () != IteratorState::valid ||
-                !found.first->is_locally_owned ())
+            std::pair<Triangulation<dim>::active_cell_iterator, Point<dim>>
+              found;
+            if (!locate (p, found))
               continue; // outside the domain, or another rank's
-            hint = found.first;
             const DoFHandler<dim>::active_cell_iterator dof_cell (
               triangulation.get (),
               found.first->level (),
@@ -564,7 +563,7 @@ namespace cello
             e[3] = 1;
           }
         if (Utilities::MPI::n_mpi_processes (communicator) > 1)
-          Utilities::MPI::sum (evaluation, communicator, evaluation);
+          share_evaluations ();
         values.resize (n);
         gradients.resize (n);
         outside = 0;
@@ -575,6 +574,77 @@ namespace cello
             values[i] = evaluation[4 * i];
             gradients[i] =
               Vec3 (evaluation[4 * i + 1], evaluation[4 * i + 2], 0);
+          }
+      }
+
+      // Every rank has evaluated the points it owns (evaluation[4 i + 3] =
+      // 1); each sends those, index and value and gradient, to all
+      // (MPI_Allgatherv), so that every rank ends with every point's value
+      // at 28 bytes a point, against the 64 an MPI sum of the whole array
+      // moves. Each point has one owner (locate()), so no value is
+      // received twice.
+      void
+      share_evaluations ()
+      {
+        const std::size_t n = evaluation.size () / 4;
+        shared_index.clear ();
+        shared_values.clear ();
+        for (std::size_t i = 0; i < n; ++i)
+          if (evaluation[4 * i + 3] != 0)
+            {
+              shared_index.push_back (int (i));
+              shared_values.insert (shared_values.end (),
+                                    &evaluation[4 * i],
+                                    &evaluation[4 * i + 3]);
+            }
+        const int ranks = int (Utilities::MPI::n_mpi_processes (communicator));
+        counts.resize (ranks);
+        offsets.resize (ranks);
+        const int mine = int (shared_index.size ());
+        MPI_Allgather (&mine,
+                       1,
+                       MPI_INT,
+                       counts.data (),
+                       1,
+                       MPI_INT,
+                       communicator);
+        int total = 0;
+        for (int r = 0; r < ranks; ++r)
+          {
+            offsets[r] = total;
+            total += counts[r];
+          }
+        all_index.resize (total);
+        MPI_Allgatherv (shared_index.data (),
+                        mine,
+                        MPI_INT,
+                        all_index.data (),
+                        counts.data (),
+                        offsets.data (),
+                        MPI_INT,
+                        communicator);
+        for (int r = 0; r < ranks; ++r)
+          {
+            counts[r] *= 3;
+            offsets[r] *= 3;
+          }
+        all_values.resize (3 * std::size_t (total));
+        MPI_Allgatherv (shared_values.data (),
+                        3 * mine,
+                        MPI_DOUBLE,
+                        all_values.data (),
+                        counts.data (),
+                        offsets.data (),
+                        MPI_DOUBLE,
+                        communicator);
+        std::fill (evaluation.begin (), evaluation.end (), 0.0);
+        for (int k = 0; k < total; ++k)
+          {
+            double *e = &evaluation[4 * std::size_t (all_index[k])];
+            e[0]      = all_values[3 * std::size_t (k)];
+            e[1]      = all_values[3 * std::size_t (k) + 1];
+            e[2]      = all_values[3 * std::size_t (k) + 2];
+            e[3]      = 1;
           }
       }
 
@@ -869,6 +939,50 @@ namespace cello
           relevant.fill_index_vector (relevant_indices);
         relevant_values.resize (relevant_indices.size ());
         ghosted.extract_subvector_to (relevant_indices, relevant_values);
+      }
+
+      // The cell that holds @p p and p's reference point there, if this
+      // rank owns that cell. The candidates are the cells whose bounding
+      // boxes (the mapping's, so curved cells included) hold p, from the
+      // R-tree of the local mesh's active cells: O(log cells), and a point
+      // in another rank's part meets only the coarse artificial cells
+      // there and is dismissed without any search. Of the owned and ghost
+      // cells that hold p (to 1e-10 of the reference cell), the one of the
+      // lowest CellId is chosen: a point on an edge between cells of two
+      // ranks has the same owner seen from either rank, and from one rank
+      // alone, so it is evaluated once, in the same cell, on any number of
+      // ranks.
+      bool
+      locate (
+        const Point<dim>                                                &p,
+        std::pair<Triangulation<dim>::active_cell_iterator, Point<dim>> &found)
+      {
+        candidates.clear ();
+        cache->get_cell_bounding_boxes_rtree ().query (
+          boost::geometry::index::intersects (p),
+          std::back_inserter (candidates));
+        bool   any = false;
+        CellId best;
+        for (const auto &[box, cell] : candidates)
+          {
+            if (cell->is_artificial () || (any && !(cell->id () < best)))
+              continue;
+            Point<dim> unit;
+            try
+              {
+                unit = mapping->transform_real_to_unit_cell (cell, p);
+              }
+            catch (const Mapping<dim>::ExcTransformationFailed &)
+              {
+                continue;
+              }
+            if (!GeometryInfo<dim>::is_inside_unit_cell (unit, 1e-10))
+              continue;
+            any   = true;
+            best  = cell->id ();
+            found = {cell, unit};
+          }
+        return any && found.first->is_locally_owned ();
       }
 
       // Value and gradient at p into e[0..3] (e[3] = 1 when found here).
@@ -1346,7 +1460,10 @@ namespace cello
       std::unique_ptr<Mapping<dim>>                              mapping;
       std::unique_ptr<FEPointEvaluation<1, dim>> point_evaluation;
       // Scratch of values_and_gradients(), kept to avoid allocating.
-      std::vector<double>                  evaluation, local;
+      std::vector<double> evaluation, local;
+      /// Scratch of share_evaluations().
+      std::vector<int>    shared_index, all_index, counts, offsets;
+      std::vector<double> shared_values, all_values;
       std::vector<types::global_dof_index> dofs;
       // The direct lookup on the uniform square (see build_lookup()).
       std::vector<char>                    lookup_owned;
@@ -1368,13 +1485,16 @@ namespace cello
       std::unique_ptr<PETScWrappers::PreconditionJacobi> preconditioner_jacobi;
       std::unique_ptr<PETScWrappers::PreconditionBoomerAMG> preconditioner_amg;
       std::unique_ptr<GridTools::Cache<dim>>                cache;
-      Triangulation<dim>::active_cell_iterator              hint;
-      std::vector<double>                                   reference;
-      PETScWrappers::MPI::Vector                            previous;
-      double        assembled_alpha = -1, assembled_beta = -1;
-      double        previous_dt = -1, current_time = 0;
-      unsigned long steps            = 0;
-      unsigned long outside          = 0;
+      /// Scratch of locate().
+      std::vector<
+        std::pair<BoundingBox<dim>, Triangulation<dim>::active_cell_iterator>>
+                                 candidates;
+      std::vector<double>        reference;
+      PETScWrappers::MPI::Vector previous;
+      double                     assembled_alpha = -1, assembled_beta = -1;
+      double                     previous_dt = -1, current_time = 0;
+      unsigned long              steps   = 0;
+      unsigned long              outside = 0;
       unsigned int  iterations       = 0; ///< CG iterations of the last solve
       unsigned long total_iterations = 0; ///< of all solves
       double        step_start       = 0; ///< of the field step under way, s

@@ -63,29 +63,35 @@ namespace cello
         gradients.resize (points.size ());
         // Each point on its own (in parallel: a Bessel function or two per
         // node is a tenth of an aggregation step on one thread).
-        parallel_for (long (points.size ()), [&] (const long i) {
-          const Vec3 d (points[i][0] - centre[0], points[i][1] - centre[1], 0);
-          const double r = d.norm ();
-          if (profile == Profile::linear)
-            {
-              values[i]    = -0.5 * r * r;
-              gradients[i] = -d;
-              return;
-            }
-          double dc_dr;
-          if (profile == Profile::constant_pull)
-            {
-              values[i] = -r;
-              dc_dr     = -1;
-            }
-          else
-            {
-              values[i] = steady.value (r);
-              dc_dr     = steady.radial_derivative (r);
-            }
-          // At the centre itself the gradient of a radial field is zero.
-          gradients[i] = r > 0 ? Vec3 (dc_dr * d / r) : Vec3::Zero ();
-        });
+        parallel_for (long (points.size ()),
+                      23.0 * points.size (),
+                      [&] (const long i) {
+                        const Vec3   d (points[i][0] - centre[0],
+                                      points[i][1] - centre[1],
+                                      0);
+                        const double r = d.norm ();
+                        if (profile == Profile::linear)
+                          {
+                            values[i]    = -0.5 * r * r;
+                            gradients[i] = -d;
+                            return;
+                          }
+                        double dc_dr;
+                        if (profile == Profile::constant_pull)
+                          {
+                            values[i] = -r;
+                            dc_dr     = -1;
+                          }
+                        else
+                          {
+                            values[i] = steady.value (r);
+                            dc_dr     = steady.radial_derivative (r);
+                          }
+                        // At the centre itself the gradient of a radial field
+                        // is zero.
+                        gradients[i] =
+                          r > 0 ? Vec3 (dc_dr * d / r) : Vec3::Zero ();
+                      });
       }
 
     private:

@@ -638,10 +638,11 @@ namespace cello
       return;
     std::ostringstream csv;
     csv.precision (17);
-    csv << "x,y,weight,c\n";
+    csv << "x,y,weight,c,gx,gy\n";
     for (std::size_t k = 0; k < points.size (); ++k)
       csv << points[k][0] << ',' << points[k][1] << ',' << weights[k] << ','
-          << values[k] << '\n';
+          << values[k] << ',' << gradients[k][0] << ',' << gradients[k][1]
+          << '\n';
     write_file_atomically (directory + "/field_samples.csv", csv.str ());
   }
 
@@ -914,9 +915,12 @@ namespace cello
     // A static relaxation's iterations are node-steps too.
     work["node-steps"] = double (scene.population.n_nodes ()) *
                          double (substeps_total + relax_iterations);
-    work["field steps"]                = field_steps;
-    work["field DoF-steps"]            = field_dofs * double (field_steps);
-    work["field solver iterations"]    = iterations;
+    work["field steps"]             = field_steps;
+    work["field DoF-steps"]         = field_dofs * double (field_steps);
+    work["field solver iterations"] = iterations;
+    // The broad phase's runs: the pair list is kept while the cells move
+    // less than its skin (cells/cell_pair_list.h).
+    work["pair searches"]              = pair_list.n_builds ();
     summary["work"]                    = work;
     nlohmann::ordered_json observables = nlohmann::ordered_json::object ();
     for (const auto &[name, value] : o)

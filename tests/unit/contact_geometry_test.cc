@@ -211,7 +211,7 @@ namespace
           }
       }
     EXPECT_GT (compared, 20000u);
-    // Cells drift up to 0.07 µm a step against a skin of 1.5 µm: the
+    // Cells drift up to 0.07 µm a step against a skin of 0.75 µm: the
     // broad phase runs a few dozen times, not at every one of the 400
     // steps (and at least twice: the second margin rebuilds it).
     EXPECT_GE (list.n_builds (), 2u);

@@ -1,61 +1,177 @@
-// Loops over cells on the threads of cello --threads N. On one thread the
-// loop runs without entering an OpenMP parallel region: with libgomp even
-// a one-thread region ends in a futex call (a few µs on a virtual
-// machine), which over the five regions of an aggregation step cost about
-// a tenth of the step.
+// Loops on the threads of cello --threads N, run in parallel only where
+// that pays, as measured while the run goes on.
+//
+// Every parallel loop of cello gives the same result on any number of
+// threads (each item writes only what it owns, or into a buffer of its own
+// range read afterwards in order), so each call of a loop is free to run
+// on one thread or on all. Which pays depends on the loop's size and on
+// the machine: entering a parallel region costs the wake-up and join of
+// the threads (~25 µs with the passive wait policy cello runs under,
+// base/wait_policy.h, on an idle 2-core VM; doc/performance.md), and on a
+// machine that is busy with other work the threads share the cores with
+// it, so that a loop that gains 1.3× on an idle machine loses 20 % there.
+// So:
+// - a loop says what it costs on one thread, in ns (items × a measured
+//   cost per item); below parallel_worth_ns it always runs on the calling
+//   thread, without entering a region (with libgomp even a one-thread
+//   region ends in a futex call);
+// - above it, each loop (each call site) times its calls on one thread and
+//   on all, as a moving average of wall time per ns of work, runs the
+//   faster way, and tries the other way every explore_every calls, so that
+//   it follows the machine when the load changes;
+// - in parallel the work is handed out in chunks, several per thread,
+//   taken as threads come free.
 #ifndef CELLO_BASE_THREADS_H
 #define CELLO_BASE_THREADS_H
 
 #include <omp.h>
 
+#include <algorithm>
+#include <chrono>
+
 namespace cello
 {
-  /// body(i) for i in [0, n), statically split over the threads; the body
-  /// must not throw (catch inside it) and must write only what i owns.
+  /// The least work (ns on one thread) a loop must have to be tried in
+  /// parallel: four region costs.
+  constexpr double parallel_worth_ns = 1e5;
+
+  /// Chunks per thread of a parallel loop.
+  constexpr int chunks_per_thread = 8;
+
+  /// A parallel loop's record of what its calls took, serial and parallel.
+  class LoopChoice
+  {
+  public:
+    /// Whether the next call of work_ns runs in parallel.
+    bool
+    parallel (const double work_ns)
+    {
+      if (omp_get_max_threads () == 1 || work_ns < parallel_worth_ns)
+        return false;
+      ++calls;
+      // Both ways measured once first, then the faster, with the other
+      // tried every explore_every calls.
+      if (seconds_per_ns[1] < 0)
+        return true;
+      if (seconds_per_ns[0] < 0)
+        return false;
+      const bool faster = seconds_per_ns[1] < seconds_per_ns[0];
+      return calls % explore_every == 0 ? !faster : faster;
+    }
+
+    /// Records that a call of @p work_ns took @p seconds, run in parallel
+    /// or not.
+    void
+    record (const bool in_parallel, const double work_ns, const double seconds)
+    {
+      double      &average = seconds_per_ns[in_parallel];
+      const double now     = seconds / work_ns;
+      average = average < 0 ? now : average + (now - average) * weight;
+    }
+
+  private:
+    static constexpr unsigned long explore_every     = 64;
+    static constexpr double        weight            = 0.125;
+    double                         seconds_per_ns[2] = {-1, -1};
+    unsigned long                  calls             = 0;
+  };
+
+  namespace threads_detail
+  {
+    /// One record per loop (per body type, so per call site).
+    template <typename Body>
+    LoopChoice &
+    choice_for ()
+    {
+      static LoopChoice choice;
+      return choice;
+    }
+
+    /// Runs @p run (in parallel or not, as the loop's record says) and
+    /// records its time.
+    template <typename Body, typename Run>
+    void
+    timed (const double work_ns, const Run &run)
+    {
+      LoopChoice &choice   = choice_for<Body> ();
+      const bool  parallel = choice.parallel (work_ns);
+      if (!parallel && work_ns < parallel_worth_ns)
+        {
+          run (false);
+          return;
+        }
+      const auto start = std::chrono::steady_clock::now ();
+      run (parallel);
+      choice.record (parallel,
+                     work_ns,
+                     std::chrono::duration<double> (
+                       std::chrono::steady_clock::now () - start)
+                       .count ());
+    }
+  } // namespace threads_detail
+
+  /// body(i) for i in [0, n); @p work_ns is the loop's cost on one thread.
+  /// The body must not throw (catch inside it) and must write only what i
+  /// owns. Called from one thread at a time (not nested).
   template <typename Body>
   void
-  parallel_for (const long n, const Body &body)
+  parallel_for (const long n, const double work_ns, const Body &body)
   {
-    if (omp_get_max_threads () > 1)
-      {
-#pragma omp parallel for schedule(static)
-        for (long i = 0; i < n; ++i)
-          body (i);
-      }
-    else
+    threads_detail::timed<Body> (work_ns, [&] (const bool parallel) {
+      if (!parallel)
+        {
+          for (long i = 0; i < n; ++i)
+            body (i);
+          return;
+        }
+      const int  threads = omp_get_max_threads ();
+      const long chunk   = std::max (1L, n / (chunks_per_thread * threads));
+#pragma omp parallel for schedule(dynamic, chunk)
       for (long i = 0; i < n; ++i)
         body (i);
+    });
   }
 
-  /// The number of ranges parallel_ranges() cuts a loop into.
+  /// How many ranges parallel_ranges() may cut a loop of @p work_ns into
+  /// (the buffers to have ready): one when it cannot pay, otherwise
+  /// chunks_per_thread per thread.
   inline int
-  n_thread_ranges ()
+  n_ranges_for (const double work_ns)
   {
-    return omp_get_max_threads ();
+    const int threads = omp_get_max_threads ();
+    return threads > 1 && work_ns >= parallel_worth_ns
+             ? chunks_per_thread * threads
+             : 1;
   }
 
   /**
-   * body(r, begin, end) for the ranges r = 0 … n_thread_ranges() − 1 of
-   * [0, n), contiguous and in order (range r is [r n / R, (r + 1) n / R)),
-   * one per thread. A loop whose ranges write into their own buffers,
-   * which are then read in range order, sees its results in loop order
-   * whatever the number of threads: that is how a parallel loop with
+   * body(r, begin, end) for the @p ranges ranges r of [0, n), contiguous
+   * and in order (range r is [r n / R, (r + 1) n / R)), in parallel or one
+   * after the other as the loop's record says (@p work_ns its cost on one
+   * thread). A loop whose ranges write into their own buffers, read
+   * afterwards in range order, sees its results in loop order whatever
+   * the number of threads or ranges: that is how a parallel loop with
    * scattered writes (contact forces) stays bit-identical to one thread.
    * The body must not throw.
    */
   template <typename Body>
   void
-  parallel_ranges (const long n, const Body &body)
+  parallel_ranges (const long   n,
+                   const int    ranges,
+                   const double work_ns,
+                   const Body  &body)
   {
-    const int ranges = n_thread_ranges ();
-    if (ranges == 1)
-      {
-        body (0, 0L, n);
-        return;
-      }
-#pragma omp parallel for schedule(static, 1) num_threads(ranges)
-    for (int r = 0; r < ranges; ++r)
-      body (r, n * r / ranges, n * (r + 1) / ranges);
+    threads_detail::timed<Body> (work_ns, [&] (const bool parallel) {
+      if (!parallel || ranges == 1)
+        {
+          for (int r = 0; r < ranges; ++r)
+            body (r, n * r / ranges, n * (r + 1) / ranges);
+          return;
+        }
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int r = 0; r < ranges; ++r)
+        body (r, n * r / ranges, n * (r + 1) / ranges);
+    });
   }
 } // namespace cello
 

@@ -17,16 +17,18 @@
 namespace cello
 {
   /// cell_error[c] = project (c) for every cell; returns the largest.
+  /// @p work_ns: what the pass costs on one thread (base/threads.h).
   template <typename Project>
   double
   project_cells (const unsigned int   n_cells,
+                 const double         work_ns,
                  std::vector<double> &cell_error,
                  const Project       &project)
   {
     long        failed_cell = -1;
     std::string failure;
     cell_error.assign (n_cells, 0.0);
-    parallel_for (long (n_cells), [&] (const long c) {
+    parallel_for (long (n_cells), work_ns, [&] (const long c) {
       try
         {
           cell_error[c] = project (unsigned (c));
