@@ -114,9 +114,9 @@ cello_scene_property_test(two_way_coupling two_way_coupling.py
   field-point-source.prm)
 cello_scene_property_test(threads_bit_identical threads_bit_identical.py
   aggregation-fixed.prm)
-# Every cell in contact with its neighbours (tests/scenes/packed_lattice.prm).
+# Every cell in contact with its neighbours (tests/data/packed_lattice.prm).
 cello_scene_property_test(threads_bit_identical_packed threads_bit_identical.py
-  ../tests/scenes/packed_lattice.prm --end-time 20)
+  ../tests/data/packed_lattice.prm --end-time 20)
 
 # --- quick work-precision studies (prms/studies/, postprocess/study.py):
 # the error falls as the cost rises, the observed orders are the expected

@@ -15,10 +15,12 @@
 //   cost per item); below parallel_worth_ns it always runs on the calling
 //   thread, without entering a region (with libgomp even a one-thread
 //   region ends in a futex call);
-// - above it, each loop (each call site) times its calls on one thread and
+// - above it, each loop (each call site, and each size class of its work:
+//   powers of two) times its calls on one thread and
 //   on all, as a moving average of wall time per ns of work, runs the
-//   faster way, and tries the other way every explore_every calls, so that
-//   it follows the machine when the load changes;
+//   faster way, and tries the other way now and then (after 16 calls, then
+//   ever more rarely while the trials confirm the choice, up to 1,024), so
+//   that it follows the machine when the load changes;
 // - in parallel the work is handed out in chunks, several per thread,
 //   taken as threads come free.
 #ifndef CELLO_BASE_THREADS_H
@@ -28,6 +30,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <string>
 
 namespace cello
 {
@@ -38,8 +43,23 @@ namespace cello
   /// Chunks per thread of a parallel loop.
   constexpr int chunks_per_thread = 8;
 
-  /// A parallel loop's record of what its calls took, serial and parallel.
-  class LoopChoice
+  /// How loops above parallel_worth_ns choose: by measurement (the
+  /// default), or always in parallel (`CELLO_PARALLEL_LOOPS=always` in the
+  /// environment, to see what the measurement saves; the results are the
+  /// same either way).
+  inline bool
+  always_parallel ()
+  {
+    static const bool always = [] {
+      const char *v = std::getenv ("CELLO_PARALLEL_LOOPS");
+      return v && std::string (v) == "always";
+    }();
+    return always;
+  }
+
+  /// What the calls of one loop of one size class took, serial and
+  /// parallel.
+  class LoopRecord
   {
   public:
     /// Whether the next call of work_ns runs in parallel.
@@ -48,15 +68,23 @@ namespace cello
     {
       if (omp_get_max_threads () == 1 || work_ns < parallel_worth_ns)
         return false;
-      ++calls;
-      // Both ways measured once first, then the faster, with the other
-      // tried every explore_every calls.
-      if (seconds_per_ns[1] < 0)
+      if (always_parallel ())
         return true;
-      if (seconds_per_ns[0] < 0)
+      // Both ways measured first (twice: the first parallel call also
+      // starts the threads), then the faster, with the other tried after
+      // `interval` calls: 16 at first, doubled (up to 1,024) each time the
+      // trial confirms the choice, so that on a loaded machine, where a
+      // parallel trial can wait a whole time slice for a thread the system
+      // took away, the trials become rare.
+      if (samples[1] < 2)
+        return true;
+      if (samples[0] < 2)
         return false;
       const bool faster = seconds_per_ns[1] < seconds_per_ns[0];
-      return calls % explore_every == 0 ? !faster : faster;
+      exploring         = ++since_trial >= interval;
+      if (exploring)
+        since_trial = 0;
+      return exploring ? !faster : faster;
     }
 
     /// Records that a call of @p work_ns took @p seconds, run in parallel
@@ -66,14 +94,65 @@ namespace cello
     {
       double      &average = seconds_per_ns[in_parallel];
       const double now     = seconds / work_ns;
+      // The first call of each way warms up (threads, caches): not kept.
+      if (samples[in_parallel]++ == 0)
+        return;
+      const bool was_faster =
+        seconds_per_ns[in_parallel] <= seconds_per_ns[!in_parallel];
       average = average < 0 ? now : average + (now - average) * weight;
+      if (exploring)
+        {
+          const bool is_faster =
+            seconds_per_ns[in_parallel] < seconds_per_ns[!in_parallel];
+          interval  = is_faster && !was_faster
+                        ? first_interval
+                        : std::min (2 * interval, last_interval);
+          exploring = false;
+        }
     }
 
   private:
-    static constexpr unsigned long explore_every     = 64;
-    static constexpr double        weight            = 0.125;
+    static constexpr unsigned long first_interval = 16, last_interval = 1024;
+    static constexpr double        weight            = 0.25;
     double                         seconds_per_ns[2] = {-1, -1};
-    unsigned long                  calls             = 0;
+    unsigned long                  samples[2]        = {0, 0};
+    unsigned long                  interval          = first_interval;
+    unsigned long                  since_trial       = 0;
+    bool                           exploring         = false;
+  };
+
+  /**
+   * A parallel loop's records, one per size class (its work in powers of
+   * two above parallel_worth_ns): a region's fixed cost weighs on a small
+   * call and not on a large one, so what a loop learnt while its work was
+   * small (few contacts) says nothing of it once the work has grown.
+   */
+  class LoopChoice
+  {
+  public:
+    /// Whether the next call of @p work_ns runs in parallel.
+    bool
+    parallel (const double work_ns)
+    {
+      return records[size_class (work_ns)].parallel (work_ns);
+    }
+
+    /// Records that a call of @p work_ns took @p seconds.
+    void
+    record (const bool in_parallel, const double work_ns, const double seconds)
+    {
+      records[size_class (work_ns)].record (in_parallel, work_ns, seconds);
+    }
+
+  private:
+    static constexpr int classes = 16;
+    static int
+    size_class (const double work_ns)
+    {
+      const double ratio = work_ns / parallel_worth_ns;
+      return ratio < 2 ? 0 : std::min (classes - 1, int (std::log2 (ratio)));
+    }
+    LoopRecord records[classes];
   };
 
   namespace threads_detail
