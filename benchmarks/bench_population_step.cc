@@ -7,10 +7,6 @@
 // within a second, breaking by force) or the first version's (made at
 // once, broken only by stretch), to show what the dynamic links cost.
 // Run under the passive wait policy, as cello is (base/wait_policy.h).
-#include <cello/base/wait_policy.h>
-#include <cello/scenes/scene.h>
-#include <cello/scenes/simulator.h>
-
 #include <benchmark/benchmark.h>
 
 #include "population_scene.h"
@@ -24,7 +20,6 @@ namespace
   population_step (benchmark::State &state)
   {
     omp_set_num_threads (int (state.range (2)));
-    std::vector<std::string> notes;
     std::vector<std::string> overrides = {"Output/VTK=false",
                                           std::string ("Scene/Step guards=") +
                                             (state.range (3) ? "true"
@@ -33,26 +28,14 @@ namespace
       for (const char *first_version :
            {"Adhesion/Binding time=0", "Adhesion/Bell rate=0"})
         overrides.push_back (first_version);
-    cello::Scene scene = cello::Scene::load (
-      cello_benchmarks::write_population_scene (state.range (0),
-                                                state.range (1)),
-      overrides,
-      notes);
-    cello::RunOptions options;
-    options.output_directory = "/tmp/cello-bench-population-output";
-    cello::Simulator   simulator (scene, options);
-    cello::StepContext context;
-    context.dt = scene.settings.time_step;
-    for (int s = 0; s < 20; ++s)
-      simulator.step_cells (context);
+    cello_benchmarks::PopulationStepper run (state.range (0),
+                                             state.range (1),
+                                             overrides);
     for (auto _ : state)
-      {
-        ++context.step;
-        simulator.step_cells (context);
-        context.time += context.dt;
-      }
-    state.SetItemsProcessed (state.iterations () * scene.population.n_nodes ());
-    state.counters["cells"] = scene.population.n_cells ();
+      run.step ();
+    const cello::Population &population = run.scene.population;
+    state.SetItemsProcessed (state.iterations () * population.n_nodes ());
+    state.counters["cells"] = population.n_cells ();
     state.SetLabel (
       std::string (cello_benchmarks::layout_name (state.range (1))) + ", " +
       std::to_string (state.range (2)) + " thread(s)" +
@@ -86,8 +69,5 @@ namespace
 int
 main (int argc, char **argv)
 {
-  cello::use_passive_wait_policy (2, argv);
-  benchmark::Initialize (&argc, argv);
-  benchmark::RunSpecifiedBenchmarks ();
-  return 0;
+  return cello_benchmarks::run_as_cello_runs (argc, argv);
 }

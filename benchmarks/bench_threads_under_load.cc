@@ -7,10 +7,6 @@
 // passive wait policy (base/wait_policy.h); to see libgomp's default
 // instead, run with GOMP_SPINCOUNT=300000 (its default spin count), which
 // cello then leaves alone.
-#include <cello/base/wait_policy.h>
-#include <cello/scenes/scene.h>
-#include <cello/scenes/simulator.h>
-
 #include <benchmark/benchmark.h>
 
 #include "population_scene.h"
@@ -41,33 +37,20 @@ namespace
   step_under_load (benchmark::State &state)
   {
     omp_set_num_threads (int (state.range (2)));
-    std::vector<std::string> notes;
-    cello::Scene             scene = cello::Scene::load (
-      cello_benchmarks::write_population_scene (state.range (0),
-                                                state.range (1)),
-      {"Output/VTK=false"},
-      notes);
-    cello::RunOptions options;
-    options.output_directory = "/tmp/cello-bench-threads-output";
-    cello::Simulator   simulator (scene, options);
-    cello::StepContext context;
-    context.dt = scene.settings.time_step;
-    for (int s = 0; s < 20; ++s)
-      simulator.step_cells (context);
-    const bool  loaded = state.range (3) != 0;
-    const pid_t load   = loaded ? start_load () : -1;
+    cello_benchmarks::PopulationStepper run (state.range (0),
+                                             state.range (1),
+                                             {"Output/VTK=false"});
+    const bool                          loaded = state.range (3) != 0;
+    const pid_t                         load   = loaded ? start_load () : -1;
     for (auto _ : state)
-      {
-        ++context.step;
-        simulator.step_cells (context);
-        context.time += context.dt;
-      }
+      run.step ();
     if (load > 0)
       {
         kill (load, SIGKILL);
         waitpid (load, nullptr, 0);
       }
-    state.SetItemsProcessed (state.iterations () * scene.population.n_nodes ());
+    state.SetItemsProcessed (state.iterations () *
+                             run.scene.population.n_nodes ());
     state.SetLabel (
       std::string (cello_benchmarks::layout_name (state.range (1))) + ", " +
       std::to_string (state.range (2)) + " thread(s)" +
@@ -113,8 +96,5 @@ namespace
 int
 main (int argc, char **argv)
 {
-  cello::use_passive_wait_policy (2, argv);
-  benchmark::Initialize (&argc, argv);
-  benchmark::RunSpecifiedBenchmarks ();
-  return 0;
+  return cello_benchmarks::run_as_cello_runs (argc, argv);
 }

@@ -13,12 +13,19 @@
 #ifndef CELLO_BENCHMARKS_POPULATION_SCENE_H
 #define CELLO_BENCHMARKS_POPULATION_SCENE_H
 
+#include <cello/base/wait_policy.h>
+#include <cello/scenes/scene.h>
+#include <cello/scenes/simulator.h>
+
+#include <benchmark/benchmark.h>
+
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace cello_benchmarks
 {
@@ -69,6 +76,65 @@ namespace cello_benchmarks
           << "subsection Adhesion\n  set Stiffness table = A A 1; B B 1; "
              "A B 0\nend\n";
     return path;
+  }
+
+  /// A population scene through the real time loop, stepped 20 times to
+  /// warm up; step() is one more step.
+  class PopulationStepper
+  {
+  public:
+    PopulationStepper (const long                      n_cells,
+                       const long                      layout,
+                       const std::vector<std::string> &overrides)
+      : scene (load (n_cells, layout, overrides))
+      , simulator (scene, options ())
+    {
+      context.dt = scene.settings.time_step;
+      for (int s = 0; s < 20; ++s)
+        simulator.step_cells (context);
+    }
+
+    void
+    step ()
+    {
+      ++context.step;
+      simulator.step_cells (context);
+      context.time += context.dt;
+    }
+
+    cello::Scene scene;
+
+  private:
+    static cello::Scene
+    load (const long                      n_cells,
+          const long                      layout,
+          const std::vector<std::string> &overrides)
+    {
+      std::vector<std::string> notes;
+      return cello::Scene::load (write_population_scene (n_cells, layout),
+                                 overrides,
+                                 notes);
+    }
+    static cello::RunOptions
+    options ()
+    {
+      cello::RunOptions o;
+      o.output_directory = "/tmp/cello-bench-population-output";
+      return o;
+    }
+    cello::Simulator   simulator;
+    cello::StepContext context;
+  };
+
+  /// The benchmarks' main, under the passive wait policy as cello runs
+  /// (base/wait_policy.h).
+  inline int
+  run_as_cello_runs (int argc, char **argv)
+  {
+    cello::use_passive_wait_policy (2, argv);
+    benchmark::Initialize (&argc, argv);
+    benchmark::RunSpecifiedBenchmarks ();
+    return 0;
   }
 } // namespace cello_benchmarks
 

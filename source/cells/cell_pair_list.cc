@@ -17,26 +17,6 @@ namespace cello
 
 
   void
-  CellPairList::compute_boxes (const Population &p)
-  {
-    const unsigned int n = p.n_cells ();
-    box_lower.resize (n);
-    box_upper.resize (n);
-    for (unsigned int c = 0; c < n; ++c)
-      {
-        Vec3 lo = p.positions[p.first_node[c]], hi = lo;
-        for (unsigned int i = p.first_node[c] + 1; i < p.first_node[c + 1]; ++i)
-          {
-            lo = lo.cwiseMin (p.positions[i]);
-            hi = hi.cwiseMax (p.positions[i]);
-          }
-        box_lower[c] = lo;
-        box_upper[c] = hi;
-      }
-  }
-
-
-  void
   CellPairList::build ()
   {
     skin = skin_per_margin * largest_margin;
@@ -56,7 +36,7 @@ namespace cello
   {
     if (!used)
       return;
-    compute_boxes (p);
+    compute_cell_boxes (p, box_lower, box_upper);
     bool moved = built_lower.size () != box_lower.size ();
     // A pair within m now was within m + skin at the build if no face of
     // either box has moved more than skin/2 since (per coordinate).
@@ -77,7 +57,7 @@ namespace cello
       {
         used           = true;
         largest_margin = std::max (largest_margin, margin);
-        compute_boxes (p);
+        compute_cell_boxes (p, box_lower, box_upper);
         build ();
       }
     answer.clear ();

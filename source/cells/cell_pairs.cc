@@ -20,9 +20,9 @@ namespace cello
 
 
   void
-  CellPairFinder::find (const Population  &p,
-                        const double       margin,
-                        std::vector<Pair> &pairs)
+  compute_cell_boxes (const Population  &p,
+                      std::vector<Vec3> &lower,
+                      std::vector<Vec3> &upper)
   {
     const unsigned int n = p.n_cells ();
     lower.resize (n);
@@ -38,6 +38,15 @@ namespace cello
         lower[c] = lo;
         upper[c] = hi;
       }
+  }
+
+
+  void
+  CellPairFinder::find (const Population  &p,
+                        const double       margin,
+                        std::vector<Pair> &pairs)
+  {
+    compute_cell_boxes (p, lower, upper);
     find (lower, upper, margin, pairs);
   }
 

@@ -62,8 +62,6 @@ namespace cello
 
   private:
     void
-    compute_boxes (const Population &p);
-    void
     build ();
 
     CellPairFinder    finder;

@@ -13,6 +13,12 @@
 
 namespace cello
 {
+  /// Each cell's axis-aligned bounding box, into @p lower and @p upper.
+  void
+  compute_cell_boxes (const Population  &p,
+                      std::vector<Vec3> &lower,
+                      std::vector<Vec3> &upper);
+
   class CellPairFinder
   {
   public:
