@@ -218,6 +218,15 @@ if(CELLO_MPIRUN)
   set_tests_properties(mpi.same_samples_on_two_ranks PROPERTIES LABELS mpi)
   set_tests_properties(mpi.same_coupled_run_on_two_ranks PROPERTIES LABELS mpi
     PROCESSORS 2)
+  # Cells distributed over 1, 2 and 4 ranks: the run one rank makes, byte
+  # for byte (the aggregation scenes, 10,000 packed cells).
+  add_test(NAME mpi.distributed_cells_as_one_rank
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/mpi_distributed_cells.py
+            --cello ${CELLO_EXE} --mpirun ${CELLO_MPIRUN}
+            --prms ${CMAKE_SOURCE_DIR}/prms
+            --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi-distributed)
+  set_tests_properties(mpi.distributed_cells_as_one_rank PROPERTIES
+    LABELS "mpi;scene" PROCESSORS 2 RUN_SERIAL TRUE)
   # Checkpoints and restart: byte-identical continuation (threads 1/2,
   # ranks 1/2), SIGKILL then restart, the refusals.
   add_test(NAME mpi.restart_bit_identical

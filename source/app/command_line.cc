@@ -3,6 +3,7 @@
 #include <cello/base/parameter_handler.h>
 #include <cello/base/spelling.h>
 #include <cello/base/version.h>
+#include <cello/field/interface.h>
 #include <cello/output/atomic_file.h>
 #include <cello/output/checkpoint_file.h>
 #include <cello/scenes/fit.h>
@@ -428,11 +429,17 @@ namespace cello
                             o.overrides.end ());
           restart_directory = checkpoint.get_text ("scene/output directory");
         }
+      // One of several ranks: MPI from the start, for the cells (which may
+      // be distributed) as for the field.
+      if (launched_on_several_ranks ())
+        start_mpi ();
       Scene scene = Scene::load (prm_file, overrides, notes);
       if (!o.restart.empty ())
         check_restart_parameters (o.restart, checkpoint, scene);
+      // Under mpirun every rank reads the same scene: one prints.
       for (const auto &note : notes)
-        err << "cello: note: " << note << "\n";
+        if (is_lead_process ())
+          err << "cello: note: " << note << "\n";
       if (o.print_directory)
         {
           out << (o.output.empty () ? scene.settings.output_directory

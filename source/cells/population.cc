@@ -24,7 +24,10 @@ namespace cello
         masses.push_back (node_mass);
         mobility.push_back (1.0 / node_mass);
         held_direction.push_back (Vec3::Zero ());
+        node_owned.push_back (1);
       }
+    id.push_back (n_cells ());
+    owned.push_back (1);
     shape.push_back (shape_index);
     type.push_back (cell_type);
     first_node.push_back (static_cast<unsigned int> (positions.size ()));

@@ -40,6 +40,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
 #include <sstream>
 
 namespace cello
@@ -51,7 +52,6 @@ namespace cello
     struct alignas (64) Scratch
     {
       std::vector<Vec3> centroids_a, centroids_b;
-      unsigned long     count = 0;
     };
 
     struct Link
@@ -63,6 +63,16 @@ namespace cello
       double       k    = 0;
       double       born = 0; ///< s
     };
+
+    // A link as a cell's record carries it to another rank: cells by id,
+    // nodes by their cell (the top bit: b) and their place in it.
+    struct PackedLink
+    {
+      unsigned int a, b, facet_a, facet_b, n_pairs;
+      unsigned int pairs[6][2];
+      double       k, born;
+    };
+    constexpr unsigned int of_cell_b = 1u << 31;
 
     // Streams of the counter-based draws (the placement, random motility
     // and the sorting statistics have theirs).
@@ -180,6 +190,7 @@ namespace cello
         parent.resize (p.n_cells ());
         size.resize (p.n_cells ());
         links.clear ();
+        counts.assign (p.n_cells (), Counts{});
       }
 
       void
@@ -207,13 +218,13 @@ namespace cello
             const double cost   = 1000.0 * links.size ();
             const int    ranges = n_ranges_for (cost);
             scratch.resize (ranges);
+            moved.assign (links.size (), 0);
             parallel_ranges (
               long (links.size ()),
               ranges,
               cost,
               [&] (const int r, const long begin, const long end) {
                 Scratch &s = scratch[r];
-                s.count    = 0;
                 for (long l = begin; l < end; ++l)
                   {
                     Link              &link = links[l];
@@ -225,11 +236,11 @@ namespace cello
                                         break_length,
                                         link,
                                         s))
-                      s.count += link.facet_a != fa || link.facet_b != fb;
+                      moved[l] = link.facet_a != fa || link.facet_b != fb;
                   }
               });
-            for (const Scratch &s : scratch)
-              re_anchored += s.count;
+            for (std::size_t l = 0; l < links.size (); ++l)
+              counts[links[l].a].re_anchored += moved[l];
           }
         // Breaks.
         const double break2 = break_length * break_length;
@@ -243,8 +254,9 @@ namespace cello
                                                                     context);
                                        if (why < 0)
                                          return false;
-                                       ++broken_by[why];
-                                       lifetimes += now - link.born;
+                                       Counts &c = counts[link.a];
+                                       ++c.broken_by[why];
+                                       c.lifetimes += now - link.born;
                                        return true;
                                      }),
                      links.end ());
@@ -271,7 +283,8 @@ namespace cello
                                               CellPairList::Pair (a, b)))
               continue;
             if (p_bind < 1 &&
-                !(draw (binding_stream, a, b, context.step) < p_bind))
+                !(draw (binding_stream, p.id[a], p.id[b], context.step) <
+                  p_bind))
               continue;
             Link link;
             link.a = a;
@@ -303,7 +316,7 @@ namespace cello
             {
               candidates[q].born = now;
               links.push_back (candidates[q]);
-              ++made;
+              ++counts[candidates[q].a].made;
             }
         update_aggregates (p);
       }
@@ -331,6 +344,13 @@ namespace cello
         unsigned int homotypic = 0;
         for (const Link &link : links)
           homotypic += p.group_of_cell (link.a) == p.group_of_cell (link.b);
+        // The counts are kept per cell (the lower of each link), so that
+        // cells gathered from several ranks report what one rank would.
+        Counts total;
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          total += counts[c];
+        const unsigned long made = total.made;
+        const unsigned long(&broken_by)[3] = total.broken_by;
         const unsigned long broken = broken_by[0] + broken_by[1] + broken_by[2];
         o.emplace_back ("aggregates", double (n_aggregates));
         o.emplace_back ("largest_aggregate", double (largest));
@@ -349,13 +369,150 @@ namespace cello
         o.emplace_back ("links_broken_by_stretch", double (broken_by[0]));
         o.emplace_back ("links_broken_by_force", double (broken_by[1]));
         o.emplace_back ("links_broken_by_age", double (broken_by[2]));
-        o.emplace_back ("links_re_anchored", double (re_anchored));
+        o.emplace_back ("links_re_anchored", double (total.re_anchored));
         o.emplace_back ("mean_link_lifetime",
-                        broken > 0 ? lifetimes / broken : 0.0);
+                        broken > 0 ? total.lifetimes / broken : 0.0);
         o.emplace_back ("mean_link_age",
                         links.empty () ? 0.0 : age / links.size ());
         o.emplace_back ("mean_link_tension",
                         links.empty () ? 0.0 : tension / links.size ());
+      }
+
+      // Distributed cells: a link lives on every rank that holds both its
+      // cells, which compute it alike (the draws are named by cell ids).
+      // A cell's record carries its counts and all its links; the new
+      // population keeps the links whose two cells it holds, in the order
+      // one rank has them (by birth, then cell pair: the order they were
+      // made in).
+      bool
+      distributes () const override
+      {
+        return true;
+      }
+
+      double
+      interaction_range () const override
+      {
+        return std::max (link_distance, break_length);
+      }
+
+      void
+      begin_pack (const Population &p) override
+      {
+        link_start.assign (p.n_cells () + 1, 0);
+        for (const Link &link : links)
+          {
+            ++link_start[link.a + 1];
+            ++link_start[link.b + 1];
+          }
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          link_start[c + 1] += link_start[c];
+        link_of_cell.resize (link_start.back ());
+        std::vector<unsigned int> next (link_start.begin (),
+                                        link_start.end () - 1);
+        for (unsigned int l = 0; l < links.size (); ++l)
+          {
+            link_of_cell[next[links[l].a]++] = l;
+            link_of_cell[next[links[l].b]++] = l;
+          }
+      }
+
+      void
+      pack_cell (const Population  &p,
+                 const unsigned int c,
+                 ByteWriter        &out) const override
+      {
+        out.put (counts[c]);
+        out.put (link_start[c + 1] - link_start[c]);
+        for (unsigned int k = link_start[c]; k < link_start[c + 1]; ++k)
+          {
+            const Link &link = links[link_of_cell[k]];
+            PackedLink  packed{p.id[link.a],
+                              p.id[link.b],
+                              link.facet_a,
+                              link.facet_b,
+                              link.n_pairs,
+                              {},
+                              link.k,
+                              link.born};
+            const unsigned int start_b = p.first_node[link.b];
+            for (unsigned int q = 0; q < 6; ++q)
+              for (int side = 0; side < 2; ++side)
+                {
+                  const unsigned int i = link.pairs[q][side];
+                  packed.pairs[q][side] =
+                    i >= start_b && i < p.first_node[link.b + 1]
+                      ? (i - start_b) | of_cell_b
+                      : i - p.first_node[link.a];
+                }
+            out.put (packed);
+          }
+      }
+
+      void
+      begin_cells (Population &p) override
+      {
+        counts.assign (p.n_cells (), Counts{});
+        parent.resize (p.n_cells ());
+        size.resize (p.n_cells ());
+        links.clear ();
+        incoming.clear ();
+      }
+
+      void
+      unpack_cell (Population &,
+                   const unsigned int c,
+                   ByteReader        &in) override
+      {
+        counts[c]            = in.get<Counts> ();
+        const unsigned int n = in.get<unsigned int> ();
+        for (unsigned int k = 0; k < n; ++k)
+          incoming.push_back (in.get<PackedLink> ());
+      }
+
+      void
+      end_cells (Population &p) override
+      {
+        std::sort (incoming.begin (),
+                   incoming.end (),
+                   [] (const PackedLink &x, const PackedLink &y) {
+                     return std::tie (x.born, x.a, x.b) <
+                            std::tie (y.born, y.a, y.b);
+                   });
+        const auto index_of = [&] (const unsigned int id) {
+          const auto at = std::lower_bound (p.id.begin (), p.id.end (), id);
+          return at != p.id.end () && *at == id ? long (at - p.id.begin ())
+                                                : -1L;
+        };
+        for (std::size_t k = 0; k < incoming.size (); ++k)
+          {
+            const PackedLink &x = incoming[k];
+            if (k > 0 && incoming[k - 1].a == x.a && incoming[k - 1].b == x.b)
+              continue; // the same link from the record of its other cell
+            const long a = index_of (x.a), b = index_of (x.b);
+            if (a < 0 || b < 0)
+              continue;
+            Link link;
+            link.a       = unsigned (a);
+            link.b       = unsigned (b);
+            link.facet_a = x.facet_a;
+            link.facet_b = x.facet_b;
+            link.n_pairs = x.n_pairs;
+            link.k       = x.k;
+            link.born    = x.born;
+            for (unsigned int q = 0; q < 6; ++q)
+              for (int side = 0; side < 2; ++side)
+                {
+                  const unsigned int code = x.pairs[q][side];
+                  link.pairs[q][side] =
+                    code & of_cell_b ? p.first_node[b] + (code & ~of_cell_b)
+                                     : p.first_node[a] + code;
+                }
+            links.push_back (link);
+          }
+        incoming.clear ();
+        p.aggregate.assign (p.n_cells (), -1);
+        update_aggregates (p);
       }
 
       // The links, one row each: cells, facets, pair count and the
@@ -376,14 +533,21 @@ namespace cello
           }
         a.put (prefix + "links/nodes", std::move (nodes));
         a.put (prefix + "links/stiffness and birth", std::move (values));
-        a.put (prefix + "counts",
-               std::vector<std::uint64_t>{made,
-                                          broken_by[0],
-                                          broken_by[1],
-                                          broken_by[2],
-                                          re_anchored});
-        a.put (prefix + "lifetimes and last time",
-               std::vector<double>{lifetimes, last_time});
+        std::vector<std::uint64_t> numbers;
+        std::vector<double>        lifetimes;
+        for (const Counts &c : counts)
+          {
+            numbers.insert (numbers.end (),
+                            {c.made,
+                             c.broken_by[0],
+                             c.broken_by[1],
+                             c.broken_by[2],
+                             c.re_anchored});
+            lifetimes.push_back (c.lifetimes);
+          }
+        a.put (prefix + "counts per cell", std::move (numbers));
+        a.put (prefix + "lifetimes per cell", std::move (lifetimes));
+        a.put_scalar (prefix + "last time", last_time);
       }
 
       void
@@ -419,18 +583,19 @@ namespace cello
               throw RunError ("checkpoint entry '" + prefix +
                               "links/nodes' names cells this scene has not");
           }
-        const auto &counts = a.get_integers (prefix + "counts");
-        const auto &times  = a.get_reals (prefix + "lifetimes and last time");
-        if (counts.size () != 5 || times.size () != 2)
+        const auto &numbers   = a.get_integers (prefix + "counts per cell");
+        const auto &lifetimes = a.get_reals (prefix + "lifetimes per cell");
+        if (numbers.size () != 5 * p.n_cells () ||
+            lifetimes.size () != p.n_cells ())
           throw RunError ("checkpoint entries of '" + prefix +
-                          "' are malformed");
-        made         = counts[0];
-        broken_by[0] = counts[1];
-        broken_by[1] = counts[2];
-        broken_by[2] = counts[3];
-        re_anchored  = counts[4];
-        lifetimes    = times[0];
-        last_time    = times[1];
+                          "' do not hold the counts of every cell");
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            const std::uint64_t *row = numbers.data () + 5 * c;
+            counts[c] = Counts{row[0], {row[1], row[2], row[3]}, row[4],
+                               lifetimes[c]};
+          }
+        last_time = a.get_scalar (prefix + "last time");
         update_aggregates (p);
       }
 
@@ -513,7 +678,7 @@ namespace cello
           {
             const double F_b  = link.n_pairs * link.k * bell_length;
             const double rate = bell_rate * std::exp (tension / F_b);
-            if (draw (breaking_stream, link.a, link.b, context.step) <
+            if (draw (breaking_stream, p.id[link.a], p.id[link.b], context.step) <
                 -std::expm1 (-rate * context.dt))
               return 1;
           }
@@ -643,8 +808,30 @@ namespace cello
       std::vector<Scratch>            scratch; ///< per thread range
       std::vector<unsigned int>       parent, size;
       std::uint64_t                   random_seed = 0;
-      unsigned long made = 0, broken_by[3] = {0, 0, 0}, re_anchored = 0;
-      double        lifetimes = 0, last_time = 0;
+      /// What happened to the links of which a cell is the lower one.
+      struct Counts
+      {
+        unsigned long made = 0, broken_by[3] = {0, 0, 0}, re_anchored = 0;
+        double        lifetimes = 0; ///< of the links broken, s
+
+        Counts &
+        operator+= (const Counts &c)
+        {
+          made += c.made;
+          for (int k = 0; k < 3; ++k)
+            broken_by[k] += c.broken_by[k];
+          re_anchored += c.re_anchored;
+          lifetimes += c.lifetimes;
+          return *this;
+        }
+      };
+      std::vector<Counts>     counts; ///< per cell
+      std::vector<char>       moved;  ///< per link, re-anchored this step
+      double                  last_time = 0;
+      /// Distributed cells: per cell, its links (CSR over links, by
+      /// begin_pack()), and the links of the records read.
+      std::vector<unsigned int> link_start, link_of_cell;
+      std::vector<PackedLink>   incoming;
     };
   } // namespace
 

@@ -115,6 +115,13 @@ namespace cello
         });
       }
 
+      // Acts on each node alone: nothing to carry between ranks.
+      bool
+      distributes () const override
+      {
+        return true;
+      }
+
       double
       stiffness (const Population &) const override
       {

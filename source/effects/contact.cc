@@ -47,8 +47,11 @@ namespace cello
     {
       std::vector<Push>   pushes;
       std::vector<double> centre_d2; ///< scratch
-      unsigned long       touching    = 0;
-      double              penetration = 0;
+      /// The lower cell of each touching pair, and per cell visit the
+      /// deepest penetration of its nodes, in pair order.
+      std::vector<unsigned int>                     touching;
+      std::vector<std::pair<unsigned int, double>> deepest;
+      double                                        penetration = 0;
     };
 
     class Contact : public Effect
@@ -84,6 +87,9 @@ namespace cello
         adjacency.clear ();
         for (const SurfaceMesh &shape : p.shapes)
           adjacency.push_back (compute_facet_adjacency (shape));
+        touching.assign (p.n_cells (), 0);
+        penetration.assign (p.n_cells (), 0.0);
+        largest_step.assign (p.n_cells (), 0.0);
       }
 
       void
@@ -124,20 +130,24 @@ namespace cello
                          [&] (const int r, const long begin, const long end) {
                            RangeWork &w = work[r];
                            w.pushes.clear ();
-                           w.touching = 0;
+                           w.touching.clear ();
+                           w.deepest.clear ();
                            for (long q = begin; q < end; ++q)
                              {
                                const auto [a, b] = active[q];
-                               bool touch        = push_nodes_out (p, a, b, w);
-                               touch = push_nodes_out (p, b, a, w) || touch;
-                               w.touching += touch;
+                               bool touch = push_out_and_record (p, a, b, w);
+                               touch = push_out_and_record (p, b, a, w) || touch;
+                               if (touch)
+                                 w.touching.push_back (a);
                              }
                          });
-        touching = 0;
+        touching.assign (p.n_cells (), 0);
         for (const RangeWork &w : work)
           {
-            touching += w.touching;
-            penetration = std::max (penetration, w.penetration);
+            for (const unsigned int a : w.touching)
+              ++touching[a];
+            for (const auto &[c, depth] : w.deepest)
+              penetration[c] = std::max (penetration[c], depth);
             for (const Push &push : w.pushes)
               {
                 p.forces[push.node] += push.force;
@@ -155,32 +165,43 @@ namespace cello
         // can cross another cell's repulsion layer unseen: stop, saying so.
         // Squared steps against a slightly lowered square of the largest
         // so far; the norm only for a candidate.
-        const double dt2      = context.dt * context.dt;
-        double       largest2 = largest_step * largest_step * (1 - 1e-12);
-        for (unsigned int i = 0; i < p.n_nodes (); ++i)
+        // Per cell, the largest so far (what the cell reports wherever
+        // it goes).
+        const double dt2 = context.dt * context.dt;
+        for (unsigned int cell = 0; cell < p.n_cells (); ++cell)
           {
-            const double step2 = p.velocities[i].squaredNorm () * dt2;
-            if (step2 < largest2)
-              continue;
-            const double step = p.velocities[i].norm () * context.dt;
-            largest_step      = std::max (largest_step, step);
-            largest2          = largest_step * largest_step * (1 - 1e-12);
-            if (step > delta)
+            double &largest  = largest_step[cell];
+            double  largest2 = largest * largest * (1 - 1e-12);
+            for (unsigned int i = p.first_node[cell];
+                 i < p.first_node[cell + 1];
+                 ++i)
               {
-                const auto cell = std::upper_bound (p.first_node.begin (),
-                                                    p.first_node.end (),
-                                                    i) -
-                                  p.first_node.begin () - 1;
-                std::ostringstream message;
-                message << "step " << context.step << " (t = " << context.time
-                        << " s): node " << i - p.first_node[cell] << " of cell "
-                        << cell << " moved " << step
-                        << " µm, more than Contact/Distance = " << delta
-                        << " µm, so contacts can be missed; shorten Scene/Time "
-                           "step";
-                throw RunError (message.str ());
+                const double step2 = p.velocities[i].squaredNorm () * dt2;
+                if (step2 < largest2)
+                  continue;
+                const double step = p.velocities[i].norm () * context.dt;
+                largest           = std::max (largest, step);
+                largest2          = largest * largest * (1 - 1e-12);
+                if (step > delta)
+                  fail_on_step (p, context, cell, i, step);
               }
           }
+      }
+
+      [[noreturn]] void
+      fail_on_step (const Population  &p,
+                    const StepContext &context,
+                    const unsigned int cell,
+                    const unsigned int i,
+                    const double       step) const
+      {
+        std::ostringstream message;
+        message << "step " << context.step << " (t = " << context.time
+                << " s): node " << i - p.first_node[cell] << " of cell "
+                << p.id[cell] << " moved " << step
+                << " µm, more than Contact/Distance = " << delta
+                << " µm, so contacts can be missed; shorten Scene/Time step";
+        throw RunError (message.str ());
       }
 
       double
@@ -192,28 +213,84 @@ namespace cello
       }
 
       void
-      report (const Population &, Observables &o) const override
+      report (const Population &p, Observables &o) const override
       {
-        o.emplace_back ("contact_pairs", double (touching));
-        o.emplace_back ("contact_max_penetration", penetration);
-        o.emplace_back ("contact_largest_node_step", largest_step);
+        unsigned long pairs   = 0;
+        double        deepest = 0, largest = 0;
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          {
+            pairs += c < touching.size () ? touching[c] : 0;
+            deepest = std::max (deepest, penetration[c]);
+            largest = std::max (largest, largest_step[c]);
+          }
+        o.emplace_back ("contact_pairs", double (pairs));
+        o.emplace_back ("contact_max_penetration", deepest);
+        o.emplace_back ("contact_largest_node_step", largest);
         o.emplace_back ("contact_distance", delta);
       }
 
       void
       save_state (const std::string &prefix, StateArchive &a) const override
       {
-        a.put_scalar (prefix + "max penetration", penetration);
-        a.put_scalar (prefix + "largest node step", largest_step);
+        a.put (prefix + "max penetration per cell", penetration);
+        a.put (prefix + "largest node step per cell", largest_step);
       }
 
       void
       load_state (const std::string  &prefix,
                   const StateArchive &a,
-                  Population &) override
+                  Population         &p) override
       {
-        penetration  = a.get_scalar (prefix + "max penetration");
-        largest_step = a.get_scalar (prefix + "largest node step");
+        penetration  = a.get_reals (prefix + "max penetration per cell");
+        largest_step = a.get_reals (prefix + "largest node step per cell");
+        if (penetration.size () != p.n_cells () ||
+            largest_step.size () != p.n_cells ())
+          throw RunError ("checkpoint entries of '" + prefix +
+                          "' do not hold one value per cell");
+      }
+
+      // Pairs within the margin must be on the rank of either cell.
+      bool
+      distributes () const override
+      {
+        return true;
+      }
+
+      double
+      interaction_range () const override
+      {
+        return delta;
+      }
+
+      // The running maxima and the touching pairs of the last step travel
+      // with the cell (what it reports).
+      void
+      pack_cell (const Population &,
+                 const unsigned int c,
+                 ByteWriter        &out) const override
+      {
+        out.put (penetration[c]);
+        out.put (largest_step[c]);
+        out.put (c < touching.size () ? touching[c] : 0u);
+      }
+
+      void
+      begin_cells (Population &p) override
+      {
+        penetration.resize (p.n_cells ());
+        largest_step.resize (p.n_cells ());
+        touching.resize (p.n_cells ());
+        facet_start.clear (); // the bounds' layout follows the cells
+      }
+
+      void
+      unpack_cell (Population &,
+                   const unsigned int c,
+                   ByteReader        &in) override
+      {
+        penetration[c]  = in.get<double> ();
+        largest_step[c] = in.get<double> ();
+        touching[c]     = in.get<unsigned int> ();
       }
 
     private:
@@ -265,6 +342,20 @@ namespace cello
                   }
               }
           });
+      }
+
+      // push_nodes_out(), recording how deep a's nodes were.
+      bool
+      push_out_and_record (const Population  &p,
+                           const unsigned int a,
+                           const unsigned int b,
+                           RangeWork         &w) const
+      {
+        w.penetration    = 0;
+        const bool touch = push_nodes_out (p, a, b, w);
+        if (w.penetration > 0)
+          w.deepest.emplace_back (a, w.penetration);
+        return touch;
       }
 
       // Nodes of cell a against the facets of cell b, the pushes into
@@ -397,9 +488,10 @@ namespace cello
       std::vector<double>             radius, facet_radius;
       std::vector<unsigned int>       facet_start;
       std::vector<FacetAdjacency>     adjacency; ///< per shape
-      unsigned long                   touching     = 0;
-      double                          penetration  = 0;
-      double                          largest_step = 0;
+      /// Per cell: touching pairs it is the lower cell of (last forces),
+      /// the deepest penetration of its nodes and their largest step.
+      std::vector<unsigned int> touching;
+      std::vector<double>       penetration, largest_step;
     };
   } // namespace
 

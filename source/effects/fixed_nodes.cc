@@ -94,10 +94,59 @@ namespace cello
         for (std::size_t k = 0; k < nodes.size (); ++k)
           {
             Vec3 &x = p.positions[nodes[k]];
-            largest = std::max (largest, (x - anchors[k]).norm ());
+            if (p.node_owned[nodes[k]]) // a ghost's is its owner's
+              largest = std::max (largest, (x - anchors[k]).norm ());
             x       = anchors[k];
           }
         return largest / length;
+      }
+
+      // A cell's fixed nodes and their anchors travel with it (nodes[] is
+      // grouped by cell, in increasing cell order).
+      bool
+      distributes () const override
+      {
+        return true;
+      }
+
+      void
+      pack_cell (const Population  &p,
+                 const unsigned int c,
+                 ByteWriter        &out) const override
+      {
+        const auto first = std::partition_point (
+          nodes.begin (), nodes.end (), [&] (const unsigned int i) {
+            return i < p.first_node[c];
+          });
+        auto last = first;
+        while (last != nodes.end () && *last < p.first_node[c + 1])
+          ++last;
+        out.put (static_cast<unsigned int> (last - first));
+        for (auto i = first; i != last; ++i)
+          {
+            out.put (*i - p.first_node[c]);
+            out.put (anchors[i - nodes.begin ()]);
+          }
+      }
+
+      void
+      begin_cells (Population &) override
+      {
+        nodes.clear ();
+        anchors.clear ();
+      }
+
+      void
+      unpack_cell (Population        &p,
+                   const unsigned int c,
+                   ByteReader        &in) override
+      {
+        const auto n = in.get<unsigned int> ();
+        for (unsigned int k = 0; k < n; ++k)
+          {
+            nodes.push_back (p.first_node[c] + in.get<unsigned int> ());
+            anchors.push_back (in.get<Vec3> ());
+          }
       }
 
       void

@@ -23,6 +23,13 @@ namespace cello
         : g (to_vec (section.get_point ("Acceleration")))
       {}
 
+      // Acts on each node alone: nothing to carry between ranks.
+      bool
+      distributes () const override
+      {
+        return true;
+      }
+
       void
       add_forces (Population &population, const StepContext &) override
       {

@@ -75,7 +75,40 @@ namespace cello
                               cell_error,
                               [&] (unsigned c) {
                                 return project (p, c, context);
-                              });
+                              },
+                              &p.owned);
+      }
+
+      // The rest volume travels with the cell.
+      bool
+      distributes () const override
+      {
+        return true;
+      }
+
+      void
+      pack_cell (const Population &,
+                 const unsigned int c,
+                 ByteWriter        &out) const override
+      {
+        out.put (rest_volume[c]);
+      }
+
+      void
+      begin_cells (Population &p) override
+      {
+        rest_volume.resize (p.n_cells ());
+        gradient.resize (p.n_nodes ());
+        direction.resize (p.n_nodes ());
+        cell_error.clear ();
+      }
+
+      void
+      unpack_cell (Population &,
+                   const unsigned int c,
+                   ByteReader        &in) override
+      {
+        rest_volume[c] = in.get<double> ();
       }
 
       std::string

@@ -64,7 +64,7 @@ namespace cello
             generators.emplace_back (sequence);
             draw (c, p);
           }
-        changes = 0;
+        changes.assign (p.n_cells (), 0);
       }
 
       void
@@ -90,15 +90,56 @@ namespace cello
             if (remaining[c] <= 0)
               {
                 draw (c, p);
-                ++changes;
+                ++changes[c];
               }
           }
       }
 
       void
-      report (const Population &, Observables &o) const override
+      report (const Population &p, Observables &o) const override
       {
-        o.emplace_back ("motility_direction_changes", double (changes));
+        unsigned long total = 0;
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          total += changes[c];
+        o.emplace_back ("motility_direction_changes", double (total));
+      }
+
+      // A cell's generator, direction, time left and count travel with it.
+      bool
+      distributes () const override
+      {
+        return true;
+      }
+
+      void
+      pack_cell (const Population &,
+                 const unsigned int c,
+                 ByteWriter        &out) const override
+      {
+        out.put (generators[c]);
+        out.put (direction[c]);
+        out.put (remaining[c]);
+        out.put (changes[c]);
+      }
+
+      void
+      begin_cells (Population &p) override
+      {
+        generators.resize (p.n_cells ());
+        direction.resize (p.n_cells ());
+        remaining.resize (p.n_cells ());
+        changes.resize (p.n_cells ());
+      }
+
+      void
+      unpack_cell (Population &,
+                   const unsigned int c,
+                   ByteReader        &in) override
+      {
+        generators[c] = in.get<std::mt19937_64> ();
+        direction[c]  = in.get<Vec3> ();
+        remaining[c]  = in.get<double> ();
+        changes[c]    = in.get<unsigned long> ();
       }
 
       void
@@ -110,7 +151,8 @@ namespace cello
         a.put (prefix + "generators", streams.str ());
         a.put (prefix + "direction", direction);
         a.put (prefix + "remaining", remaining);
-        a.put_count (prefix + "changes", changes);
+        a.put (prefix + "changes",
+               std::vector<std::uint64_t> (changes.begin (), changes.end ()));
       }
 
       void
@@ -125,7 +167,11 @@ namespace cello
                             "generators' holds fewer generators than cells");
         direction = a.get_vectors (prefix + "direction", p.n_cells ());
         remaining = a.get_reals (prefix + "remaining");
-        changes   = a.get_count (prefix + "changes");
+        const auto &counts = a.get_integers (prefix + "changes");
+        if (counts.size () != p.n_cells ())
+          throw RunError ("checkpoint entry '" + prefix +
+                          "changes' does not hold one count per cell");
+        changes.assign (counts.begin (), counts.end ());
       }
 
     private:
@@ -152,7 +198,7 @@ namespace cello
       std::vector<std::mt19937_64> generators;
       std::vector<Vec3>            direction;
       std::vector<double>          remaining;
-      unsigned long                changes = 0;
+      std::vector<unsigned long>   changes; ///< per cell
     };
   } // namespace
 

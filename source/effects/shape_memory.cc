@@ -127,6 +127,20 @@ namespace cello
               std::max (unit_stiffness_bound,
                         gershgorin_bound (shape, r, rest.back ()));
           }
+        end_cells (p);
+      }
+
+      // The rest shapes are per mesh, the stiffness per type: a cell's
+      // record holds nothing of this effect.
+      bool
+      distributes () const override
+      {
+        return true;
+      }
+
+      void
+      end_cells (Population &p) override
+      {
         cell_stiffness.resize (p.n_cells ());
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           cell_stiffness[c] = stiffness_per_type.size () == 1
@@ -177,29 +191,30 @@ namespace cello
         const Vec3        *x[4];
         Vec3              *f[4];
         double             k[4];
-        for (unsigned int l = 0; l < w; ++l)
+        // A block of fewer than four is filled up with copies of its first
+        // cell whose forces go to scratch: every cell then goes through the
+        // same four-lane kernel, whose arithmetic (fused multiply-adds
+        // where the machine has them) is not the scalar one's. So a cell's
+        // forces do not depend on which cells it is grouped with, and
+        // cells distributed over MPI ranks get the forces one rank gives.
+        thread_local std::vector<Vec3> padding;
+        if (w < 4)
+          padding.assign (n, Vec3::Zero ());
+        for (unsigned int l = 0; l < 4; ++l)
           {
-            x[l] = p.positions.data () + p.first_node[c + l];
-            f[l] = p.forces.data () + p.first_node[c + l];
-            k[l] = cell_stiffness[c + l];
+            const unsigned int cell = l < w ? c + l : c;
+            x[l] = p.positions.data () + p.first_node[cell];
+            f[l] = l < w ? p.forces.data () + p.first_node[cell]
+                         : padding.data ();
+            k[l] = cell_stiffness[cell];
           }
-        if (w == 4)
-          add_forces_of_four_cells (x,
-                                    f,
-                                    k,
-                                    rings[shape],
-                                    rest[shape].data (),
-                                    n,
-                                    form);
-        else
-          for (unsigned int l = 0; l < w; ++l)
-            add_shape_memory_forces<1> (&x[l],
-                                        &f[l],
-                                        &k[l],
-                                        rings[shape],
-                                        rest[shape].data (),
-                                        n,
-                                        form);
+        add_forces_of_four_cells (x,
+                                  f,
+                                  k,
+                                  rings[shape],
+                                  rest[shape].data (),
+                                  n,
+                                  form);
       }
 
       double

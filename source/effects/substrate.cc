@@ -51,13 +51,22 @@ namespace cello
             Vec3 &x = p.positions[i];
             if (x[2] <= height)
               {
-                deepest = std::max (deepest, height - x[2]);
+                // A ghost's violation is its owner's to report.
+                if (p.node_owned[i])
+                  deepest = std::max (deepest, height - x[2]);
                 x[2]    = height;
                 // Held on the plane for the rest of this step's passes.
                 p.held_direction[i] = Vec3::UnitZ ();
               }
           }
         return deepest / length;
+      }
+
+      // Acts on each node alone (a ghost's violation is its owner's): nothing to carry between ranks.
+      bool
+      distributes () const override
+      {
+        return true;
       }
 
       void

@@ -62,25 +62,34 @@
 
 namespace cello
 {
+  // PETSc needs MPI; a run that names no diffusion field and runs on one
+  // process never starts it. deal.II starts both (and ends them at exit).
+  void
+  start_mpi ()
+  {
+    int initialised = 0;
+    MPI_Initialized (&initialised);
+    if (initialised)
+      return;
+    static int    argc   = 1;
+    static char   name[] = "cello";
+    static char  *args[] = {name, nullptr};
+    static char **argv   = args;
+    static std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi =
+      std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize> (argc,
+                                                                   argv,
+                                                                   1);
+  }
+
   namespace
   {
     using namespace dealii;
     constexpr int dim = 2;
 
-    // PETSc needs MPI; a run that names no diffusion field never starts it.
     void
     ensure_mpi ()
     {
-      int initialised = 0;
-      MPI_Initialized (&initialised);
-      if (initialised)
-        return;
-      static int    argc   = 1;
-      static char   name[] = "cello";
-      static char  *args[] = {name, nullptr};
-      static char **argv   = args;
-      static std::unique_ptr<Utilities::MPI::MPI_InitFinalize> mpi =
-        std::make_unique<Utilities::MPI::MPI_InitFinalize> (argc, argv, 1);
+      start_mpi ();
     }
 
 
@@ -500,6 +509,14 @@ namespace cello
             released += rates[i];
         secretion.compress (VectorOperation::add);
         secretion_rate = released;
+      }
+
+      // Every rank evaluates the points in its part of the mesh and all
+      // ranks receive every value (share_evaluations()).
+      bool
+      evaluation_is_collective () const override
+      {
+        return true;
       }
 
       void

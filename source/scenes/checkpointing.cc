@@ -162,6 +162,9 @@ namespace cello
   void
   Simulator::write_checkpoint (const double time, const unsigned long step)
   {
+    // Distributed cells: rank 0 takes them all, so that the checkpoint is
+    // the one a single rank writes, and any number of ranks restarts it.
+    gather_cells (step, time);
     ScopedTimer timer (timings, output_part);
     namespace fs         = std::filesystem;
     const StateArchive a = capture_state (time, step);

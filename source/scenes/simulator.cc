@@ -16,7 +16,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <limits>
+#include <numeric>
 #include <sstream>
 
 namespace cello
@@ -50,6 +52,20 @@ namespace cello
         MPI_Barrier (MPI_COMM_WORLD);
     }
 
+    // Why the time loop keeps the cells on every rank even on several
+    // (empty: it may distribute them, if the effects allow).
+    std::string
+    why_replicated (const Scene &scene)
+    {
+      if (scene.integrator->is_quasi_static ())
+        return "a quasi-static integrator relaxes all cells as one";
+      // A testing aid: the same run with replicated cells, to compare.
+      const char *choice = std::getenv ("CELLO_CELLS_OVER_RANKS");
+      if (choice && std::string (choice) == "replicated")
+        return "CELLO_CELLS_OVER_RANKS=replicated";
+      return "";
+    }
+
     // The signal any rank received (mpirun forwards SIGINT and SIGTERM to
     // every rank, not at the same instant), so that all stop after the
     // same step.
@@ -80,6 +96,17 @@ namespace cello
 
 
   bool
+  launched_on_several_ranks ()
+  {
+    for (const char *variable :
+         {"OMPI_COMM_WORLD_SIZE", "PMIX_SIZE", "PMI_SIZE"})
+      if (const char *size = std::getenv (variable))
+        return std::atoi (size) > 1;
+    return false;
+  }
+
+
+  bool
   is_lead_process ()
   {
     if (mpi_running ())
@@ -104,6 +131,7 @@ namespace cello
     , integration_part (timings.part ("integration"))
     , constraints_part (timings.part ("constraints"))
     , output_part (timings.part ("output"))
+    , distribution (scene.population, scene.effects, why_replicated (scene))
     , guard (scene.population)
     , sorting (scene.values.section ("Sorting"))
   {
@@ -115,6 +143,8 @@ namespace cello
       }
     guard_part = timings.part ("guards");
     pair_part  = timings.part ("pair search");
+    if (distributed ())
+      exchange_part = timings.part ("cell exchange");
     if (scene.integrator->is_quasi_static ())
       static_part = timings.part ("static solver");
     if (scene.settings.time_step_control == TimeStepControl::substep ||
@@ -189,6 +219,13 @@ namespace cello
           p.velocities[i] +=
             (p.positions[i] - unconstrained_positions[i]) * inverse_dt;
       }
+    // The ghosts were stepped without all their neighbours: their owners'
+    // results replace them before anything reads them.
+    if (distributed ())
+      {
+        ScopedTimer timer (timings, exchange_part);
+        distribution.refresh_ghosts ();
+      }
     update_pairs ();
     for (std::size_t e = 0; e < scene.effects.size (); ++e)
       {
@@ -208,6 +245,75 @@ namespace cello
   {
     ScopedTimer timer (timings, pair_part);
     pair_list.update (scene.population);
+  }
+
+
+  void
+  Simulator::cells_changed (const unsigned long step, const double time)
+  {
+    const Population &p = scene.population;
+    pair_list.invalidate ();
+    unconstrained_positions.resize (p.n_nodes ());
+    migrating_cells.clear ();
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      if (int (p.type[c]) != p.clump_type ())
+        migrating_cells.push_back (c);
+    guard.remember (p, step, time);
+  }
+
+
+  void
+  Simulator::gather_cells (const unsigned long step, const double time)
+  {
+    if (!distributed ())
+      return;
+    ScopedTimer timer (timings, exchange_part);
+    distribution.gather ({&field_sample, &apical_node});
+    cells_changed (step, time);
+  }
+
+
+  // Scene::stable_time_step() over all cells: with cells distributed,
+  // each effect's bound and the smallest mass are taken over the ranks.
+  double
+  Simulator::stable_time_step () const
+  {
+    if (!distributed ())
+      return scene.stable_time_step ();
+    const Population   &p = scene.population;
+    std::vector<double> bounds;
+    for (const auto &effect : scene.effects)
+      bounds.push_back (effect->stiffness (p));
+    bounds.push_back (p.masses.empty () ? -INFINITY
+                                        : -*std::min_element (p.masses.begin (),
+                                                              p.masses.end ()));
+    MPI_Allreduce (MPI_IN_PLACE,
+                   bounds.data (),
+                   int (bounds.size ()),
+                   MPI_DOUBLE,
+                   MPI_MAX,
+                   MPI_COMM_WORLD);
+    double stiffness = 0;
+    for (std::size_t e = 0; e + 1 < bounds.size (); ++e)
+      stiffness += bounds[e];
+    const double min_mass = std::isfinite (bounds.back ()) ? -bounds.back () : 1;
+    return scene.integrator->stable_time_step (stiffness,
+                                               min_mass,
+                                               scene.settings.drag);
+  }
+
+
+  double
+  Simulator::max_over_ranks (double value) const
+  {
+    if (distributed ())
+      MPI_Allreduce (MPI_IN_PLACE,
+                     &value,
+                     1,
+                     MPI_DOUBLE,
+                     MPI_MAX,
+                     MPI_COMM_WORLD);
+    return value;
   }
 
 
@@ -250,6 +356,8 @@ namespace cello
                 worst    = constraint;
               }
           }
+        // Every rank makes as many passes as one rank would.
+        residual = max_over_ranks (residual);
         ++iteration;
     } while (residual > scene.settings.constraint_tolerance &&
              iteration < scene.settings.constraint_iterations);
@@ -450,7 +558,7 @@ namespace cello
             stability_limit == 0)
           {
             ScopedTimer timer (timings, stability_part);
-            stability_limit = scene.stable_time_step ();
+            stability_limit = stable_time_step ();
           }
         m = static_cast<unsigned long> (std::ceil (
           context.dt / (s.stability_fraction * stability_limit) - 1e-12));
@@ -460,6 +568,7 @@ namespace cello
             double fastest = 0;
             for (const Vec3 &v : scene.population.velocities)
               fastest = std::max (fastest, v.squaredNorm ());
+            fastest = max_over_ranks (fastest);
             m = std::max<unsigned long> (m,
                                          static_cast<unsigned long> (std::ceil (
                                            std::sqrt (fastest) * context.dt /
@@ -580,8 +689,11 @@ namespace cello
     const Population &p = scene.population;
     secretion_points.clear ();
     secretion_rates.clear ();
+    std::vector<double> ids; // per point, its cell's, with cells distributed
     for (const unsigned int c : migrating_cells)
       {
+        if (!p.owned[c])
+          continue; // the owner's to release
         const std::size_t first = secretion_points.size ();
         for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
           if (p.positions[i][2] <= scene.settings.footprint_height)
@@ -590,6 +702,38 @@ namespace cello
         secretion_rates.insert (secretion_rates.end (),
                                 n,
                                 scene.settings.secretion_rate / double (n));
+        ids.insert (ids.end (), n, double (p.id[c]));
+      }
+    if (distributed ())
+      {
+        // Every rank's sources, in the order one rank lists them (by cell
+        // id), so that the field adds them up in that order.
+        ScopedTimer         timer (timings, exchange_part);
+        std::vector<double> mine;
+        for (std::size_t k = 0; k < ids.size (); ++k)
+          mine.insert (mine.end (),
+                       {ids[k],
+                        double (k),
+                        secretion_points[k][0],
+                        secretion_points[k][1],
+                        secretion_points[k][2],
+                        secretion_rates[k]});
+        const std::vector<double> all = gather_over_ranks (mine);
+        std::vector<std::size_t>  order (all.size () / 6);
+        std::iota (order.begin (), order.end (), 0);
+        std::sort (order.begin (), order.end (), [&] (auto x, auto y) {
+          return std::make_pair (all[6 * x], all[6 * x + 1]) <
+                 std::make_pair (all[6 * y], all[6 * y + 1]);
+        });
+        secretion_points.clear ();
+        secretion_rates.clear ();
+        for (const std::size_t k : order)
+          {
+            secretion_points.emplace_back (all[6 * k + 2],
+                                           all[6 * k + 3],
+                                           all[6 * k + 4]);
+            secretion_rates.push_back (all[6 * k + 5]);
+          }
       }
     ScopedTimer timer (timings, field_part);
     scene.field->set_secretion (secretion_points, secretion_rates);
@@ -599,10 +743,66 @@ namespace cello
   void
   Simulator::sample_field ()
   {
+    if (distributed () && scene.field->evaluation_is_collective ())
+      {
+        // The field wants the same points on every rank: all ranks' nodes,
+        // of which this rank keeps its own values.
+        std::vector<double> mine, all;
+        {
+          ScopedTimer timer (timings, exchange_part);
+          for (const Vec3 &x : scene.population.positions)
+            mine.insert (mine.end (), x.data (), x.data () + 3);
+          all = gather_over_ranks (mine, &sample_offset);
+        }
+        ScopedTimer         timer (timings, field_part);
+        std::vector<Vec3>   points (all.size () / 3);
+        std::vector<double> values;
+        std::vector<Vec3>   gradients;
+        for (std::size_t k = 0; k < points.size (); ++k)
+          points[k] = Vec3 (all[3 * k], all[3 * k + 1], all[3 * k + 2]);
+        scene.field->values_and_gradients (points, values, gradients);
+        const std::size_t first = sample_offset / 3,
+                          n     = scene.population.n_nodes ();
+        field_sample.values.assign (values.begin () + first,
+                                    values.begin () + first + n);
+        field_sample.gradients.assign (gradients.begin () + first,
+                                       gradients.begin () + first + n);
+        return;
+      }
     ScopedTimer timer (timings, field_part);
     scene.field->values_and_gradients (scene.population.positions,
                                        field_sample.values,
                                        field_sample.gradients);
+  }
+
+
+  // Every rank's @p mine, rank after rank (MPI_Allgatherv); @p offset, if
+  // given, receives where this rank's part starts.
+  std::vector<double>
+  Simulator::gather_over_ranks (const std::vector<double> &mine,
+                                std::size_t               *offset) const
+  {
+    int size = 1, rank = 0;
+    MPI_Comm_size (MPI_COMM_WORLD, &size);
+    MPI_Comm_rank (MPI_COMM_WORLD, &rank);
+    int              n = int (mine.size ());
+    std::vector<int> counts (size), offsets (size, 0);
+    MPI_Allgather (&n, 1, MPI_INT, counts.data (), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int q = 1; q < size; ++q)
+      offsets[q] = offsets[q - 1] + counts[q - 1];
+    std::vector<double> all (std::size_t (offsets.back ()) +
+                             std::size_t (counts.back ()));
+    MPI_Allgatherv (mine.data (),
+                    n,
+                    MPI_DOUBLE,
+                    all.data (),
+                    counts.data (),
+                    offsets.data (),
+                    MPI_DOUBLE,
+                    MPI_COMM_WORLD);
+    if (offset)
+      *offset = std::size_t (offsets[rank]);
+    return all;
   }
 
 
@@ -815,7 +1015,11 @@ namespace cello
   {
     if (!write_files)
       return;
-    if (sorting.enabled ())
+    // Distributed cells: rank 0 takes them all and writes what one rank
+    // would.
+    gather_cells (step, time);
+    // (Gathered, the other ranks hold no cells: rank 0 alone measures.)
+    if (sorting.enabled () && (!distributed () || is_output_rank ()))
       {
         ScopedTimer timer (timings, sorting_part);
         sorting.measure (scene.population, time, n_outputs);
@@ -922,6 +1126,26 @@ namespace cello
     // less than its skin (cells/cell_pair_list.h).
     work["pair searches"]              = pair_list.n_builds ();
     summary["work"]                    = work;
+    // Where the cells were (scenes/cell_distribution.h): rank 0's view.
+    int ranks = 1;
+    if (mpi_running ())
+      MPI_Comm_size (MPI_COMM_WORLD, &ranks);
+    nlohmann::ordered_json cells_over_ranks;
+    cells_over_ranks["ranks"] = ranks;
+    cells_over_ranks["cells"] =
+      distributed () ? "distributed" : ranks > 1 ? "replicated" : "one rank";
+    if (!distribution.replicated_because ().empty ())
+      cells_over_ranks["replicated because"] =
+        distribution.replicated_because ();
+    if (distributed ())
+      {
+        cells_over_ranks["rebuilds"] = distribution.n_rebuilds ();
+        cells_over_ranks["cells migrated as they moved"] =
+          distribution.migrations ();
+        cells_over_ranks["ghost refresh bytes sent by rank 0"] =
+          distribution.ghost_bytes_sent ();
+      }
+    summary["cells over ranks"] = cells_over_ranks;
     nlohmann::ordered_json observables = nlohmann::ordered_json::object ();
     for (const auto &[name, value] : o)
       observables[name] = value;
@@ -991,6 +1215,14 @@ namespace cello
             context.step  = step;
             context.dt    = (step == n_steps) ? s.end_time - time : dt;
             context.field = &field_sample;
+            // Distributed cells: each rank's cells are brought up to where
+            // they are now (after an output, back from rank 0).
+            if (distributed ())
+              {
+                ScopedTimer timer (timings, exchange_part);
+                if (distribution.update ({&field_sample, &apical_node}))
+                  cells_changed (step - 1, time);
+              }
             // Operator splitting: cell step k of n_sub in this field step.
             const unsigned int n_sub = s.cell_steps_per_field_step;
             const unsigned int k     = (step - 1) % n_sub;
@@ -1029,6 +1261,17 @@ namespace cello
       }
     catch (const RunError &e)
       {
+        // With cells distributed, the rank that failed may be alone in it
+        // while the others wait in a collective: it says why and stops
+        // them all. (No failure dump: its cells are a part of the whole.)
+        if (distributed ())
+          {
+            int rank = 0;
+            MPI_Comm_rank (MPI_COMM_WORLD, &rank);
+            std::cerr << "error (MPI rank " << rank << "): " << e.what ()
+                      << std::endl;
+            MPI_Abort (MPI_COMM_WORLD, 1);
+          }
         // Whatever stopped the step (a guard, a constraint, a contact),
         // the state that last passed the guard goes to failure/.
         // The first failure is the message; when the disk is full the

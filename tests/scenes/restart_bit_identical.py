@@ -8,9 +8,11 @@ a copy of A's directory is restarted from a middle checkpoint (B, with 1
 or 2 threads, or on 1 or 2 MPI ranks) and from the last but one (C), and
 their files are compared with A's. Then a run is killed with SIGKILL at a
 random moment after its first checkpoint, restarted from its newest
-checkpoint, and must end with A's files. A checkpoint written on 2 MPI
-ranks restarted on 1 rank (and one of 1 on 2) continues from the same
-state; the field's solver then sums in another order, so the field after
+checkpoint, and must end with A's files. A checkpoint written with the
+cells distributed over 2 ranks restarts on 4 and on 1 with A's files. A
+checkpoint written on 2 MPI ranks restarted on 1 rank (and one of 1 on 2)
+continues from the same state; the field's solver then sums in another
+order, so the field after
 the restart agrees with A's to 1e-10 (relative), not bitwise, and the
 cells in contact amplify that (doc/restart.md). And the
 refusals: a truncated checkpoint, a changed parameter that cannot change
@@ -101,6 +103,11 @@ CASES = [
      ["Scene/End time=600", "Output/Checkpoint interval=100"], 0, [(0, 1), (2, 1)]),
     ("aggregation-diffusion-np2", "aggregation-diffusion.prm",
      ["Scene/End time=600", "Output/Checkpoint interval=100"], 2, [(2, 1), (0, 1)]),
+    # Cells distributed over 2 ranks (no field to partition): the
+    # checkpoint holds the cells gathered by id, and 4 ranks or 1 go on
+    # from it bit for bit.
+    ("aggregation-fixed-np2 (distributed cells)", "aggregation-fixed.prm",
+     ["Scene/End time=600", "Output/Checkpoint interval=100"], 2, [(4, 1), (0, 1)]),
 ]
 for name, scene, settings, ranks, restarts in CASES:
     a = os.path.join(args.output, name, "A")
@@ -117,7 +124,7 @@ for name, scene, settings, ranks, restarts in CASES:
                     f"on {r or 1} rank(s), {threads} thread(s), written on {ranks or 1}"
             b = restarted(a, os.path.join(name, f"B{which}-np{r}-t{threads}"),
                           written[which], r, threads)
-            if (r or 1) == (ranks or 1):
+            if (r or 1) == (ranks or 1) or "fixed" in scene:
                 same_files(a, b, label)
             else:
                 # Another number of ranks: the same state goes on, but the

@@ -46,6 +46,15 @@ namespace cello
       return box_upper;
     }
 
+    /// The cells are others (moved between MPI ranks): the next update()
+    /// rebuilds the list.
+    void
+    invalidate ()
+    {
+      built_lower.clear ();
+      built_upper.clear ();
+    }
+
     /// How often the broad phase has run (a deterministic cost).
     unsigned long
     n_builds () const

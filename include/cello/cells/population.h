@@ -96,6 +96,19 @@ namespace cello
     std::vector<unsigned int> first_node{0}; ///< n_cells() + 1 offsets
     std::vector<unsigned int> shape;
     std::vector<unsigned int> type;
+    /**
+     * The cell's identity over the whole run and all MPI ranks (CellId):
+     * its index in the population the scene built. With cells distributed
+     * over ranks (scenes/cell_distribution.h) a rank holds some of them,
+     * always in increasing id, so that every loop over cells or pairs
+     * visits them in the order one rank does. Anything a cell is named by
+     * beyond this rank (random streams, messages) uses the id.
+     */
+    std::vector<unsigned int> id;
+    /// 1 for the cells this rank owns and steps, 0 for ghost copies of
+    /// other ranks' cells (positions refreshed every step, results
+    /// discarded); per cell and per node. All 1 on one rank.
+    std::vector<unsigned char> owned, node_owned;
     /// The aggregate a cell belongs to (the lowest index of its cells), or
     /// −1; kept by the adhesion effect, empty without it.
     std::vector<int> aggregate;

@@ -18,12 +18,15 @@ namespace cello
 {
   /// cell_error[c] = project (c) for every cell; returns the largest.
   /// @p work_ns: what the pass costs on one thread (base/threads.h).
+  /// With @p owned (Population::owned), ghost cells are projected too but
+  /// their errors are left out (0): their owner reports them.
   template <typename Project>
   double
-  project_cells (const unsigned int   n_cells,
-                 const double         work_ns,
-                 std::vector<double> &cell_error,
-                 const Project       &project)
+  project_cells (const unsigned int                n_cells,
+                 const double                      work_ns,
+                 std::vector<double>              &cell_error,
+                 const Project                    &project,
+                 const std::vector<unsigned char> *owned = nullptr)
   {
     long        failed_cell = -1;
     std::string failure;
@@ -45,6 +48,10 @@ namespace cello
     });
     if (failed_cell >= 0)
       throw RunError (failure);
+    if (owned != nullptr)
+      for (unsigned int c = 0; c < n_cells; ++c)
+        if (!(*owned)[c])
+          cell_error[c] = 0;
     return cell_error.empty ()
              ? 0
              : *std::max_element (cell_error.begin (), cell_error.end ());

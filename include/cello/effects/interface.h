@@ -6,6 +6,7 @@
 #ifndef CELLO_EFFECTS_INTERFACE_H
 #define CELLO_EFFECTS_INTERFACE_H
 
+#include <cello/base/byte_buffer.h>
 #include <cello/base/plugin_registry.h>
 #include <cello/base/state_archive.h>
 #include <cello/cells/cell_pair_list.h>
@@ -144,6 +145,54 @@ namespace cello
     {}
     virtual void
     load_state (const std::string &, const StateArchive &, Population &)
+    {}
+
+    // Cells distributed over MPI ranks (scenes/cell_distribution.h). A
+    // rank holds the cells it owns and ghost copies of those within
+    // interaction range of them; every effect sees these cells as its
+    // population. When the cells a rank holds change, each cell's record
+    // travels from its owner: what the effect keeps of the cell beyond
+    // what initialize() made from the whole scene (pack_cell()), read
+    // back into the new population (begin_cells(), unpack_cell() per
+    // cell in increasing id, end_cells()). Whatever an effect reports
+    // must come from per-cell state, so that the cells gathered on one
+    // rank report what one rank would have.
+
+    /// True if the effect implements the four calls below; a scene runs
+    /// distributed only if all its effects do.
+    virtual bool
+    distributes () const
+    {
+      return false;
+    }
+
+    /**
+     * How far apart (gap between bounding boxes, µm) two cells can be and
+     * still act on each other through this effect (contact's margin, a
+     * link's break length); 0 for effects within one cell.
+     */
+    virtual double
+    interaction_range () const
+    {
+      return 0;
+    }
+
+    /// Before a series of pack_cell() calls on the same population.
+    virtual void
+    begin_pack (const Population &)
+    {}
+    virtual void
+    pack_cell (const Population &, unsigned int, ByteWriter &) const
+    {}
+    /// The population is the new one; per-cell arrays are sized to it.
+    virtual void
+    begin_cells (Population &)
+    {}
+    virtual void
+    unpack_cell (Population &, unsigned int, ByteReader &)
+    {}
+    virtual void
+    end_cells (Population &)
     {}
 
     /// The name the scene used; set by the factory.

@@ -36,6 +36,11 @@ namespace cello
   };
 
 
+  /// Starts MPI (and PETSc, for a diffusion field) unless it runs; a
+  /// process launched as one of several MPI ranks calls it first thing.
+  void
+  start_mpi ();
+
   class Field
   {
   public:
@@ -88,6 +93,17 @@ namespace cello
     values_and_gradients (const std::vector<Vec3> &points,
                           std::vector<double>     &values,
                           std::vector<Vec3>       &gradients) = 0;
+
+    /**
+     * True if values_and_gradients() is collective over the MPI ranks and
+     * wants the same points on all of them (a field distributed over
+     * ranks); cells distributed over ranks then share their points first.
+     */
+    virtual bool
+    evaluation_is_collective () const
+    {
+      return false;
+    }
 
     /**
      * The same as values_and_gradients() by the slowest, most direct route

@@ -13,6 +13,7 @@
 #include <cello/output/hdf5_trajectory.h>
 #include <cello/output/statistics_table.h>
 #include <cello/output/vtk_output.h>
+#include <cello/scenes/cell_distribution.h>
 #include <cello/scenes/scene.h>
 #include <cello/scenes/step_guard.h>
 
@@ -32,6 +33,11 @@ namespace cello
    */
   bool
   is_lead_process ();
+
+  /// True for a process that an MPI launcher started as one of several
+  /// ranks (read from its environment, before MPI runs).
+  bool
+  launched_on_several_ranks ();
 
   struct RunOptions
   {
@@ -129,6 +135,28 @@ namespace cello
     /// The pair list brought up to the nodes' positions now.
     void
     update_pairs ();
+    /// Distributed cells: the cells this rank holds are others now (the
+    /// state after @p step at @p time).
+    void
+    cells_changed (unsigned long step, double time);
+    /// Distributed cells: all of them on rank 0, for output.
+    void
+    gather_cells (unsigned long step, double time);
+    /// The largest of @p value over the MPI ranks when cells are
+    /// distributed (else @p value).
+    double
+    max_over_ranks (double value) const;
+    std::vector<double>
+    gather_over_ranks (const std::vector<double> &mine,
+                       std::size_t               *offset = nullptr) const;
+    /// Scene::stable_time_step() over the cells of all ranks.
+    double
+    stable_time_step () const;
+    bool
+    distributed () const
+    {
+      return distribution.active ();
+    }
     /// Writes DIR/failure/ and returns its path.
     std::string
     write_failure_dump ();
@@ -197,6 +225,9 @@ namespace cello
     std::size_t pair_part = 0;
     /// The cell pairs in range, shared by the effects (StepContext::pairs).
     CellPairList    pair_list;
+    /// Which cells this rank holds (scenes/cell_distribution.h).
+    CellDistribution distribution;
+    std::size_t      exchange_part = 0, sample_offset = 0;
     StatisticsTable statistics;
     PvdSeries       cells_series;
     Hdf5Trajectory  trajectory; ///< Output/Format = hdf5, both

@@ -1,0 +1,139 @@
+// Cells distributed over MPI ranks (design.md, "Distributed cells"). Each
+// rank owns the cells whose centroid lies in its part of the substrate and
+// holds ghost copies of the cells within interaction range of its own;
+// every rank steps all the cells it holds, keeps the results of its own,
+// and takes its ghosts' positions and velocities from their owners after
+// every step's constraints (refresh_ghosts()).
+//
+// The parts are a recursive coordinate bisection of the centroids in the
+// substrate plane, balanced by cell count, made again at every rebuild.
+// A rebuild moves each cell's record (nodes, field sample, what every
+// effect keeps of it: Effect::pack_cell()) from its owner to its new owner
+// and to the ranks that need it as a ghost. It happens when some cell's
+// bounding box has moved more than half the skin since the last one (the
+// ghost layer is interaction range + skin wide, so no pair in range can be
+// missed in between), and after the cells were gathered on rank 0.
+//
+// Results do not depend on the number of ranks: a rank holds its cells in
+// increasing id, so every loop over cells, pairs and links visits an owned
+// cell's neighbours in the order one rank does, and the ghosts are exact
+// copies. For output, statistics and checkpoints the cells are gathered
+// on rank 0 (gather()), which then holds the population one rank would
+// and writes what it would.
+#ifndef CELLO_SCENES_CELL_DISTRIBUTION_H
+#define CELLO_SCENES_CELL_DISTRIBUTION_H
+
+#include <cello/effects/interface.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cello
+{
+  class CellDistribution
+  {
+  public:
+    /// What the time loop keeps per node and per cell beside the
+    /// population and the effects, carried in the cells' records.
+    struct Extras
+    {
+      FieldSample               *sample      = nullptr;
+      std::vector<unsigned int> *apical_node = nullptr;
+    };
+
+    /**
+     * Whether the cells of @p population can be distributed: more than one
+     * MPI rank, every effect implements Effect::distributes(), and
+     * @p not_allowed is empty (else it says why the time loop cannot). The
+     * population starts replicated on every rank.
+     */
+    CellDistribution (Population                                 &population,
+                      const std::vector<std::unique_ptr<Effect>> &effects,
+                      const std::string                          &not_allowed);
+
+    bool
+    active () const
+    {
+      return is_active;
+    }
+
+    /// Why the cells stay replicated (empty when active or on one rank).
+    const std::string &
+    replicated_because () const
+    {
+      return reason;
+    }
+
+    /// At the start of a step (collective): rebuilds if a cell has moved
+    /// beyond what the ghost layer allows or the cells were gathered;
+    /// returns whether it did.
+    bool
+    update (const Extras &extras);
+
+    /// After the constraints (collective): ghosts take their owners'
+    /// positions and velocities.
+    void
+    refresh_ghosts ();
+
+    /// All cells onto rank 0, none on the others (collective; nothing when
+    /// they are already there or replicated).
+    void
+    gather (const Extras &extras);
+
+    /// Rebuilds so far (deterministic cost for summary.json).
+    unsigned long
+    n_rebuilds () const
+    {
+      return rebuilds;
+    }
+
+    /// Cells that changed owner in rebuilds the cells' motion caused (not
+    /// in gathers and the redistributions after them), over all ranks
+    /// (collective).
+    unsigned long
+    migrations () const;
+
+    /// Ghost copies this rank holds now.
+    unsigned int
+    n_ghosts () const;
+
+    /// Bytes this rank sent in ghost refreshes so far.
+    double
+    ghost_bytes_sent () const
+    {
+      return refresh_bytes;
+    }
+
+  private:
+    enum class State
+    {
+      replicated, ///< every rank holds every cell (the start, a restart)
+      distributed,
+      gathered ///< all on rank 0
+    };
+
+    void
+    rebuild (bool to_rank_zero, const Extras &extras);
+
+    Population                                 &population;
+    const std::vector<std::unique_ptr<Effect>> &effects;
+    bool                                        is_active = false;
+    std::string                                 reason;
+    State                                       state = State::replicated;
+    int                                         rank = 0, size = 1;
+    double                                      range = 0, skin = 0;
+    /// The owned cells' boxes at the last rebuild.
+    std::vector<Vec3> built_lower, built_upper;
+    /// Per rank: the local cells whose nodes go to it / come from it at a
+    /// refresh, in increasing id.
+    std::vector<std::vector<unsigned int>> send_cells, receive_cells;
+    std::vector<std::vector<double>>       send_buffer, receive_buffer;
+    unsigned long                          rebuilds      = 0;
+    unsigned long                          migrated      = 0; ///< sent
+                                                               ///< by this rank
+    double                                 refresh_bytes = 0;
+  };
+} // namespace cello
+
+#endif

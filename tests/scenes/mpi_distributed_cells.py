@@ -1,0 +1,154 @@
+#!/usr/bin/python3
+"""Cells distributed over MPI ranks (scenes/cell_distribution.h) give the
+run one rank gives.
+
+- The shipped aggregation scene with the fixed central field, 600 s, and a
+  packed lattice of 10,000 cells, 50 steps, on 1, 2 and 4 ranks: the
+  statistics.csv and every cells .vtp frame are equal byte for byte. Each
+  multi-rank run must really have distributed its cells (summary.json:
+  'cells over ranks'), refreshed ghosts, and, in the aggregation scene,
+  moved cells between ranks as they crawled (migrations in rebuilds that
+  motion caused, not only in the gathers for output), with links made.
+- The aggregation scene with the diffusion field, 100 s, on 2 ranks: with
+  distributed cells the files equal those of the same run with the cells
+  replicated on both ranks (CELLO_CELLS_OVER_RANKS=replicated), byte for
+  byte. Against one rank the field itself differs (its CG runs on another
+  partition), so there the cells' statistics are compared to a relative
+  1e-10 of each column's scale and the largest difference is reported.
+
+usage: mpi_distributed_cells.py --cello EXE --mpirun MPIRUN --prms DIR --output DIR
+"""
+import argparse
+import csv
+import filecmp
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--cello", required=True)
+parser.add_argument("--mpirun", required=True)
+parser.add_argument("--prms", required=True)
+parser.add_argument("--output", required=True)
+args = parser.parse_args()
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+env.pop("CELLO_CELLS_OVER_RANKS", None)
+problems = []
+
+
+def check(condition, message):
+    if not condition:
+        problems.append(message)
+    return condition
+
+
+def run(scene, directory, ranks, settings, extra_env=None):
+    shutil.rmtree(directory, ignore_errors=True)
+    sets = [x for s in settings + ["Output/Postprocess="] for x in ("--set", s)]
+    command = [args.cello, scene, "--quiet", "--output", directory, *sets]
+    if ranks > 1:
+        command = [args.mpirun, "-np", str(ranks), *command]
+    subprocess.run(command, check=True, env=dict(env, **(extra_env or {})),
+                   stdout=subprocess.DEVNULL)
+    return json.load(open(os.path.join(directory, "summary.json")))
+
+
+def same_files(a, b, label):
+    check(filecmp.cmp(os.path.join(a, "statistics.csv"), os.path.join(b, "statistics.csv"),
+                      shallow=False), f"{label}: statistics.csv differs")
+    frames = sorted(f for f in os.listdir(os.path.join(a, "vtk")) if f.startswith("cells_"))
+    check(len(frames) >= 2, f"{label}: {len(frames)} frames")
+    differing = [f for f in frames if not os.path.exists(os.path.join(b, "vtk", f)) or
+                 not filecmp.cmp(os.path.join(a, "vtk", f), os.path.join(b, "vtk", f),
+                                 shallow=False)]
+    check(not differing, f"{label}: {len(differing)} of {len(frames)} frames differ, "
+                         f"first {differing[:1]}")
+    return len(frames)
+
+
+def distributed(summary, label, ranks):
+    over = summary.get("cells over ranks", {})
+    check(over.get("ranks") == ranks and over.get("cells") == "distributed",
+          f"{label}: cells not distributed ({over})")
+    check(over.get("ghost refresh bytes sent by rank 0", 0) > 0,
+          f"{label}: rank 0 refreshed no ghosts")
+    return over
+
+
+def last_row(directory):
+    return list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))[-1]
+
+
+# 1. The shipped aggregation scene, fixed field.
+scene = os.path.join(args.prms, "aggregation-fixed.prm")
+settings = ["Scene/End time=600"]
+one = os.path.join(args.output, "aggregation-fixed", "np1")
+run(scene, one, 1, settings)
+end = last_row(one)
+check(float(end["links"]) > 0 and float(end["contact_pairs"]) > 0,
+      f"aggregation-fixed: no links or contacts by the end ({end['links']}, "
+      f"{end['contact_pairs']}): nothing crossed a rank boundary")
+for ranks in (2, 4):
+    label = f"aggregation-fixed on {ranks} ranks"
+    directory = os.path.join(args.output, "aggregation-fixed", f"np{ranks}")
+    over = distributed(run(scene, directory, ranks, settings), label, ranks)
+    check(over.get("cells migrated as they moved", 0) > 0,
+          f"{label}: no cell changed rank as the cells moved ({over})")
+    n = same_files(one, directory, label)
+    print(f"{label}: {n} frames and statistics.csv equal to one rank's; {over}")
+
+# 2. 10,000 packed cells.
+scene = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                     "data", "packed_lattice.prm")
+settings = ["Cells/Number of cells=10000", "Cells/Scatter radii=20, 1000",
+            "Scene/End time=1", "Scene/Output interval=0.5"]
+one = os.path.join(args.output, "packed-10000", "np1")
+run(scene, one, 1, settings)
+end = last_row(one)
+check(float(end["contact_pairs"]) > 10000, f"packed: only {end['contact_pairs']} contacts")
+for ranks in (2, 4):
+    label = f"10,000 packed cells on {ranks} ranks"
+    directory = os.path.join(args.output, "packed-10000", f"np{ranks}")
+    over = distributed(run(scene, directory, ranks, settings), label, ranks)
+    n = same_files(one, directory, label)
+    print(f"{label}: {n} frames and statistics.csv equal to one rank's; {over}")
+
+# 3. The diffusion field: distributed = replicated on 2 ranks, bitwise.
+scene = os.path.join(args.prms, "aggregation-diffusion.prm")
+settings = ["Scene/End time=100", "Scene/Output interval=20"]
+base = os.path.join(args.output, "aggregation-diffusion")
+run(scene, os.path.join(base, "np1"), 1, settings)
+distributed(run(scene, os.path.join(base, "np2"), 2, settings), "diffusion on 2 ranks", 2)
+replicated = run(scene, os.path.join(base, "np2-replicated"), 2, settings,
+                 {"CELLO_CELLS_OVER_RANKS": "replicated"})
+check(replicated["cells over ranks"]["cells"] == "replicated",
+      "CELLO_CELLS_OVER_RANKS=replicated did not replicate")
+n = same_files(os.path.join(base, "np2-replicated"), os.path.join(base, "np2"),
+               "diffusion, 2 ranks: distributed against replicated cells")
+print(f"diffusion on 2 ranks: {n} frames and statistics.csv of distributed cells equal "
+      "those of replicated ones")
+rows1 = list(csv.DictReader(open(os.path.join(base, "np1", "statistics.csv"))))
+rows2 = list(csv.DictReader(open(os.path.join(base, "np2", "statistics.csv"))))
+# Round-off residuals (sums that are zero but for rounding) have no scale
+# to compare against; the solver's iteration counts are the partition's.
+skip = {"elastic_net_force", "elastic_net_torque", "max_relative_volume_error",
+        "field_solver_iterations", "field_solver_iterations_total"}
+worst, where = 0.0, ""
+check(len(rows1) == len(rows2), f"diffusion: {len(rows1)} rows on 1 rank, {len(rows2)} on 2")
+for name in rows1[0]:
+    if name in skip:
+        continue
+    scale = max(abs(float(r[name])) for r in rows1) or 1.0
+    for a, b in zip(rows1, rows2):
+        d = abs(float(a[name]) - float(b[name])) / scale
+        if d > worst:
+            worst, where = d, f"{name} at t = {a['time']}"
+check(worst <= 1e-10, f"diffusion: 1 and 2 ranks differ by {worst:.1e} ({where})")
+print(f"diffusion, 1 against 2 ranks: largest relative difference {worst:.1e} ({where})")
+
+if problems:
+    sys.exit("FAILED:\n  " + "\n  ".join(problems))
+print("ok")
