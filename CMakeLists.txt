@@ -137,6 +137,13 @@ set_source_files_properties(source/base/version.cc PROPERTIES
 add_library(cello_lib SHARED
   source/base/parameter_handler.cc
   source/field/diffusion.cc
+  source/field/diffusion_time_schemes.cc
+  source/field/diffusion_assembly.cc
+  source/field/diffusion_point_evaluation.cc
+  source/field/diffusion_secretion.cc
+  source/field/diffusion_state.cc
+  source/field/diffusion_output.cc
+  source/field/diffusion_references.cc
   source/field/substrate_domain.cc
   source/scenes/population_builder.cc
   source/scenes/resource_estimate.cc
@@ -169,6 +176,13 @@ target_link_libraries(cello_lib PRIVATE ${CELLO_HDF5_LIBRARIES} ZLIB::ZLIB)
 # deal.II reaches only the translation units that include it.
 set(CELLO_DEAL_II_SOURCES source/base/parameter_handler.cc
                           source/field/diffusion.cc
+                          source/field/diffusion_time_schemes.cc
+                          source/field/diffusion_assembly.cc
+                          source/field/diffusion_point_evaluation.cc
+                          source/field/diffusion_secretion.cc
+                          source/field/diffusion_state.cc
+                          source/field/diffusion_output.cc
+                          source/field/diffusion_references.cc
                           source/field/substrate_domain.cc)
 set_source_files_properties(${CELLO_DEAL_II_SOURCES} PROPERTIES
   COMPILE_DEFINITIONS "${DEAL_II_USER_DEFINITIONS}")

@@ -40,8 +40,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 
 namespace cello
 {
@@ -349,8 +349,8 @@ namespace cello
         Counts total;
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           total += counts[c];
-        const unsigned long made = total.made;
-        const unsigned long(&broken_by)[3] = total.broken_by;
+        const unsigned long made            = total.made;
+        const unsigned long (&broken_by)[3] = total.broken_by;
         const unsigned long broken = broken_by[0] + broken_by[1] + broken_by[2];
         o.emplace_back ("aggregates", double (n_aggregates));
         o.emplace_back ("largest_aggregate", double (largest));
@@ -426,8 +426,8 @@ namespace cello
         out.put (link_start[c + 1] - link_start[c]);
         for (unsigned int k = link_start[c]; k < link_start[c + 1]; ++k)
           {
-            const Link &link = links[link_of_cell[k]];
-            PackedLink  packed{p.id[link.a],
+            const Link        &link = links[link_of_cell[k]];
+            PackedLink         packed{p.id[link.a],
                               p.id[link.b],
                               link.facet_a,
                               link.facet_b,
@@ -460,9 +460,7 @@ namespace cello
       }
 
       void
-      unpack_cell (Population &,
-                   const unsigned int c,
-                   ByteReader        &in) override
+      unpack_cell (Population &, const unsigned int c, ByteReader &in) override
       {
         counts[c]            = in.get<Counts> ();
         const unsigned int n = in.get<unsigned int> ();
@@ -592,8 +590,8 @@ namespace cello
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
             const std::uint64_t *row = numbers.data () + 5 * c;
-            counts[c] = Counts{row[0], {row[1], row[2], row[3]}, row[4],
-                               lifetimes[c]};
+            counts[c] =
+              Counts{row[0], {row[1], row[2], row[3]}, row[4], lifetimes[c]};
           }
         last_time = a.get_scalar (prefix + "last time");
         update_aggregates (p);
@@ -678,8 +676,10 @@ namespace cello
           {
             const double F_b  = link.n_pairs * link.k * bell_length;
             const double rate = bell_rate * std::exp (tension / F_b);
-            if (draw (breaking_stream, p.id[link.a], p.id[link.b], context.step) <
-                -std::expm1 (-rate * context.dt))
+            if (draw (breaking_stream,
+                      p.id[link.a],
+                      p.id[link.b],
+                      context.step) < -std::expm1 (-rate * context.dt))
               return 1;
           }
         if (maximum_age > 0 && now - link.born > maximum_age)
@@ -825,9 +825,9 @@ namespace cello
           return *this;
         }
       };
-      std::vector<Counts>     counts; ///< per cell
-      std::vector<char>       moved;  ///< per link, re-anchored this step
-      double                  last_time = 0;
+      std::vector<Counts> counts; ///< per cell
+      std::vector<char>   moved;  ///< per link, re-anchored this step
+      double              last_time = 0;
       /// Distributed cells: per cell, its links (CSR over links, by
       /// begin_pack()), and the links of the records read.
       std::vector<unsigned int> link_start, link_of_cell;

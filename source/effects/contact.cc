@@ -49,9 +49,9 @@ namespace cello
       std::vector<double> centre_d2; ///< scratch
       /// The lower cell of each touching pair, and per cell visit the
       /// deepest penetration of its nodes, in pair order.
-      std::vector<unsigned int>                     touching;
+      std::vector<unsigned int>                    touching;
       std::vector<std::pair<unsigned int, double>> deepest;
-      double                                        penetration = 0;
+      double                                       penetration = 0;
     };
 
     class Contact : public Effect
@@ -136,7 +136,8 @@ namespace cello
                              {
                                const auto [a, b] = active[q];
                                bool touch = push_out_and_record (p, a, b, w);
-                               touch = push_out_and_record (p, b, a, w) || touch;
+                               touch =
+                                 push_out_and_record (p, b, a, w) || touch;
                                if (touch)
                                  w.touching.push_back (a);
                              }
@@ -284,9 +285,7 @@ namespace cello
       }
 
       void
-      unpack_cell (Population &,
-                   const unsigned int c,
-                   ByteReader        &in) override
+      unpack_cell (Population &, const unsigned int c, ByteReader &in) override
       {
         penetration[c]  = in.get<double> ();
         largest_step[c] = in.get<double> ();

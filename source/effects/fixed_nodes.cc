@@ -96,7 +96,7 @@ namespace cello
             Vec3 &x = p.positions[nodes[k]];
             if (p.node_owned[nodes[k]]) // a ghost's is its owner's
               largest = std::max (largest, (x - anchors[k]).norm ());
-            x       = anchors[k];
+            x = anchors[k];
           }
         return largest / length;
       }
@@ -114,11 +114,12 @@ namespace cello
                  const unsigned int c,
                  ByteWriter        &out) const override
       {
-        const auto first = std::partition_point (
-          nodes.begin (), nodes.end (), [&] (const unsigned int i) {
-            return i < p.first_node[c];
-          });
-        auto last = first;
+        const auto first = std::partition_point (nodes.begin (),
+                                                 nodes.end (),
+                                                 [&] (const unsigned int i) {
+                                                   return i < p.first_node[c];
+                                                 });
+        auto       last  = first;
         while (last != nodes.end () && *last < p.first_node[c + 1])
           ++last;
         out.put (static_cast<unsigned int> (last - first));
@@ -137,9 +138,7 @@ namespace cello
       }
 
       void
-      unpack_cell (Population        &p,
-                   const unsigned int c,
-                   ByteReader        &in) override
+      unpack_cell (Population &p, const unsigned int c, ByteReader &in) override
       {
         const auto n = in.get<unsigned int> ();
         for (unsigned int k = 0; k < n; ++k)

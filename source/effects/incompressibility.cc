@@ -70,13 +70,12 @@ namespace cello
       {
         // ~35 ns a node and pass on one thread (10,000 packed
         // aggregation cells).
-        return project_cells (p.n_cells (),
-                              35.0 * p.n_nodes (),
-                              cell_error,
-                              [&] (unsigned c) {
-                                return project (p, c, context);
-                              },
-                              &p.owned);
+        return project_cells (
+          p.n_cells (),
+          35.0 * p.n_nodes (),
+          cell_error,
+          [&] (unsigned c) { return project (p, c, context); },
+          &p.owned);
       }
 
       // The rest volume travels with the cell.
@@ -104,9 +103,7 @@ namespace cello
       }
 
       void
-      unpack_cell (Population &,
-                   const unsigned int c,
-                   ByteReader        &in) override
+      unpack_cell (Population &, const unsigned int c, ByteReader &in) override
       {
         rest_volume[c] = in.get<double> ();
       }

@@ -132,9 +132,7 @@ namespace cello
       }
 
       void
-      unpack_cell (Population &,
-                   const unsigned int c,
-                   ByteReader        &in) override
+      unpack_cell (Population &, const unsigned int c, ByteReader &in) override
       {
         generators[c] = in.get<std::mt19937_64> ();
         direction[c]  = in.get<Vec3> ();
@@ -165,8 +163,8 @@ namespace cello
           if (!(streams >> g))
             throw RunError ("checkpoint entry '" + prefix +
                             "generators' holds fewer generators than cells");
-        direction = a.get_vectors (prefix + "direction", p.n_cells ());
-        remaining = a.get_reals (prefix + "remaining");
+        direction          = a.get_vectors (prefix + "direction", p.n_cells ());
+        remaining          = a.get_reals (prefix + "remaining");
         const auto &counts = a.get_integers (prefix + "changes");
         if (counts.size () != p.n_cells ())
           throw RunError ("checkpoint entry '" + prefix +

@@ -203,9 +203,9 @@ namespace cello
         for (unsigned int l = 0; l < 4; ++l)
           {
             const unsigned int cell = l < w ? c + l : c;
-            x[l] = p.positions.data () + p.first_node[cell];
-            f[l] = l < w ? p.forces.data () + p.first_node[cell]
-                         : padding.data ();
+            x[l]                    = p.positions.data () + p.first_node[cell];
+            f[l] =
+              l < w ? p.forces.data () + p.first_node[cell] : padding.data ();
             k[l] = cell_stiffness[cell];
           }
         add_forces_of_four_cells (x,

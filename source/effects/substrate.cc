@@ -54,7 +54,7 @@ namespace cello
                 // A ghost's violation is its owner's to report.
                 if (p.node_owned[i])
                   deepest = std::max (deepest, height - x[2]);
-                x[2]    = height;
+                x[2] = height;
                 // Held on the plane for the rest of this step's passes.
                 p.held_direction[i] = Vec3::UnitZ ();
               }
@@ -62,7 +62,8 @@ namespace cello
         return deepest / length;
       }
 
-      // Acts on each node alone (a ghost's violation is its owner's): nothing to carry between ranks.
+      // Acts on each node alone (a ghost's violation is its owner's): nothing
+      // to carry between ranks.
       bool
       distributes () const override
       {

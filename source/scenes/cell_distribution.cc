@@ -171,6 +171,26 @@ namespace cello
   }
 
 
+  CellDistribution::Traffic
+  CellDistribution::traffic () const
+  {
+    double sums[2] = {ghosts_after_rebuilds, refresh_bytes};
+    if (is_active)
+      MPI_Allreduce (MPI_IN_PLACE,
+                     sums,
+                     2,
+                     MPI_DOUBLE,
+                     MPI_SUM,
+                     MPI_COMM_WORLD);
+    Traffic t;
+    if (distributing_rebuilds > 0)
+      t.ghosts_per_rank = sums[0] / double (distributing_rebuilds) / size;
+    if (refreshes > 0)
+      t.refresh_bytes = sums[1] / double (refreshes);
+    return t;
+  }
+
+
   unsigned int
   CellDistribution::n_ghosts () const
   {
@@ -196,10 +216,10 @@ namespace cello
              ++c)
           if (population.owned[c])
             {
-              moved = (lower[c] - built_lower[k]).cwiseAbs ().maxCoeff () >
-                        half_skin ||
-                      (upper[c] - built_upper[k]).cwiseAbs ().maxCoeff () >
-                        half_skin;
+              moved =
+                (lower[c] - built_lower[k]).cwiseAbs ().maxCoeff () >
+                  half_skin ||
+                (upper[c] - built_upper[k]).cwiseAbs ().maxCoeff () > half_skin;
               ++k;
             }
       }
@@ -223,7 +243,7 @@ namespace cello
   {
     if (!is_active || state != State::distributed)
       return;
-    Population               &p = population;
+    Population              &p = population;
     std::vector<MPI_Request> requests;
     for (int q = 0; q < size; ++q)
       if (!receive_cells[q].empty ())
@@ -263,6 +283,7 @@ namespace cello
                      &requests.back ());
         }
     MPI_Waitall (int (requests.size ()), requests.data (), MPI_STATUSES_IGNORE);
+    ++refreshes;
     for (int q = 0; q < size; ++q)
       {
         const double *in = receive_buffer[q].data ();
@@ -312,7 +333,13 @@ namespace cello
       {
         int              n = int (mine.data.size ());
         std::vector<int> counts (size), offsets (size, 0);
-        MPI_Allgather (&n, 1, MPI_INT, counts.data (), 1, MPI_INT, MPI_COMM_WORLD);
+        MPI_Allgather (&n,
+                       1,
+                       MPI_INT,
+                       counts.data (),
+                       1,
+                       MPI_INT,
+                       MPI_COMM_WORLD);
         std::partial_sum (counts.begin (),
                           counts.end () - 1,
                           offsets.begin () + 1);
@@ -331,9 +358,11 @@ namespace cello
     const std::size_t        n_all = all.size ();
     std::vector<std::size_t> order (n_all);
     std::iota (order.begin (), order.end (), 0);
-    std::sort (order.begin (), order.end (), [&] (std::size_t x, std::size_t y) {
-      return all.id (x) < all.id (y);
-    });
+    std::sort (order.begin (),
+               order.end (),
+               [&] (std::size_t x, std::size_t y) {
+                 return all.id (x) < all.id (y);
+               });
     std::vector<int> owner (n_all, 0);
     if (!to_rank_zero)
       bisect (all, order, 0, n_all, 0, size, owner);
@@ -347,10 +376,12 @@ namespace cello
       region_upper (size, Vec3::Constant (-INFINITY));
     for (std::size_t k = 0; k < n_all; ++k)
       {
-        region_lower[owner[k]] = region_lower[owner[k]].cwiseMin (all.lower (k));
-        region_upper[owner[k]] = region_upper[owner[k]].cwiseMax (all.upper (k));
+        region_lower[owner[k]] =
+          region_lower[owner[k]].cwiseMin (all.lower (k));
+        region_upper[owner[k]] =
+          region_upper[owner[k]].cwiseMax (all.upper (k));
       }
-    const double reach      = range + skin;
+    const double reach       = range + skin;
     const auto   is_ghost_on = [&] (const std::size_t k, const int q) {
       return !to_rank_zero && owner[k] != q &&
              near (all.lower (k),
@@ -374,7 +405,8 @@ namespace cello
           continue;
         record.clear ();
         ByteWriter         w (record);
-        const unsigned int first = p.first_node[c], n = p.first_node[c + 1] - first;
+        const unsigned int first = p.first_node[c],
+                           n     = p.first_node[c + 1] - first;
         w.put (p.id[c]);
         w.put (p.shape[c]);
         w.put (p.type[c]);
@@ -424,7 +456,7 @@ namespace cello
                   1,
                   MPI_INT,
                   MPI_COMM_WORLD);
-    std::vector<int> send_offsets (size, 0), receive_offsets (size, 0);
+    std::vector<int>  send_offsets (size, 0), receive_offsets (size, 0);
     std::vector<char> sent;
     for (int q = 0; q < size; ++q)
       {
@@ -469,16 +501,18 @@ namespace cello
       }
     std::sort (records.begin (),
                records.end (),
-               [] (const Received &x, const Received &y) { return x.id < y.id; });
+               [] (const Received &x, const Received &y) {
+                 return x.id < y.id;
+               });
 
     // 6. The new population.
     Population q;
-    q.shapes       = std::move (p.shapes);
-    q.type_names   = std::move (p.type_names);
-    q.type_group   = std::move (p.type_group);
-    q.group_names  = std::move (p.group_names);
-    q.random_seed  = p.random_seed;
-    const bool has_aggregate = !p.aggregate.empty ();
+    q.shapes                  = std::move (p.shapes);
+    q.type_names              = std::move (p.type_names);
+    q.type_group              = std::move (p.type_group);
+    q.group_names             = std::move (p.group_names);
+    q.random_seed             = p.random_seed;
+    const bool  has_aggregate = !p.aggregate.empty ();
     FieldSample sample;
     if (extras.sample)
       sample.clump_centre = extras.sample->clump_centre;
@@ -586,5 +620,10 @@ namespace cello
         }
     state = to_rank_zero ? State::gathered : State::distributed;
     ++rebuilds;
+    if (!to_rank_zero)
+      {
+        ++distributing_rebuilds;
+        ghosts_after_rebuilds += n_ghosts ();
+      }
   }
 } // namespace cello

@@ -296,7 +296,8 @@ namespace cello
     double stiffness = 0;
     for (std::size_t e = 0; e + 1 < bounds.size (); ++e)
       stiffness += bounds[e];
-    const double min_mass = std::isfinite (bounds.back ()) ? -bounds.back () : 1;
+    const double min_mass =
+      std::isfinite (bounds.back ()) ? -bounds.back () : 1;
     return scene.integrator->stable_time_step (stiffness,
                                                min_mass,
                                                scene.settings.drag);
@@ -569,7 +570,7 @@ namespace cello
             for (const Vec3 &v : scene.population.velocities)
               fastest = std::max (fastest, v.squaredNorm ());
             fastest = max_over_ranks (fastest);
-            m = std::max<unsigned long> (m,
+            m       = std::max<unsigned long> (m,
                                          static_cast<unsigned long> (std::ceil (
                                            std::sqrt (fastest) * context.dt /
                                              s.maximum_node_displacement -
@@ -1124,16 +1125,17 @@ namespace cello
     work["field solver iterations"] = iterations;
     // The broad phase's runs: the pair list is kept while the cells move
     // less than its skin (cells/cell_pair_list.h).
-    work["pair searches"]              = pair_list.n_builds ();
-    summary["work"]                    = work;
+    work["pair searches"] = pair_list.n_builds ();
+    summary["work"]       = work;
     // Where the cells were (scenes/cell_distribution.h): rank 0's view.
     int ranks = 1;
     if (mpi_running ())
       MPI_Comm_size (MPI_COMM_WORLD, &ranks);
     nlohmann::ordered_json cells_over_ranks;
     cells_over_ranks["ranks"] = ranks;
-    cells_over_ranks["cells"] =
-      distributed () ? "distributed" : ranks > 1 ? "replicated" : "one rank";
+    cells_over_ranks["cells"] = distributed () ? "distributed"
+                                : ranks > 1    ? "replicated"
+                                               : "one rank";
     if (!distribution.replicated_because ().empty ())
       cells_over_ranks["replicated because"] =
         distribution.replicated_because ();
@@ -1144,8 +1146,12 @@ namespace cello
           distribution.migrations ();
         cells_over_ranks["ghost refresh bytes sent by rank 0"] =
           distribution.ghost_bytes_sent ();
+        const CellDistribution::Traffic traffic  = distribution.traffic ();
+        cells_over_ranks["ghost cells per rank"] = traffic.ghosts_per_rank;
+        cells_over_ranks["ghost refresh bytes per step"] =
+          traffic.refresh_bytes;
       }
-    summary["cells over ranks"] = cells_over_ranks;
+    summary["cells over ranks"]        = cells_over_ranks;
     nlohmann::ordered_json observables = nlohmann::ordered_json::object ();
     for (const auto &[name, value] : o)
       observables[name] = value;

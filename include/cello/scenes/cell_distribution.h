@@ -105,6 +105,17 @@ namespace cello
       return refresh_bytes;
     }
 
+    /// The communication the distribution cost (collective): ghosts per
+    /// rank, as the rebuilds that distributed the cells left them (mean
+    /// over those rebuilds and the ranks), and the bytes of one ghost
+    /// refresh over all ranks (mean over the refreshes).
+    struct Traffic
+    {
+      double ghosts_per_rank = 0, refresh_bytes = 0;
+    };
+    Traffic
+    traffic () const;
+
   private:
     enum class State
     {
@@ -129,10 +140,12 @@ namespace cello
     /// refresh, in increasing id.
     std::vector<std::vector<unsigned int>> send_cells, receive_cells;
     std::vector<std::vector<double>>       send_buffer, receive_buffer;
-    unsigned long                          rebuilds      = 0;
-    unsigned long                          migrated      = 0; ///< sent
-                                                               ///< by this rank
-    double                                 refresh_bytes = 0;
+    unsigned long                          rebuilds = 0;
+    unsigned long distributing_rebuilds = 0, refreshes = 0;
+    double        ghosts_after_rebuilds = 0; ///< summed over rebuilds
+    unsigned long migrated              = 0; ///< sent
+                                             ///< by this rank
+    double refresh_bytes = 0;
   };
 } // namespace cello
 

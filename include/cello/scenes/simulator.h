@@ -224,15 +224,15 @@ namespace cello
     std::size_t guard_part = 0, static_part = 0, stability_part = 0;
     std::size_t pair_part = 0;
     /// The cell pairs in range, shared by the effects (StepContext::pairs).
-    CellPairList    pair_list;
+    CellPairList pair_list;
     /// Which cells this rank holds (scenes/cell_distribution.h).
     CellDistribution distribution;
     std::size_t      exchange_part = 0, sample_offset = 0;
-    StatisticsTable statistics;
-    PvdSeries       cells_series;
-    Hdf5Trajectory  trajectory; ///< Output/Format = hdf5, both
-    PvdSeries       field_series;
-    unsigned int    n_outputs = 0;
+    StatisticsTable  statistics;
+    PvdSeries        cells_series;
+    Hdf5Trajectory   trajectory; ///< Output/Format = hdf5, both
+    PvdSeries        field_series;
+    unsigned int     n_outputs = 0;
     /// Passes over the constraints, and steps that had constraints.
     unsigned long constraint_passes = 0, constrained_steps = 0;
     /// Quasi-static: relaxation iterations over all load steps, and the
