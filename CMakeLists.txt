@@ -134,8 +134,8 @@ set_source_files_properties(source/base/version.cc PROPERTIES
   "CELLO_VERSION=\"${PROJECT_VERSION}\";CELLO_GIT_REVISION=\"${CELLO_GIT_REVISION}\"")
 
 # --- libcello: parameters through deal.II, scenes, the field -------------
-add_library(cello_lib SHARED
-  source/base/parameter_handler.cc
+# The diffusion field, one file per responsibility (source/field/diffusion.h).
+set(CELLO_DIFFUSION_SOURCES
   source/field/diffusion.cc
   source/field/diffusion_time_schemes.cc
   source/field/diffusion_assembly.cc
@@ -144,6 +144,10 @@ add_library(cello_lib SHARED
   source/field/diffusion_state.cc
   source/field/diffusion_output.cc
   source/field/diffusion_references.cc
+)
+add_library(cello_lib SHARED
+  source/base/parameter_handler.cc
+  ${CELLO_DIFFUSION_SOURCES}
   source/field/substrate_domain.cc
   source/scenes/population_builder.cc
   source/scenes/resource_estimate.cc
@@ -175,14 +179,7 @@ target_link_libraries(cello_lib PRIVATE ${CELLO_HDF5_LIBRARIES} ZLIB::ZLIB)
 
 # deal.II reaches only the translation units that include it.
 set(CELLO_DEAL_II_SOURCES source/base/parameter_handler.cc
-                          source/field/diffusion.cc
-                          source/field/diffusion_time_schemes.cc
-                          source/field/diffusion_assembly.cc
-                          source/field/diffusion_point_evaluation.cc
-                          source/field/diffusion_secretion.cc
-                          source/field/diffusion_state.cc
-                          source/field/diffusion_output.cc
-                          source/field/diffusion_references.cc
+                          ${CELLO_DIFFUSION_SOURCES}
                           source/field/substrate_domain.cc)
 set_source_files_properties(${CELLO_DEAL_II_SOURCES} PROPERTIES
   COMPILE_DEFINITIONS "${DEAL_II_USER_DEFINITIONS}")

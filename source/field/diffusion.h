@@ -14,10 +14,11 @@
 // evaluated at the reference point (directly on the square's
 // axis-parallel cells, through FEPointEvaluation on others): never
 // VectorTools::point_gradient per node, which searches the whole mesh each
-// call. Every rank holds every cell of the population, so each evaluates
-// the points in its own part of the mesh — a point of another rank's part
-// is dismissed in O(log cells), never searched for — and one MPI sum gives
-// all ranks every value.
+// call. Evaluation is collective: every rank passes the same points (the
+// time loop shares the nodes of cells distributed over ranks first), each
+// evaluates those in its own part of the mesh — a point of another rank's
+// part is dismissed in O(log cells), never searched for — and an
+// MPI_Allgatherv gives all ranks every value.
 //
 // The class is split by responsibility over diffusion*.cc (this header is
 // theirs alone): parameters and set-up (diffusion.cc), the time schemes,

@@ -1252,7 +1252,15 @@ namespace cello
 
             // SIGINT/SIGTERM: stop here, at a step boundary, with this
             // step's frame written (all ranks agree on the step).
-            interrupted     = signal_on_any_rank ();
+            if (distributed ())
+              {
+                // The ranks meet here: what one waits for the others is
+                // the cells' imbalance, timed with their exchange.
+                ScopedTimer timer (timings, exchange_part);
+                interrupted = signal_on_any_rank ();
+              }
+            else
+              interrupted = signal_on_any_rank ();
             const bool last = (step == limit) || interrupted != 0;
             if (last || (s.output_every > 0 && step % s.output_every == 0))
               write_output (time, step);
