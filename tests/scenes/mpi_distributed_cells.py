@@ -9,12 +9,13 @@ run one rank gives.
   'cells over ranks'), refreshed ghosts, and, in the aggregation scene,
   moved cells between ranks as they crawled (migrations in rebuilds that
   motion caused, not only in the gathers for output), with links made.
-- The aggregation scene with the diffusion field, 100 s, on 2 ranks: with
-  distributed cells the files equal those of the same run with the cells
-  replicated on both ranks (CELLO_CELLS_OVER_RANKS=replicated), byte for
-  byte. Against one rank the field itself differs (its CG runs on another
-  partition), so there the cells' statistics are compared to a relative
-  1e-10 of each column's scale and the largest difference is reported.
+- The aggregation scene with the diffusion field, 100 s, on 2 and 4 ranks:
+  with distributed cells the files equal those of the same run with the
+  cells replicated on every rank (CELLO_CELLS_OVER_RANKS=replicated), byte
+  for byte. Against one rank the field itself differs (its CG runs on
+  another partition), so there the cells' statistics are compared to a
+  relative 1e-10 of each column's scale and the largest difference is
+  reported.
 
 usage: mpi_distributed_cells.py --cello EXE --mpirun MPIRUN --prms DIR --output DIR
 """
@@ -116,38 +117,41 @@ for ranks in (2, 4):
     n = same_files(one, directory, label)
     print(f"{label}: {n} frames and statistics.csv equal to one rank's; {over}")
 
-# 3. The diffusion field: distributed = replicated on 2 ranks, bitwise.
+# 3. The diffusion field: distributed = replicated on the same ranks,
+# bitwise; against one rank, the field's partition effect.
 scene = os.path.join(args.prms, "aggregation-diffusion.prm")
 settings = ["Scene/End time=100", "Scene/Output interval=20"]
 base = os.path.join(args.output, "aggregation-diffusion")
 run(scene, os.path.join(base, "np1"), 1, settings)
-distributed(run(scene, os.path.join(base, "np2"), 2, settings), "diffusion on 2 ranks", 2)
-replicated = run(scene, os.path.join(base, "np2-replicated"), 2, settings,
-                 {"CELLO_CELLS_OVER_RANKS": "replicated"})
-check(replicated["cells over ranks"]["cells"] == "replicated",
-      "CELLO_CELLS_OVER_RANKS=replicated did not replicate")
-n = same_files(os.path.join(base, "np2-replicated"), os.path.join(base, "np2"),
-               "diffusion, 2 ranks: distributed against replicated cells")
-print(f"diffusion on 2 ranks: {n} frames and statistics.csv of distributed cells equal "
-      "those of replicated ones")
 rows1 = list(csv.DictReader(open(os.path.join(base, "np1", "statistics.csv"))))
-rows2 = list(csv.DictReader(open(os.path.join(base, "np2", "statistics.csv"))))
 # Round-off residuals (sums that are zero but for rounding) have no scale
 # to compare against; the solver's iteration counts are the partition's.
 skip = {"elastic_net_force", "elastic_net_torque", "max_relative_volume_error",
         "field_solver_iterations", "field_solver_iterations_total"}
-worst, where = 0.0, ""
-check(len(rows1) == len(rows2), f"diffusion: {len(rows1)} rows on 1 rank, {len(rows2)} on 2")
-for name in rows1[0]:
-    if name in skip:
-        continue
-    scale = max(abs(float(r[name])) for r in rows1) or 1.0
-    for a, b in zip(rows1, rows2):
-        d = abs(float(a[name]) - float(b[name])) / scale
-        if d > worst:
-            worst, where = d, f"{name} at t = {a['time']}"
-check(worst <= 1e-10, f"diffusion: 1 and 2 ranks differ by {worst:.1e} ({where})")
-print(f"diffusion, 1 against 2 ranks: largest relative difference {worst:.1e} ({where})")
+for ranks in (2, 4):
+    label = f"diffusion on {ranks} ranks"
+    mine = os.path.join(base, f"np{ranks}")
+    distributed(run(scene, mine, ranks, settings), label, ranks)
+    replicated = run(scene, mine + "-replicated", ranks, settings,
+                     {"CELLO_CELLS_OVER_RANKS": "replicated"})
+    check(replicated["cells over ranks"]["cells"] == "replicated",
+          "CELLO_CELLS_OVER_RANKS=replicated did not replicate")
+    n = same_files(mine + "-replicated", mine, f"{label}: distributed against replicated cells")
+    print(f"{label}: {n} frames and statistics.csv of distributed cells equal those of "
+          "replicated ones")
+    rows = list(csv.DictReader(open(os.path.join(mine, "statistics.csv"))))
+    worst, where = 0.0, ""
+    check(len(rows1) == len(rows), f"{label}: {len(rows)} rows, {len(rows1)} on 1 rank")
+    for name in rows1[0]:
+        if name in skip:
+            continue
+        scale = max(abs(float(r[name])) for r in rows1) or 1.0
+        for a, b in zip(rows1, rows):
+            d = abs(float(a[name]) - float(b[name])) / scale
+            if d > worst:
+                worst, where = d, f"{name} at t = {a['time']}"
+    check(worst <= 1e-10, f"{label}: differs from 1 rank by {worst:.1e} ({where})")
+    print(f"{label}, against 1 rank: largest relative difference {worst:.1e} ({where})")
 
 if problems:
     sys.exit("FAILED:\n  " + "\n  ".join(problems))
