@@ -349,13 +349,12 @@ namespace cello
         Counts total;
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           total += counts[c];
-        const unsigned long made            = total.made;
-        const unsigned long (&broken_by)[3] = total.broken_by;
+        const unsigned long *broken_by = total.broken_by;
         const unsigned long broken = broken_by[0] + broken_by[1] + broken_by[2];
         o.emplace_back ("aggregates", double (n_aggregates));
         o.emplace_back ("largest_aggregate", double (largest));
         o.emplace_back ("links", double (links.size ()));
-        o.emplace_back ("links_made", double (made));
+        o.emplace_back ("links_made", double (total.made));
         o.emplace_back ("links_broken", double (broken));
         o.emplace_back ("homotypic_link_fraction",
                         links.empty () ? 0.0

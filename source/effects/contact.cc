@@ -164,10 +164,9 @@ namespace cello
         // The step just taken, per node (the velocities include the
         // imposed displacements). A node that moves more than δ in one step
         // can cross another cell's repulsion layer unseen: stop, saying so.
-        // Squared steps against a slightly lowered square of the largest
-        // so far; the norm only for a candidate.
-        // Per cell, the largest so far (what the cell reports wherever
-        // it goes).
+        // Squared steps against a slightly lowered square of the cell's
+        // largest so far (kept per cell: what it reports wherever it goes);
+        // the norm only for a candidate.
         const double dt2 = context.dt * context.dt;
         for (unsigned int cell = 0; cell < p.n_cells (); ++cell)
           {

@@ -111,6 +111,32 @@ namespace cello
   } // namespace
 
 
+  std::vector<double>
+  gather_over_ranks (const std::vector<double> &mine, std::size_t *offset)
+  {
+    int size = 1, rank = 0;
+    MPI_Comm_size (MPI_COMM_WORLD, &size);
+    MPI_Comm_rank (MPI_COMM_WORLD, &rank);
+    int              n = int (mine.size ());
+    std::vector<int> counts (size), offsets (size, 0);
+    MPI_Allgather (&n, 1, MPI_INT, counts.data (), 1, MPI_INT, MPI_COMM_WORLD);
+    std::partial_sum (counts.begin (), counts.end () - 1, offsets.begin () + 1);
+    std::vector<double> all (std::size_t (offsets.back ()) +
+                             std::size_t (counts.back ()));
+    MPI_Allgatherv (mine.data (),
+                    n,
+                    MPI_DOUBLE,
+                    all.data (),
+                    counts.data (),
+                    offsets.data (),
+                    MPI_DOUBLE,
+                    MPI_COMM_WORLD);
+    if (offset)
+      *offset = std::size_t (offsets[rank]);
+    return all;
+  }
+
+
   CellDistribution::CellDistribution (
     Population                                 &population,
     const std::vector<std::unique_ptr<Effect>> &effects,
@@ -209,7 +235,6 @@ namespace cello
     int moved = state != State::distributed;
     if (!moved)
       {
-        std::vector<Vec3> lower, upper;
         compute_cell_boxes (population, lower, upper);
         const double half_skin = 0.5 * skin;
         for (unsigned int c = 0, k = 0; c < population.n_cells () && !moved;
@@ -243,8 +268,11 @@ namespace cello
   {
     if (!is_active || state != State::distributed)
       return;
-    Population              &p = population;
-    std::vector<MPI_Request> requests;
+    Population &p = population;
+    // Kept from refresh to refresh, so that a step allocates nothing (MPI
+    // stays out of the header; one distribution refreshes at a time).
+    static std::vector<MPI_Request> requests;
+    requests.clear ();
     for (int q = 0; q < size; ++q)
       if (!receive_cells[q].empty ())
         {
@@ -309,7 +337,6 @@ namespace cello
     const bool  replicated = state == State::replicated;
 
     // 1. Every rank learns every cell's place (one summary per cell).
-    std::vector<Vec3> lower, upper;
     compute_cell_boxes (p, lower, upper);
     Summaries mine, all;
     for (unsigned int c = 0; c < p.n_cells (); ++c)
@@ -327,32 +354,7 @@ namespace cello
                              upper[c][1],
                              upper[c][2]});
         }
-    if (replicated)
-      all = mine;
-    else
-      {
-        int              n = int (mine.data.size ());
-        std::vector<int> counts (size), offsets (size, 0);
-        MPI_Allgather (&n,
-                       1,
-                       MPI_INT,
-                       counts.data (),
-                       1,
-                       MPI_INT,
-                       MPI_COMM_WORLD);
-        std::partial_sum (counts.begin (),
-                          counts.end () - 1,
-                          offsets.begin () + 1);
-        all.data.resize (offsets.back () + counts.back ());
-        MPI_Allgatherv (mine.data.data (),
-                        n,
-                        MPI_DOUBLE,
-                        all.data.data (),
-                        counts.data (),
-                        offsets.data (),
-                        MPI_DOUBLE,
-                        MPI_COMM_WORLD);
-      }
+    all.data = replicated ? mine.data : gather_over_ranks (mine.data);
 
     // 2. The new owners, and each rank's region: the box of its cells.
     const std::size_t        n_all = all.size ();

@@ -777,36 +777,6 @@ namespace cello
   }
 
 
-  // Every rank's @p mine, rank after rank (MPI_Allgatherv); @p offset, if
-  // given, receives where this rank's part starts.
-  std::vector<double>
-  Simulator::gather_over_ranks (const std::vector<double> &mine,
-                                std::size_t               *offset) const
-  {
-    int size = 1, rank = 0;
-    MPI_Comm_size (MPI_COMM_WORLD, &size);
-    MPI_Comm_rank (MPI_COMM_WORLD, &rank);
-    int              n = int (mine.size ());
-    std::vector<int> counts (size), offsets (size, 0);
-    MPI_Allgather (&n, 1, MPI_INT, counts.data (), 1, MPI_INT, MPI_COMM_WORLD);
-    for (int q = 1; q < size; ++q)
-      offsets[q] = offsets[q - 1] + counts[q - 1];
-    std::vector<double> all (std::size_t (offsets.back ()) +
-                             std::size_t (counts.back ()));
-    MPI_Allgatherv (mine.data (),
-                    n,
-                    MPI_DOUBLE,
-                    all.data (),
-                    counts.data (),
-                    offsets.data (),
-                    MPI_DOUBLE,
-                    MPI_COMM_WORLD);
-    if (offset)
-      *offset = std::size_t (offsets[rank]);
-    return all;
-  }
-
-
   // A polar midpoint grid on the sample annulus: n radii × 4n angles. The
   // field's own evaluation is collective (MPI), so every rank takes part;
   // rank 0 writes.

@@ -31,6 +31,13 @@
 
 namespace cello
 {
+  /// Every MPI rank's @p mine, rank after rank (MPI_Allgatherv), on every
+  /// rank (collective); @p offset, if given, receives where this rank's
+  /// part starts.
+  std::vector<double>
+  gather_over_ranks (const std::vector<double> &mine,
+                     std::size_t               *offset = nullptr);
+
   class CellDistribution
   {
   public:
@@ -134,8 +141,9 @@ namespace cello
     State                                       state = State::replicated;
     int                                         rank = 0, size = 1;
     double                                      range = 0, skin = 0;
-    /// The owned cells' boxes at the last rebuild.
-    std::vector<Vec3> built_lower, built_upper;
+    /// The owned cells' boxes at the last rebuild, and the local cells'
+    /// boxes now (scratch, so that a step allocates nothing).
+    std::vector<Vec3> built_lower, built_upper, lower, upper;
     /// Per rank: the local cells whose nodes go to it / come from it at a
     /// refresh, in increasing id.
     std::vector<std::vector<unsigned int>> send_cells, receive_cells;

@@ -146,9 +146,6 @@ namespace cello
     /// distributed (else @p value).
     double
     max_over_ranks (double value) const;
-    std::vector<double>
-    gather_over_ranks (const std::vector<double> &mine,
-                       std::size_t               *offset = nullptr) const;
     /// Scene::stable_time_step() over the cells of all ranks.
     double
     stable_time_step () const;
