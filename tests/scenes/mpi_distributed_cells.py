@@ -9,13 +9,16 @@ run one rank gives.
   'cells over ranks'), refreshed ghosts, and, in the aggregation scene,
   moved cells between ranks as they crawled (migrations in rebuilds that
   motion caused, not only in the gathers for output), with links made.
-- The aggregation scene with the diffusion field, 100 s, on 2 and 4 ranks:
-  with distributed cells the files equal those of the same run with the
-  cells replicated on every rank (CELLO_CELLS_OVER_RANKS=replicated), byte
-  for byte. Against one rank the field itself differs (its CG runs on
-  another partition), so there the cells' statistics are compared to a
-  relative 1e-10 of each column's scale and the largest difference is
-  reported.
+- The aggregation scene with the diffusion field, 100 s, on 2 ranks: with
+  distributed cells the files equal those of the same run with the cells
+  replicated on both ranks (CELLO_CELLS_OVER_RANKS=replicated), byte for
+  byte. On 4 ranks the field alone is not reproducible bit for bit (two
+  runs of the same scene, cells replicated, differ at round-off: PETSc adds
+  what ranks send it in the order it arrives, which with one sender is
+  fixed), so there only the comparison below is made. Against one rank the
+  field itself differs (its CG runs on another partition), so on 2 and 4
+  ranks the cells' statistics are compared to a relative 1e-10 of each
+  column's scale and the largest difference is reported.
 
 usage: mpi_distributed_cells.py --cello EXE --mpirun MPIRUN --prms DIR --output DIR
 """
@@ -132,13 +135,15 @@ for ranks in (2, 4):
     label = f"diffusion on {ranks} ranks"
     mine = os.path.join(base, f"np{ranks}")
     distributed(run(scene, mine, ranks, settings), label, ranks)
-    replicated = run(scene, mine + "-replicated", ranks, settings,
-                     {"CELLO_CELLS_OVER_RANKS": "replicated"})
-    check(replicated["cells over ranks"]["cells"] == "replicated",
-          "CELLO_CELLS_OVER_RANKS=replicated did not replicate")
-    n = same_files(mine + "-replicated", mine, f"{label}: distributed against replicated cells")
-    print(f"{label}: {n} frames and statistics.csv of distributed cells equal those of "
-          "replicated ones")
+    if ranks == 2:
+        replicated = run(scene, mine + "-replicated", ranks, settings,
+                         {"CELLO_CELLS_OVER_RANKS": "replicated"})
+        check(replicated["cells over ranks"]["cells"] == "replicated",
+              "CELLO_CELLS_OVER_RANKS=replicated did not replicate")
+        n = same_files(mine + "-replicated", mine,
+                       f"{label}: distributed against replicated cells")
+        print(f"{label}: {n} frames and statistics.csv of distributed cells equal those of "
+              "replicated ones")
     rows = list(csv.DictReader(open(os.path.join(mine, "statistics.csv"))))
     worst, where = 0.0, ""
     check(len(rows1) == len(rows), f"{label}: {len(rows)} rows, {len(rows1)} on 1 rank")
