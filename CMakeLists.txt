@@ -72,6 +72,7 @@ endif()
 # --- libcello_core: the cell module, no deal.II --------------------------
 add_library(cello_core SHARED
   source/base/exceptions.cc
+  source/base/exact_sum.cc
   source/base/input_file.cc
   source/base/spelling.cc
   source/base/parameter_schema.cc
@@ -122,6 +123,7 @@ add_library(cello_core SHARED
   source/output/atomic_file.cc
   source/output/progress_line.cc
   source/output/statistics_table.cc
+  source/output/tally.cc
   source/output/vtk_output.cc
 )
 target_include_directories(cello_core PUBLIC ${CMAKE_SOURCE_DIR}/include)

@@ -52,7 +52,10 @@ namespace
     unsigned long          output = 0;
     observer.measure (p, 0, output++);
     for (auto _ : state)
-      observer.measure (p, double (output), output++);
+      {
+        observer.measure (p, double (output), output);
+        ++output;
+      }
     const double contacts = double (observer.contacts ().size ());
     state.SetItemsProcessed (long (state.iterations () * contacts));
     state.counters["cells"]    = double (p.n_cells ());

@@ -49,6 +49,17 @@ namespace cello
 
 
   void
+  SortingObserver::find_contacts (const Population                &p,
+                                  std::vector<ContactGraph::Edge> &found)
+  {
+    std::vector<char> counted (p.n_cells ());
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      counted[c] = p.group_of_cell (c) >= 0;
+    graph.find (p, gap, counted, found);
+  }
+
+
+  void
   SortingObserver::measure (const Population   &p,
                             const double        time,
                             const unsigned long output)
@@ -57,22 +68,44 @@ namespace cello
       return;
     const unsigned int n_cells = p.n_cells ();
     std::vector<int>   group (n_cells);
-    std::vector<char>  counted (n_cells);
+    std::vector<Vec3>  centroids (n_cells);
     for (unsigned int c = 0; c < n_cells; ++c)
       {
-        group[c]   = p.group_of_cell (c);
-        counted[c] = group[c] >= 0;
+        group[c]     = p.group_of_cell (c);
+        centroids[c] = p.centroid (c);
       }
-    graph.find (p, gap, counted, edges);
-    const unsigned int      n_groups = p.group_names.empty ()
-                                         ? unsigned (p.type_names.size ())
-                                         : unsigned (p.group_names.size ());
+    std::vector<ContactGraph::Edge> found;
+    find_contacts (p, found);
+    measure (group,
+             centroids,
+             std::move (found),
+             p.group_names.empty () ? p.type_names : p.group_names,
+             p.random_seed,
+             time,
+             output);
+  }
+
+
+  void
+  SortingObserver::measure (const std::vector<int>         &group,
+                            const std::vector<Vec3>        &centroids_,
+                            std::vector<ContactGraph::Edge> contacts,
+                            const std::vector<std::string> &group_names,
+                            const std::uint64_t             random_seed,
+                            const double                    time,
+                            const unsigned long             output)
+  {
+    if (!on)
+      return;
+    const unsigned int n_cells  = unsigned (group.size ());
+    const unsigned int n_groups = unsigned (group_names.size ());
+    edges                       = std::move (contacts);
     const SortingStatistics s =
       sorting_statistics (group,
                           n_groups,
                           edges,
                           permutations,
-                          mix64 (p.random_seed ^ mix64 (output + 3)));
+                          mix64 (random_seed ^ mix64 (output + 3)));
 
     observables.clear ();
     observables.emplace_back ("sorting_aggregated_cells", s.aggregated_cells);
@@ -86,9 +119,7 @@ namespace cello
     observables.emplace_back ("segregation_p", s.p);
     observables.emplace_back ("same_type_clusters", s.clusters);
     for (unsigned int g = 0; g < n_groups; ++g)
-      observables.emplace_back ("largest_cluster_fraction_" +
-                                  (p.group_names.empty () ? p.type_names[g]
-                                                          : p.group_names[g]),
+      observables.emplace_back ("largest_cluster_fraction_" + group_names[g],
                                 s.largest_cluster_fraction[g]);
 
     // Rearrangement since the previous output, over the cells aggregated
@@ -96,10 +127,8 @@ namespace cello
     // cell and minute, and the RMS speed of a cell relative to the mean
     // motion of the neighbours it had then, in µm/min (drift of the whole
     // aggregate does not count).
-    std::vector<Vec3> centroids (n_cells);
-    for (unsigned int c = 0; c < n_cells; ++c)
-      centroids[c] = p.centroid (c);
-    double changes_per_cell_minute = 0, relative_speed = 0;
+    std::vector<Vec3> centroids (centroids_);
+    double            changes_per_cell_minute = 0, relative_speed = 0;
     if (have_previous && time > previous_time)
       {
         std::vector<ContactGraph::Edge> changed;

@@ -332,49 +332,52 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        unsigned int n_aggregates = 0, largest = p.n_cells () > 0 ? 1 : 0;
+        // Aggregates are the connected components of the links over all
+        // ranks (a rank's own union-find, update_aggregates(), sees only
+        // the cells it holds).
+        Tally::Column &aggregates =
+          t.components ("aggregates", "largest_aggregate");
+        Tally::Column &n_links     = t.sum ("links");
+        Tally::Column &made        = t.sum ("links_made");
+        Tally::Column &broken      = t.sum ("links_broken");
+        Tally::Column &homotypic   = t.ratio ("homotypic_link_fraction");
+        Tally::Column &by_stretch  = t.sum ("links_broken_by_stretch");
+        Tally::Column &by_force    = t.sum ("links_broken_by_force");
+        Tally::Column &by_age      = t.sum ("links_broken_by_age");
+        Tally::Column &re_anchored = t.sum ("links_re_anchored");
+        Tally::Column &lifetime    = t.ratio ("mean_link_lifetime");
+        Tally::Column &age         = t.ratio ("mean_link_age");
+        Tally::Column &tension     = t.ratio ("mean_link_tension");
+        // The counts are kept per cell (the lower of each link), and a
+        // link is tallied where its lower cell is owned.
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          if (p.aggregate[c] == int (c))
+          if (p.owned[c])
             {
-              ++n_aggregates;
-              largest = std::max (largest, size[c]);
+              aggregates.add_cell ();
+              const Counts       &n = counts[c];
+              const unsigned long b =
+                n.broken_by[0] + n.broken_by[1] + n.broken_by[2];
+              made.add (double (n.made));
+              broken.add (double (b));
+              by_stretch.add (double (n.broken_by[0]));
+              by_force.add (double (n.broken_by[1]));
+              by_age.add (double (n.broken_by[2]));
+              re_anchored.add (double (n.re_anchored));
+              lifetime.add (n.lifetimes, double (b));
             }
-        unsigned int homotypic = 0;
         for (const Link &link : links)
-          homotypic += p.group_of_cell (link.a) == p.group_of_cell (link.b);
-        // The counts are kept per cell (the lower of each link), so that
-        // cells gathered from several ranks report what one rank would.
-        Counts total;
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          total += counts[c];
-        const unsigned long *broken_by = total.broken_by;
-        const unsigned long broken = broken_by[0] + broken_by[1] + broken_by[2];
-        o.emplace_back ("aggregates", double (n_aggregates));
-        o.emplace_back ("largest_aggregate", double (largest));
-        o.emplace_back ("links", double (links.size ()));
-        o.emplace_back ("links_made", double (total.made));
-        o.emplace_back ("links_broken", double (broken));
-        o.emplace_back ("homotypic_link_fraction",
-                        links.empty () ? 0.0
-                                       : double (homotypic) / links.size ());
-        double age = 0, tension = 0;
-        for (const Link &link : links)
-          {
-            age += last_time - link.born;
-            tension += tension_of (p, link);
-          }
-        o.emplace_back ("links_broken_by_stretch", double (broken_by[0]));
-        o.emplace_back ("links_broken_by_force", double (broken_by[1]));
-        o.emplace_back ("links_broken_by_age", double (broken_by[2]));
-        o.emplace_back ("links_re_anchored", double (total.re_anchored));
-        o.emplace_back ("mean_link_lifetime",
-                        broken > 0 ? total.lifetimes / broken : 0.0);
-        o.emplace_back ("mean_link_age",
-                        links.empty () ? 0.0 : age / links.size ());
-        o.emplace_back ("mean_link_tension",
-                        links.empty () ? 0.0 : tension / links.size ());
+          if (p.owned[link.a])
+            {
+              aggregates.add_edge (p.id[link.a], p.id[link.b]);
+              n_links.add (1);
+              homotypic.add (
+                p.group_of_cell (link.a) == p.group_of_cell (link.b) ? 1 : 0,
+                1);
+              age.add (last_time - link.born, 1);
+              tension.add (tension_of (p, link), 1);
+            }
       }
 
       // Distributed cells: a link lives on every rank that holds both its
@@ -791,7 +794,6 @@ namespace cello
             const unsigned int r = root (c);
             p.aggregate[c]       = size[r] > 1 ? int (r) : -1;
           }
-        // size[] is kept per root for report().
       }
 
       const ParameterValues           section;
@@ -812,17 +814,6 @@ namespace cello
       {
         unsigned long made = 0, broken_by[3] = {0, 0, 0}, re_anchored = 0;
         double        lifetimes = 0; ///< of the links broken, s
-
-        Counts &
-        operator+= (const Counts &c)
-        {
-          made += c.made;
-          for (int k = 0; k < 3; ++k)
-            broken_by[k] += c.broken_by[k];
-          re_anchored += c.re_anchored;
-          lifetimes += c.lifetimes;
-          return *this;
-        }
       };
       std::vector<Counts> counts; ///< per cell
       std::vector<char>   moved;  ///< per link, re-anchored this step

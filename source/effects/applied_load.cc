@@ -95,21 +95,20 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        Vec3 mean = Vec3::Zero ();
+        t.value ("load_force_x", current[0]);
+        t.value ("load_force_y", current[1]);
+        t.value ("load_force_z", current[2]);
+        Tally::Column &mean_z = t.ratio ("load_set_mean_z");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          {
-            Vec3 m = Vec3::Zero ();
-            for (const unsigned int i : nodes[c])
-              m += p.positions[p.first_node[c] + i];
-            mean += m / double (nodes[c].size ());
-          }
-        mean /= double (std::max (1u, p.n_cells ()));
-        o.emplace_back ("load_force_x", current[0]);
-        o.emplace_back ("load_force_y", current[1]);
-        o.emplace_back ("load_force_z", current[2]);
-        o.emplace_back ("load_set_mean_z", mean[2]);
+          if (p.owned[c])
+            {
+              Vec3 m = Vec3::Zero ();
+              for (const unsigned int i : nodes[c])
+                m += p.positions[p.first_node[c] + i];
+              mean_z.add (m[2] / double (nodes[c].size ()), 1);
+            }
         if (opposite.empty () || opposite[0].empty ())
           return;
         // Two traps: the distance between the two node sets, the cell's
@@ -117,9 +116,13 @@ namespace cello
         // as its length when the force acts on patches), and its diameter
         // across that axis (twice the largest distance of a node from
         // it), averaged over cells.
-        double length = 0, diameter = 0, extent = 0;
+        Tally::Column &length   = t.ratio ("pulled_length");
+        Tally::Column &extent   = t.ratio ("axial_extent");
+        Tally::Column &diameter = t.ratio ("transverse_diameter");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
+            if (!p.owned[c])
+              continue;
             const Vec3 *x = p.positions.data () + p.first_node[c];
             Vec3        a = Vec3::Zero (), b = Vec3::Zero ();
             for (const unsigned int i : nodes[c])
@@ -137,13 +140,10 @@ namespace cello
                 lowest             = std::min (lowest, along);
                 highest            = std::max (highest, along);
               }
-            length += (a - b).norm ();
-            diameter += 2 * r;
-            extent += highest - lowest;
+            length.add ((a - b).norm (), 1);
+            diameter.add (2 * r, 1);
+            extent.add (highest - lowest, 1);
           }
-        o.emplace_back ("pulled_length", length / p.n_cells ());
-        o.emplace_back ("axial_extent", extent / p.n_cells ());
-        o.emplace_back ("transverse_diameter", diameter / p.n_cells ());
       }
 
     private:

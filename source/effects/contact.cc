@@ -213,20 +213,19 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        unsigned long pairs   = 0;
-        double        deepest = 0, largest = 0;
+        Tally::Column &pairs   = t.sum ("contact_pairs");
+        Tally::Column &deepest = t.maximum ("contact_max_penetration");
+        Tally::Column &largest = t.maximum ("contact_largest_node_step");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          {
-            pairs += c < touching.size () ? touching[c] : 0;
-            deepest = std::max (deepest, penetration[c]);
-            largest = std::max (largest, largest_step[c]);
-          }
-        o.emplace_back ("contact_pairs", double (pairs));
-        o.emplace_back ("contact_max_penetration", deepest);
-        o.emplace_back ("contact_largest_node_step", largest);
-        o.emplace_back ("contact_distance", delta);
+          if (p.owned[c])
+            {
+              pairs.add (c < touching.size () ? double (touching[c]) : 0.0);
+              deepest.add (penetration[c]);
+              largest.add (largest_step[c]);
+            }
+        t.value ("contact_distance", delta);
       }
 
       void

@@ -162,17 +162,15 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        double strain = 0;
+        Tally::Column &strain = t.maximum ("links_max_strain");
         for (const auto &link : pairs)
-          strain =
-            std::max (strain,
-                      std::abs (
-                        (p.positions[link.j] - p.positions[link.i]).norm () /
+          if (p.node_owned[link.i])
+            strain.add (
+              std::abs ((p.positions[link.j] - p.positions[link.i]).norm () /
                           link.rest_length -
                         1));
-        o.emplace_back ("links_max_strain", strain);
       }
 
     private:

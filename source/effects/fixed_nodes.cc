@@ -149,9 +149,12 @@ namespace cello
       }
 
       void
-      report (const Population &, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        o.emplace_back ("fixed_nodes", static_cast<double> (nodes.size ()));
+        Tally::Column &fixed = t.sum ("fixed_nodes");
+        for (const unsigned int i : nodes)
+          if (p.node_owned[i])
+            fixed.add (1);
       }
 
     private:

@@ -115,14 +115,13 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        double worst = 0;
+        Tally::Column &worst = t.maximum ("max_relative_volume_error");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          worst = std::max (worst,
-                            std::abs (p.volume (c) - rest_volume[c]) /
-                              rest_volume[c]);
-        o.emplace_back ("max_relative_volume_error", worst);
+          if (p.owned[c])
+            worst.add (std::abs (p.volume (c) - rest_volume[c]) /
+                       rest_volume[c]);
       }
 
     private:

@@ -112,23 +112,25 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        double energy = 0;
+        Tally::Column &energy = t.sum ("membrane_bending_energy");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
+            if (!p.owned[c])
+              continue;
             const unsigned int first = p.first_node[c];
             scratch.assign (p.first_node[c + 1] - first, Vec3::Zero ());
-            energy += add_membrane_bending_forces (p.positions.data () + first,
-                                                   p.first_node[c + 1] - first,
-                                                   p.facets_of (c),
-                                                   hinges[p.shape[c]],
-                                                   kappa,
-                                                   curvature[p.shape[c]],
-                                                   state,
-                                                   scratch.data ());
+            energy.add (
+              add_membrane_bending_forces (p.positions.data () + first,
+                                           p.first_node[c + 1] - first,
+                                           p.facets_of (c),
+                                           hinges[p.shape[c]],
+                                           kappa,
+                                           curvature[p.shape[c]],
+                                           state,
+                                           scratch.data ()));
           }
-        o.emplace_back ("membrane_bending_energy", energy);
       }
 
     private:

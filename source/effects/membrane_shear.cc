@@ -104,20 +104,21 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        double energy = 0;
+        Tally::Column &energy = t.sum ("membrane_shear_energy");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
+            if (!p.owned[c])
+              continue;
             const unsigned int first = p.first_node[c];
             scratch.assign (p.first_node[c + 1] - first, Vec3::Zero ());
-            energy += add_membrane_shear_forces (p.positions.data () + first,
-                                                 p.facets_of (c),
-                                                 rest[p.shape[c]],
-                                                 law,
-                                                 scratch.data ());
+            energy.add (add_membrane_shear_forces (p.positions.data () + first,
+                                                   p.facets_of (c),
+                                                   rest[p.shape[c]],
+                                                   law,
+                                                   scratch.data ()));
           }
-        o.emplace_back ("membrane_shear_energy", energy);
       }
 
     private:

@@ -96,12 +96,12 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        unsigned long total = 0;
+        Tally::Column &total = t.sum ("motility_direction_changes");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          total += changes[c];
-        o.emplace_back ("motility_direction_changes", double (total));
+          if (p.owned[c])
+            total.add (double (changes[c]));
       }
 
       // A cell's generator, direction, time left and count travel with it.

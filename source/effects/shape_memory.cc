@@ -228,12 +228,19 @@ namespace cello
       // The net force and torque (about each cell's centroid) of the
       // elastic forces alone, summed over the cells.
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        Vec3   net_force = Vec3::Zero (), net_torque = Vec3::Zero ();
-        double energy = 0;
+        Tally::Column &net_force  = t.norm ("elastic_net_force");
+        Tally::Column &net_torque = t.norm ("elastic_net_torque");
+        // ½ k Σ |P − T|²: the potential of the 'energy' form (for the
+        // other forms only a measure of the deformation), pN·µm.
+        Tally::Column &total_energy = t.sum ("elastic_energy");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
+            if (!p.owned[c])
+              continue;
+            double             energy = 0;
+            Vec3               force = Vec3::Zero (), torque = Vec3::Zero ();
             const unsigned int n = p.first_node[c + 1] - p.first_node[c];
             const Vec3        *x = p.positions.data () + p.first_node[c];
             const NodeRings   &r = rings[p.shape[c]];
@@ -254,15 +261,13 @@ namespace cello
             const Vec3 centre = p.centroid (c);
             for (unsigned int i = 0; i < n; ++i)
               {
-                net_force += scratch[i];
-                net_torque += (x[i] - centre).cross (scratch[i]);
+                force += scratch[i];
+                torque += (x[i] - centre).cross (scratch[i]);
               }
+            net_force.add (force);
+            net_torque.add (torque);
+            total_energy.add (energy);
           }
-        o.emplace_back ("elastic_net_force", net_force.norm ());
-        o.emplace_back ("elastic_net_torque", net_torque.norm ());
-        // ½ k Σ |P − T|²: the potential of the 'energy' form (for the
-        // other forms only a measure of the deformation), pN·µm.
-        o.emplace_back ("elastic_energy", energy);
       }
 
     private:

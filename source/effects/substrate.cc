@@ -71,12 +71,12 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        double touching = 0;
-        for (const auto &x : p.positions)
-          touching += (x[2] <= height + 1e-9 * length) ? 1 : 0;
-        o.emplace_back ("substrate_contact_nodes", touching);
+        Tally::Column &touching = t.sum ("substrate_contact_nodes");
+        for (std::size_t i = 0; i < p.positions.size (); ++i)
+          if (p.node_owned[i] && p.positions[i][2] <= height + 1e-9 * length)
+            touching.add (1);
       }
 
     private:

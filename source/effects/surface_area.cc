@@ -157,17 +157,16 @@ namespace cello
       }
 
       void
-      report (const Population &p, Observables &o) const override
+      report (const Population &p, Tally &t) const override
       {
-        double worst = 0;
+        Tally::Column &worst = t.maximum ("max_relative_area_error");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          worst = std::max (worst,
-                            std::abs (surface_area (p.positions.data () +
-                                                      p.first_node[c],
-                                                    p.facets_of (c)) -
-                                      rest_area[c]) /
-                              rest_area[c]);
-        o.emplace_back ("max_relative_area_error", worst);
+          if (p.owned[c])
+            worst.add (
+              std::abs (surface_area (p.positions.data () + p.first_node[c],
+                                      p.facets_of (c)) -
+                        rest_area[c]) /
+              rest_area[c]);
       }
 
     private:

@@ -123,10 +123,31 @@ namespace cello
                    const std::string &path,
                    const VtkEncoding  encoding)
   {
+    // The cells this rank owns (all of them on one rank), in its order.
+    std::vector<unsigned int> cells;
+    unsigned int              n_nodes = 0, n_facets = 0;
+    for (unsigned int c = 0; c < population.n_cells (); ++c)
+      if (population.owned[c])
+        {
+          cells.push_back (c);
+          n_nodes += population.first_node[c + 1] - population.first_node[c];
+          n_facets += unsigned (population.facets_of (c).size ());
+        }
+    const auto node_values = [&] (const std::vector<Vec3> &per_node) {
+      std::vector<double> flat;
+      flat.reserve (3 * std::size_t (n_nodes));
+      for (const unsigned int c : cells)
+        for (unsigned int i = population.first_node[c];
+             i < population.first_node[c + 1];
+             ++i)
+          flat.insert (flat.end (),
+                       {per_node[i][0], per_node[i][1], per_node[i][2]});
+      return flat;
+    };
+
     AtomicFile    file (path);
     std::ostream &out = file.stream ();
     out.precision (10);
-    const unsigned int n_facets = population.n_facets ();
     out << "<?xml version=\"1.0\"?>\n"
         << "<VTKFile type=\"PolyData\" version=\"1.0\" "
            "byte_order=\"LittleEndian\" header_type=\"UInt64\""
@@ -146,29 +167,33 @@ namespace cello
         out << "0</Array>\n";
       }
     out << "</FieldData>\n";
-    out << "<Piece NumberOfPoints=\"" << population.n_nodes ()
+    out << "<Piece NumberOfPoints=\"" << n_nodes
         << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
            "NumberOfPolys=\""
         << n_facets << "\">\n";
     VtpArrays arrays (encoding);
 
     out << "<PointData Vectors=\"velocity\">\n";
-    arrays.add (out, "Float64", "velocity", 3, flatten (population.velocities));
-    arrays.add (out, "Float64", "force", 3, flatten (population.forces));
+    arrays.add (out,
+                "Float64",
+                "velocity",
+                3,
+                node_values (population.velocities));
+    arrays.add (out, "Float64", "force", 3, node_values (population.forces));
     out << "</PointData>\n";
 
     // Facet data: each facet carries its cell's values.
     std::vector<int32_t> cell_id, type, aggregate;
     std::vector<double>  volume;
     cell_id.reserve (n_facets);
-    for (unsigned int c = 0; c < population.n_cells (); ++c)
+    for (const unsigned int c : cells)
       {
         const double v = population.volume (c);
         const int    a =
           c < population.aggregate.size () ? population.aggregate[c] : -1;
         for (std::size_t f = 0; f < population.facets_of (c).size (); ++f)
           {
-            cell_id.push_back (int32_t (c));
+            cell_id.push_back (int32_t (population.id[c]));
             type.push_back (int32_t (population.type[c]));
             aggregate.push_back (a);
             volume.push_back (v);
@@ -182,15 +207,23 @@ namespace cello
     out << "</CellData>\n";
 
     out << "<Points>\n";
-    arrays.add (out, "Float64", "positions", 3, flatten (population.positions));
+    arrays.add (out,
+                "Float64",
+                "positions",
+                3,
+                node_values (population.positions));
     out << "</Points>\n";
 
     std::vector<int64_t> connectivity, offsets;
     connectivity.reserve (3 * std::size_t (n_facets));
-    for (unsigned int c = 0; c < population.n_cells (); ++c)
-      for (const auto &f : population.facets_of (c))
-        for (int k = 0; k < 3; ++k)
-          connectivity.push_back (int64_t (population.first_node[c] + f[k]));
+    int64_t first = 0;
+    for (const unsigned int c : cells)
+      {
+        for (const auto &f : population.facets_of (c))
+          for (int k = 0; k < 3; ++k)
+            connectivity.push_back (first + int64_t (f[k]));
+        first += population.first_node[c + 1] - population.first_node[c];
+      }
     for (unsigned int i = 1; i <= n_facets; ++i)
       offsets.push_back (3 * int64_t (i));
     out << "<Polys>\n";
@@ -199,6 +232,36 @@ namespace cello
     out << "</Polys>\n</Piece>\n</PolyData>\n";
     arrays.finish (out);
     out << "</VTKFile>\n";
+    file.commit ();
+  }
+
+
+  void
+  write_cells_pvtp (const std::string              &path,
+                    const std::vector<std::string> &pieces)
+  {
+    AtomicFile    file (path);
+    std::ostream &out = file.stream ();
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"PPolyData\" version=\"1.0\" "
+           "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        << "<PPolyData GhostLevel=\"0\">\n"
+        << "<PPointData Vectors=\"velocity\">\n"
+        << "<PDataArray type=\"Float64\" Name=\"velocity\" "
+           "NumberOfComponents=\"3\"/>\n"
+        << "<PDataArray type=\"Float64\" Name=\"force\" "
+           "NumberOfComponents=\"3\"/>\n"
+        << "</PPointData>\n<PCellData Scalars=\"type\">\n";
+    for (const char *name : {"cell_id", "type", "aggregate"})
+      out << "<PDataArray type=\"Int32\" Name=\"" << name << "\"/>\n";
+    out << "<PDataArray type=\"Float64\" Name=\"volume\"/>\n"
+        << "</PCellData>\n<PPoints>\n"
+        << "<PDataArray type=\"Float64\" Name=\"positions\" "
+           "NumberOfComponents=\"3\"/>\n"
+        << "</PPoints>\n";
+    for (const std::string &piece : pieces)
+      out << "<Piece Source=\"" << piece << "\"/>\n";
+    out << "</PPolyData>\n</VTKFile>\n";
     file.commit ();
   }
 

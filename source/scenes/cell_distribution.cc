@@ -137,10 +137,38 @@ namespace cello
   }
 
 
+  void
+  reduce_over_ranks (Tally &tally)
+  {
+    Tally::Parts parts = tally.parts ();
+    MPI_Allreduce (MPI_IN_PLACE,
+                   parts.limbs.data (),
+                   int (parts.limbs.size ()),
+                   MPI_INT64_T,
+                   MPI_SUM,
+                   MPI_COMM_WORLD);
+    MPI_Allreduce (MPI_IN_PLACE,
+                   parts.specials.data (),
+                   int (parts.specials.size ()),
+                   MPI_DOUBLE,
+                   MPI_SUM,
+                   MPI_COMM_WORLD);
+    MPI_Allreduce (MPI_IN_PLACE,
+                   parts.maxima.data (),
+                   int (parts.maxima.size ()),
+                   MPI_DOUBLE,
+                   MPI_MAX,
+                   MPI_COMM_WORLD);
+    parts.edges = gather_over_ranks (parts.edges);
+    tally.set_parts (parts);
+  }
+
+
   CellDistribution::CellDistribution (
     Population                                 &population,
     const std::vector<std::unique_ptr<Effect>> &effects,
-    const std::string                          &not_allowed)
+    const std::string                          &not_allowed,
+    const double                                observed_range)
     : population (population)
     , effects (effects)
   {
@@ -162,6 +190,7 @@ namespace cello
                    "' does not support distributed cells";
         range = std::max (range, effect->interaction_range ());
       }
+    range     = std::max (range, observed_range);
     is_active = reason.empty ();
     // The ghost layer is range + skin wide; the skin sets how far cells
     // may move between rebuilds (half of it, per box face).

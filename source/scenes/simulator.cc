@@ -66,6 +66,17 @@ namespace cello
       return "";
     }
 
+    // How far apart two cells the sorting measurement relates can be: a
+    // rank must hold, as ghosts, the cells its own cells may touch.
+    double
+    sorting_range (const Scene &scene)
+    {
+      const ParameterValues sorting = scene.values.section ("Sorting");
+      return sorting.get_bool ("Statistics")
+               ? sorting.get_double ("Contact gap")
+               : 0.0;
+    }
+
     // The signal any rank received (mpirun forwards SIGINT and SIGTERM to
     // every rank, not at the same instant), so that all stop after the
     // same step.
@@ -131,11 +142,16 @@ namespace cello
     , integration_part (timings.part ("integration"))
     , constraints_part (timings.part ("constraints"))
     , output_part (timings.part ("output"))
-    , distribution (scene.population, scene.effects, why_replicated (scene))
+    , distribution (scene.population,
+                    scene.effects,
+                    why_replicated (scene),
+                    sorting_range (scene))
     , guard (scene.population)
     , sorting (scene.values.section ("Sorting"))
   {
-    restart = options.restart;
+    restart     = options.restart;
+    total_cells = scene.population.n_cells ();
+    total_nodes = scene.population.n_nodes ();
     for (const auto &effect : scene.effects)
       {
         force_parts.push_back (timings.part ("forces/" + effect->name));
@@ -819,85 +835,101 @@ namespace cello
 
 
   Observables
-  Simulator::observe () const
+  Simulator::observe (Tally *tally) const
   {
+    // Every column is a reduction over the cells each rank owns (all of
+    // them on one rank or replicated), exact whatever the order
+    // (output/tally.h): a cell's nodes are summed in its own order, which
+    // no rank changes, and the cells' parts are added exactly.
     const Population &p = scene.population;
-    Observables       o;
-    Vec3              mean_centroid = Vec3::Zero ();
-    Vec3              mean_velocity = Vec3::Zero ();
-    double            speed = 0, kinetic = 0, volume = 0;
-    double            top = p.n_nodes () > 0 ? p.positions[0][2] : 0;
+    Tally             t;
+    Tally::Column    *centroid[3], *velocity[3];
+    for (unsigned int d = 0; d < 3; ++d)
+      centroid[d] = &t.ratio (std::string ("mean_centroid_") + "xyz"[d]);
+    for (unsigned int d = 0; d < 3; ++d)
+      velocity[d] = &t.ratio (std::string ("mean_velocity_") + "xyz"[d]);
+    Tally::Column &speed   = t.ratio ("mean_node_speed");
+    Tally::Column &kinetic = t.sum ("kinetic_energy");
+    Tally::Column &volume  = t.sum ("total_volume");
     for (unsigned int c = 0; c < p.n_cells (); ++c)
       {
-        mean_centroid += p.centroid (c);
-        volume += p.volume (c);
+        if (!p.owned[c])
+          continue;
+        const Vec3 x = p.centroid (c);
+        Vec3       v = Vec3::Zero ();
+        double     s = 0, k = 0;
+        for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+          {
+            v += p.velocities[i];
+            s += p.velocities[i].norm ();
+            k += 0.5 * p.masses[i] * p.velocities[i].squaredNorm ();
+          }
+        const double n = p.first_node[c + 1] - p.first_node[c];
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            centroid[d]->add (x[d], 1);
+            velocity[d]->add (v[d], n);
+          }
+        speed.add (s, n);
+        kinetic.add (k);
+        volume.add (p.volume (c));
       }
-    for (unsigned int i = 0; i < p.n_nodes (); ++i)
-      {
-        mean_velocity += p.velocities[i];
-        speed += p.velocities[i].norm ();
-        kinetic += 0.5 * p.masses[i] * p.velocities[i].squaredNorm ();
-        top = std::max (top, p.positions[i][2]);
-      }
-    const double n_cells = std::max (1u, p.n_cells ());
-    const double n_nodes = std::max (1u, p.n_nodes ());
-    mean_centroid /= n_cells;
-    mean_velocity /= n_nodes;
-    o.emplace_back ("mean_centroid_x", mean_centroid[0]);
-    o.emplace_back ("mean_centroid_y", mean_centroid[1]);
-    o.emplace_back ("mean_centroid_z", mean_centroid[2]);
-    o.emplace_back ("mean_velocity_x", mean_velocity[0]);
-    o.emplace_back ("mean_velocity_y", mean_velocity[1]);
-    o.emplace_back ("mean_velocity_z", mean_velocity[2]);
-    o.emplace_back ("mean_node_speed", speed / n_nodes);
-    o.emplace_back ("kinetic_energy", kinetic);
-    o.emplace_back ("total_volume", volume);
     // Migration: cells outside the clump, in the substrate plane.
-    double distance = 0, cell_speed = 0;
+    Tally::Column &distance   = t.ratio ("mean_distance_to_clump");
+    Tally::Column &cell_speed = t.ratio ("mean_cell_speed");
     for (const unsigned int c : migrating_cells)
       {
+        if (!p.owned[c])
+          continue;
         Vec3 d = p.centroid (c) - field_sample.clump_centre;
         d[2]   = 0;
-        distance += d.norm ();
         Vec3 v = Vec3::Zero ();
         for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
           v += p.velocities[i];
-        cell_speed += v.norm () / (p.first_node[c + 1] - p.first_node[c]);
+        distance.add (d.norm (), 1);
+        cell_speed.add (v.norm () / (p.first_node[c + 1] - p.first_node[c]), 1);
       }
-    const double n_migrating =
-      std::max<std::size_t> (1, migrating_cells.size ());
-    o.emplace_back ("mean_distance_to_clump", distance / n_migrating);
-    o.emplace_back ("mean_cell_speed", cell_speed / n_migrating);
-    o.emplace_back ("top_node_z", top);
-    double apical = 0;
-    for (const unsigned int i : apical_node)
-      apical += p.positions[i][2];
-    o.emplace_back ("apical_node_z", apical / n_cells);
+    Tally::Column &top = t.maximum ("top_node_z");
+    for (unsigned int i = 0; i < p.n_nodes (); ++i)
+      if (p.node_owned[i])
+        top.add (p.positions[i][2]);
+    Tally::Column &apical = t.ratio ("apical_node_z");
+    for (unsigned int c = 0; c < apical_node.size (); ++c)
+      if (p.owned[c])
+        apical.add (p.positions[apical_node[c]][2], 1);
+    // The time loop's counts are the same on every rank.
     if (scene.settings.time_step_control == TimeStepControl::substep ||
         scene.settings.time_step_control == TimeStepControl::adaptive)
       {
-        o.emplace_back ("substeps_per_step",
-                        n_cell_steps > 0
-                          ? double (substeps_total) / double (n_cell_steps)
-                          : 0.0);
-        o.emplace_back ("substeps_largest", double (substeps_largest));
+        t.value ("substeps_per_step",
+                 n_cell_steps > 0
+                   ? double (substeps_total) / double (n_cell_steps)
+                   : 0.0);
+        t.value ("substeps_largest", double (substeps_largest));
       }
     if (scene.integrator->is_quasi_static ())
       {
-        o.emplace_back ("static_iterations_per_step",
-                        n_cell_steps > 0
-                          ? double (relax_iterations) / double (n_cell_steps)
-                          : 0.0);
-        o.emplace_back ("static_iterations_largest",
-                        double (relax_iterations_largest));
+        t.value ("static_iterations_per_step",
+                 n_cell_steps > 0
+                   ? double (relax_iterations) / double (n_cell_steps)
+                   : 0.0);
+        t.value ("static_iterations_largest",
+                 double (relax_iterations_largest));
       }
     if (!constraints.empty ())
-      o.emplace_back ("constraint_passes_per_step",
-                      constrained_steps > 0 ? double (constraint_passes) /
-                                                double (constrained_steps)
-                                            : 0.0);
+      t.value ("constraint_passes_per_step",
+               constrained_steps > 0
+                 ? double (constraint_passes) / double (constrained_steps)
+                 : 0.0);
     for (const auto &effect : scene.effects)
-      effect->report (p, o);
+      effect->report (p, t);
+    // (Timed with the output that calls it.)
+    if (distribution.spread ())
+      reduce_over_ranks (t);
+    t.finish ();
+    Observables o = t.observables ();
+    if (tally)
+      *tally = std::move (t);
     // Measured at the last output time (the end, for the summary).
     o.insert (o.end (), sorting.last ().begin (), sorting.last ().end ());
     scene.field->report (o);
@@ -986,35 +1018,48 @@ namespace cello
   {
     if (!write_files)
       return;
-    // Distributed cells: rank 0 takes them all and writes what one rank
-    // would.
-    gather_cells (step, time);
-    // (Gathered, the other ranks hold no cells: rank 0 alone measures.)
-    if (sorting.enabled () && (!distributed () || is_output_rank ()))
+    // Distributed cells stay where they are: the statistics are
+    // reductions over the ranks, sorting is measured on the contacts each
+    // rank finds, and each rank writes its piece of a frame. Only the HDF5
+    // trajectory, which has no per-rank form yet, takes them all onto
+    // rank 0 first.
+    if (scene.settings.write_vtk && scene.settings.cells_hdf5)
+      gather_cells (step, time);
+    const bool pieces = distribution.spread ();
+    if (sorting.enabled ())
       {
         ScopedTimer timer (timings, sorting_part);
-        sorting.measure (scene.population, time, n_outputs);
+        if (pieces)
+          measure_sorting_over_ranks (time);
+        // (Gathered, the other ranks hold no cells: rank 0 alone measures.)
+        else if (!distributed () || is_output_rank ())
+          sorting.measure (scene.population, time, n_outputs);
       }
     ScopedTimer timer (timings, output_part);
     // observe() and the field's output are collective over MPI ranks.
     const bool           lead = is_output_rank ();
     StatisticsTable::Row row{{"time", time}, {"step", double (step)}};
-    for (const auto &item : observe ())
+    Tally                tally;
+    for (const auto &item : observe (&tally))
       row.push_back (item);
 
     if (scene.settings.write_vtk)
       {
-        std::ostringstream name;
-        name << "vtk/cells_" << std::setw (5) << std::setfill ('0') << n_outputs
-             << ".vtp";
-        if (scene.settings.cells_vtk)
+        std::ostringstream frame;
+        frame << "vtk/cells_" << std::setw (5) << std::setfill ('0')
+              << n_outputs;
+        if (scene.settings.cells_vtk && !pieces)
           {
             if (lead)
               write_cells_vtp (scene.population,
-                               directory + "/" + name.str (),
+                               directory + "/" + frame.str () + ".vtp",
                                scene.settings.vtk_encoding);
-            cells_series.add (time, name.str ());
+            cells_series.add (time, frame.str () + ".vtp");
           }
+        if (scene.settings.cells_vtk && pieces)
+          write_cell_pieces (frame.str (), tally);
+        if (scene.settings.cells_vtk && pieces)
+          cells_series.add (time, frame.str () + ".pvtp");
         if (scene.settings.cells_hdf5 && lead)
           trajectory.write_frame (scene.population, time, n_outputs);
 
@@ -1031,6 +1076,89 @@ namespace cello
     // frames (each file is whole up to its last line or frame).
     statistics.add_row (row);
     ++n_outputs;
+  }
+
+
+  // Sorting with distributed cells: each rank finds the contacts of the
+  // cells it owns (with the lower id of a pair; its ghosts cover the
+  // contact gap), and every rank measures the whole graph from all
+  // ranks' contacts, groups and centroids (O(cells), not O(nodes)).
+  void
+  Simulator::measure_sorting_over_ranks (const double time)
+  {
+    const Population               &p = scene.population;
+    std::vector<ContactGraph::Edge> local;
+    sorting.find_contacts (p, local);
+    std::vector<double> mine_edges, mine_cells;
+    for (const auto &[a, b] : local)
+      if (p.owned[a])
+        mine_edges.insert (mine_edges.end (),
+                           {double (p.id[a]), double (p.id[b])});
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      if (p.owned[c])
+        {
+          const Vec3 x = p.centroid (c);
+          mine_cells.insert (
+            mine_cells.end (),
+            {double (p.id[c]), double (p.group_of_cell (c)), x[0], x[1], x[2]});
+        }
+    // (Timed with the sorting measurement.)
+    const std::vector<double> all_edges = gather_over_ranks (mine_edges);
+    const std::vector<double> all_cells = gather_over_ranks (mine_cells);
+    const std::size_t         n_cells   = all_cells.size () / 5;
+    std::vector<int>          group (n_cells, -1);
+    std::vector<Vec3>         centroids (n_cells, Vec3::Zero ());
+    for (std::size_t k = 0; k < n_cells; ++k)
+      {
+        const auto id = std::size_t (all_cells[5 * k]);
+        group[id]     = int (all_cells[5 * k + 1]);
+        centroids[id] = Vec3 (all_cells[5 * k + 2],
+                              all_cells[5 * k + 3],
+                              all_cells[5 * k + 4]);
+      }
+    std::vector<ContactGraph::Edge> contacts;
+    for (std::size_t e = 0; e + 1 < all_edges.size (); e += 2)
+      contacts.emplace_back (unsigned (all_edges[e]),
+                             unsigned (all_edges[e + 1]));
+    std::sort (contacts.begin (), contacts.end ());
+    sorting.measure (group,
+                     centroids,
+                     std::move (contacts),
+                     p.group_names.empty () ? p.type_names : p.group_names,
+                     p.random_seed,
+                     time,
+                     n_outputs);
+  }
+
+
+  // One frame of distributed cells: every rank's owned cells as a piece
+  // FRAME_RANK.vtp, then FRAME.pvtp listing them (rank 0, once all are
+  // whole, so that a frame is never listed before its pieces exist).
+  void
+  Simulator::write_cell_pieces (const std::string &frame, const Tally &tally)
+  {
+    Population &p = scene.population;
+    // The aggregates of all ranks' links (a rank's own labels see only
+    // the cells it holds).
+    if (!p.aggregate.empty ())
+      for (unsigned int c = 0; c < p.n_cells (); ++c)
+        p.aggregate[c] = tally.component_of ("aggregates", p.id[c]);
+    int rank = 0, size = 1;
+    MPI_Comm_rank (MPI_COMM_WORLD, &rank);
+    MPI_Comm_size (MPI_COMM_WORLD, &size);
+    const auto piece = [&frame] (const int r) {
+      return frame + "_" + std::to_string (r) + ".vtp";
+    };
+    write_cells_vtp (p,
+                     directory + "/" + piece (rank),
+                     scene.settings.vtk_encoding);
+    mpi_barrier ();
+    if (rank != 0)
+      return;
+    std::vector<std::string> names;
+    for (int r = 0; r < size; ++r)
+      names.push_back (std::filesystem::path (piece (r)).filename ().string ());
+    write_cells_pvtp (directory + "/" + frame + ".pvtp", names);
   }
 
 
@@ -1056,8 +1184,8 @@ namespace cello
     summary["integrator"]        = s.integrator_name;
     summary["field"]             = s.field_name;
     summary["postprocess"]       = s.postprocess;
-    summary["cells"]             = scene.population.n_cells ();
-    summary["nodes"]             = scene.population.n_nodes ();
+    summary["cells"]             = total_cells;
+    summary["nodes"]             = total_nodes;
     summary["steps"]             = steps;
     summary["time step"]         = s.time_step;
     summary["simulated time"]    = time;
@@ -1088,8 +1216,8 @@ namespace cello
       }
     nlohmann::ordered_json work;
     // A static relaxation's iterations are node-steps too.
-    work["node-steps"] = double (scene.population.n_nodes ()) *
-                         double (substeps_total + relax_iterations);
+    work["node-steps"] =
+      double (total_nodes) * double (substeps_total + relax_iterations);
     work["field steps"]             = field_steps;
     work["field DoF-steps"]         = field_dofs * double (field_steps);
     work["field solver iterations"] = iterations;
@@ -1172,6 +1300,14 @@ namespace cello
       }
     else
       {
+        // Distributed cells are spread over the ranks before the first
+        // frame, which every rank then writes its piece of.
+        if (distributed ())
+          {
+            ScopedTimer timer (timings, exchange_part);
+            if (distribution.update ({&field_sample, &apical_node}))
+              cells_changed (0, 0);
+          }
         sample_field ();
         guard.remember (scene.population, 0, 0);
         write_output (0, 0);

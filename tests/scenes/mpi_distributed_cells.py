@@ -4,11 +4,15 @@ run one rank gives.
 
 - The shipped aggregation scene with the fixed central field, 600 s, and a
   packed lattice of 10,000 cells, 50 steps, on 1, 2 and 4 ranks: the
-  statistics.csv and every cells .vtp frame are equal byte for byte. Each
-  multi-rank run must really have distributed its cells (summary.json:
-  'cells over ranks'), refreshed ghosts, and, in the aggregation scene,
-  moved cells between ranks as they crawled (migrations in rebuilds that
-  motion caused, not only in the gathers for output), with links made.
+  statistics.csv is equal byte for byte, and so is every cell of every
+  frame (its nodes' positions, velocities and forces, its facets, type,
+  aggregate and volume), which a multi-rank run writes as one .vtp piece
+  per rank under a .pvtp (the pieces must be there: the cells are not
+  gathered for output). Each multi-rank run must really have distributed
+  its cells (summary.json: 'cells over ranks'), refreshed ghosts, and, in
+  the aggregation scene, moved cells between ranks as they crawled, with
+  links made; its statistics (sums, maxima, aggregates, the sorting
+  measurement) are reductions over the ranks, not over gathered cells.
 - The aggregation scene with the diffusion field, 100 s, on 2 ranks: with
   distributed cells the files equal those of the same run with the cells
   replicated on both ranks (CELLO_CELLS_OVER_RANKS=replicated), byte for
@@ -30,6 +34,10 @@ import os
 import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "postprocess"))
+from vtk_surface import frame_files, pieces, read_cells  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--cello", required=True)
@@ -60,17 +68,22 @@ def run(scene, directory, ranks, settings, extra_env=None):
     return json.load(open(os.path.join(directory, "summary.json")))
 
 
-def same_files(a, b, label):
+def same_files(a, b, label, ranks_b=1):
+    """statistics.csv byte for byte; every frame cell by cell (exact
+    values); b's frames in one piece per rank when its cells were spread."""
     check(filecmp.cmp(os.path.join(a, "statistics.csv"), os.path.join(b, "statistics.csv"),
                       shallow=False), f"{label}: statistics.csv differs")
-    frames = sorted(f for f in os.listdir(os.path.join(a, "vtk")) if f.startswith("cells_"))
-    check(len(frames) >= 2, f"{label}: {len(frames)} frames")
-    differing = [f for f in frames if not os.path.exists(os.path.join(b, "vtk", f)) or
-                 not filecmp.cmp(os.path.join(a, "vtk", f), os.path.join(b, "vtk", f),
-                                 shallow=False)]
-    check(not differing, f"{label}: {len(differing)} of {len(frames)} frames differ, "
+    frames_a, frames_b = frame_files(a), frame_files(b)
+    check(len(frames_a) >= 2 and sorted(frames_a) == sorted(frames_b),
+          f"{label}: frames {sorted(frames_b)} against {sorted(frames_a)}")
+    if ranks_b > 1:
+        split = [n for n, f in frames_b.items() if len(pieces(f)) != ranks_b]
+        check(not split, f"{label}: frames {split[:3]} are not in {ranks_b} pieces")
+    differing = [n for n in sorted(frames_a) if n in frames_b and
+                 read_cells(frames_a[n]) != read_cells(frames_b[n])]
+    check(not differing, f"{label}: {len(differing)} of {len(frames_a)} frames differ, "
                          f"first {differing[:1]}")
-    return len(frames)
+    return len(frames_a)
 
 
 def distributed(summary, label, ranks):
@@ -101,7 +114,7 @@ for ranks in (2, 4):
     over = distributed(run(scene, directory, ranks, settings), label, ranks)
     check(over.get("cells migrated as they moved", 0) > 0,
           f"{label}: no cell changed rank as the cells moved ({over})")
-    n = same_files(one, directory, label)
+    n = same_files(one, directory, label, ranks)
     print(f"{label}: {n} frames and statistics.csv equal to one rank's; {over}")
 
 # 2. 10,000 packed cells.
@@ -117,7 +130,7 @@ for ranks in (2, 4):
     label = f"10,000 packed cells on {ranks} ranks"
     directory = os.path.join(args.output, "packed-10000", f"np{ranks}")
     over = distributed(run(scene, directory, ranks, settings), label, ranks)
-    n = same_files(one, directory, label)
+    n = same_files(one, directory, label, ranks)
     print(f"{label}: {n} frames and statistics.csv equal to one rank's; {over}")
 
 # 3. The diffusion field: distributed = replicated on the same ranks,
@@ -141,7 +154,7 @@ for ranks in (2, 4):
         check(replicated["cells over ranks"]["cells"] == "replicated",
               "CELLO_CELLS_OVER_RANKS=replicated did not replicate")
         n = same_files(mine + "-replicated", mine,
-                       f"{label}: distributed against replicated cells")
+                       f"{label}: distributed against replicated cells", ranks)
         print(f"{label}: {n} frames and statistics.csv of distributed cells equal those of "
               "replicated ones")
     rows = list(csv.DictReader(open(os.path.join(mine, "statistics.csv"))))

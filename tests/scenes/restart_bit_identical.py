@@ -32,6 +32,10 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "postprocess"))
+from vtk_surface import frame_files, read_cells, read_pvd  # noqa: E402
+
 parser = argparse.ArgumentParser()
 parser.add_argument("--cello", required=True)
 parser.add_argument("--mpirun", required=True)
@@ -58,16 +62,29 @@ def cello(arguments, ranks=0, threads=1, check_status=True):
     return result
 
 
-def same_files(a, b, label):
-    """statistics.csv, cells.pvd and every cells .vtp of a and b are equal."""
-    for name in ("statistics.csv", "cells.pvd"):
-        check(filecmp.cmp(os.path.join(a, name), os.path.join(b, name), shallow=False),
-              f"{label}: {name} differs")
-    frames_a = sorted(f for f in os.listdir(os.path.join(a, "vtk")) if f.startswith("cells_"))
-    frames_b = sorted(f for f in os.listdir(os.path.join(b, "vtk")) if f.startswith("cells_"))
-    check(frames_a == frames_b, f"{label}: frames {len(frames_b)} against {len(frames_a)}")
-    differing = [f for f in frames_a if f in frames_b and not filecmp.cmp(
-        os.path.join(a, "vtk", f), os.path.join(b, "vtk", f), shallow=False)]
+def same_files(a, b, label, same_ranks=True):
+    """statistics.csv, cells.pvd and every cells .vtp of a and b are equal,
+    byte for byte. Written on other numbers of ranks with the cells
+    distributed (one .vtp piece per rank under a .pvtp), the frames are
+    compared cell by cell, exactly, and cells.pvd by its times."""
+    check(filecmp.cmp(os.path.join(a, "statistics.csv"), os.path.join(b, "statistics.csv"),
+                      shallow=False), f"{label}: statistics.csv differs")
+    if same_ranks:
+        check(filecmp.cmp(os.path.join(a, "cells.pvd"), os.path.join(b, "cells.pvd"),
+                          shallow=False), f"{label}: cells.pvd differs")
+        frames_a = sorted(f for f in os.listdir(os.path.join(a, "vtk")) if f.startswith("cells_"))
+        frames_b = sorted(f for f in os.listdir(os.path.join(b, "vtk")) if f.startswith("cells_"))
+        check(frames_a == frames_b, f"{label}: frames {len(frames_b)} against {len(frames_a)}")
+        differing = [f for f in frames_a if f in frames_b and not filecmp.cmp(
+            os.path.join(a, "vtk", f), os.path.join(b, "vtk", f), shallow=False)]
+    else:
+        times = [[t for t, _ in read_pvd(os.path.join(d, "cells.pvd"))] for d in (a, b)]
+        check(times[0] == times[1], f"{label}: cells.pvd lists other times")
+        frames_a, frames_b = frame_files(a), frame_files(b)
+        check(sorted(frames_a) == sorted(frames_b),
+              f"{label}: frames {len(frames_b)} against {len(frames_a)}")
+        differing = [n for n in sorted(frames_a) if n in frames_b and
+                     read_cells(frames_a[n]) != read_cells(frames_b[n])]
     check(not differing, f"{label}: {len(differing)} frames differ, first {differing[:1]}")
     leftovers = [f for f in glob.glob(os.path.join(b, "**", "*.tmp"), recursive=True)]
     check(not leftovers, f"{label}: left {leftovers}")
@@ -125,7 +142,7 @@ for name, scene, settings, ranks, restarts in CASES:
             b = restarted(a, os.path.join(name, f"B{which}-np{r}-t{threads}"),
                           written[which], r, threads)
             if (r or 1) == (ranks or 1) or "fixed" in scene:
-                same_files(a, b, label)
+                same_files(a, b, label, (r or 1) == (ranks or 1))
             else:
                 # Another number of ranks: the same state goes on, but the
                 # field's CG sums its dot products in another order, so

@@ -75,8 +75,7 @@ namespace
   std::map<std::string, double>
   observed (const Effect &effect, const Population &p)
   {
-    Observables o;
-    effect.report (p, o);
+    const Observables o = report_of (effect, p);
     return {o.begin (), o.end ()};
   }
 
@@ -245,9 +244,11 @@ namespace
         run_steps (*effect, p, 1, 0.1);
         after[re_anchor] = observed (*effect, p);
         if (re_anchor)
-          EXPECT_NEAR (after[re_anchor]["mean_link_tension"],
-                       tension_by_definition (p, 1),
-                       1e-12);
+          {
+            EXPECT_NEAR (after[re_anchor]["mean_link_tension"],
+                         tension_by_definition (p, 1),
+                         1e-12);
+          }
       }
     EXPECT_EQ (after[false]["links_re_anchored"], 0);
     EXPECT_EQ (after[true]["links_re_anchored"], 1);

@@ -180,8 +180,7 @@ TEST (ShapeMemory, NetForceAndTorqueVanishExactlyWhereTheFormSaysSo)
         {
           EXPECT_GT (torque.norm (), 1e-4 * moment) << e.form;
         }
-      Observables o;
-      effect->report (p, o);
+      const Observables o = report_of (*effect, p);
       EXPECT_NEAR (o.at (0).second, force.norm (), 1e-9 * sum);
       EXPECT_NEAR (o.at (1).second, torque.norm (), 1e-9 * moment);
     }

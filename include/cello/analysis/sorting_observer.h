@@ -15,6 +15,7 @@
 #include <cello/cells/contact_graph.h>
 #include <cello/cells/population.h>
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +45,27 @@ namespace cello
      */
     void
     measure (const Population &p, double time, unsigned long output);
+
+    /// The contacts among the cells of @p p that sorting counts (cells in
+    /// a group), as pairs of local indices (first < second, sorted): what
+    /// measure() finds, for a rank to find its part of the graph.
+    void
+    find_contacts (const Population &p, std::vector<ContactGraph::Edge> &edges);
+
+    /**
+     * measure() from a graph found elsewhere (cells distributed over MPI
+     * ranks): per cell, by id, its sorting group (−1: not counted) and its
+     * centroid; the contacts between ids (first < second, sorted); and
+     * the groups' names (Population::group_names, or the type names).
+     */
+    void
+    measure (const std::vector<int>         &group,
+             const std::vector<Vec3>        &centroids,
+             std::vector<ContactGraph::Edge> contacts,
+             const std::vector<std::string> &group_names,
+             std::uint64_t                   random_seed,
+             double                          time,
+             unsigned long                   output);
 
     /// The observables of the last measure(), empty before the first.
     const Observables &

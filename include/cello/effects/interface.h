@@ -11,6 +11,7 @@
 #include <cello/base/state_archive.h>
 #include <cello/cells/cell_pair_list.h>
 #include <cello/cells/population.h>
+#include <cello/output/tally.h>
 
 #include <string>
 #include <utility>
@@ -127,9 +128,15 @@ namespace cello
       return 0;
     }
 
-    /// Adds scalar observables (statistics.csv columns, summary.json).
+    /**
+     * Declares the effect's statistics columns (statistics.csv,
+     * summary.json) and adds what each cell this rank owns contributes
+     * (Population::owned; ghosts and other ranks' cells are tallied
+     * where they are owned). Declare every column whether or not the rank
+     * holds cells (output/tally.h).
+     */
     virtual void
-    report (const Population &, Observables &) const
+    report (const Population &, Tally &) const
     {}
 
     /**
@@ -155,8 +162,10 @@ namespace cello
     // what initialize() made from the whole scene (pack_cell()), read
     // back into the new population (begin_cells(), unpack_cell() per
     // cell in increasing id, end_cells()). Whatever an effect reports
-    // must come from per-cell state, so that the cells gathered on one
-    // rank report what one rank would have.
+    // must come from per-cell state, tallied where the cell is owned
+    // (report()), so that the ranks' tallies combine into what one rank
+    // reports, and the cells gathered on one rank (for a checkpoint)
+    // carry what one rank would have.
 
     /// True if the effect implements the four calls below; a scene runs
     /// distributed only if all its effects do.
@@ -200,6 +209,17 @@ namespace cello
   };
 
   using EffectRegistry = PluginRegistry<Effect>;
+
+  /// What @p effect reports of the cells @p p holds, as the columns of one
+  /// rank (no reduction over ranks).
+  inline Observables
+  report_of (const Effect &effect, const Population &p)
+  {
+    Tally tally;
+    effect.report (p, tally);
+    tally.finish ();
+    return tally.observables ();
+  }
 } // namespace cello
 
 #define CELLO_REGISTER_EFFECT(classname, name, section, description) \

@@ -22,7 +22,8 @@ namespace cello
   };
 
   /**
-   * Writes all cell surfaces as one .vtp: node data velocity and force,
+   * Writes the surfaces of the cells this rank owns (Population::owned:
+   * all of them on one rank) as one .vtp: node data velocity and force,
    * facet data cell_id, type, aggregate (−1 for a cell in none) and volume
    * (of the facet's cell), and the cell types' names as field data
    * ("type 0" = A, ...), type the active scalar.
@@ -31,6 +32,13 @@ namespace cello
   write_cells_vtp (const Population  &population,
                    const std::string &path,
                    VtkEncoding        encoding = VtkEncoding::compressed);
+
+  /// With cells distributed over MPI ranks: the .pvtp that makes one
+  /// frame of the ranks' .vtp pieces (@p pieces, relative to it), which
+  /// ParaView opens as one data set.
+  void
+  write_cells_pvtp (const std::string              &path,
+                    const std::vector<std::string> &pieces);
 
   /**
    * A .pvd collection that stays valid as it grows, at a cost per frame

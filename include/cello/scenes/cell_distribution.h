@@ -17,13 +17,16 @@
 // Results do not depend on the number of ranks: a rank holds its cells in
 // increasing id, so every loop over cells, pairs and links visits an owned
 // cell's neighbours in the order one rank does, and the ghosts are exact
-// copies. For output, statistics and checkpoints the cells are gathered
-// on rank 0 (gather()), which then holds the population one rank would
-// and writes what it would.
+// copies. The statistics are exact reductions of what each rank's own
+// cells contribute (reduce_over_ranks(), output/tally.h), and each rank
+// writes its own cells as a piece of every frame. Checkpoints and the
+// HDF5 trajectory gather the cells on rank 0 (gather()), which then holds
+// the population one rank would and writes what it would.
 #ifndef CELLO_SCENES_CELL_DISTRIBUTION_H
 #define CELLO_SCENES_CELL_DISTRIBUTION_H
 
 #include <cello/effects/interface.h>
+#include <cello/output/tally.h>
 
 #include <memory>
 #include <string>
@@ -37,6 +40,12 @@ namespace cello
   std::vector<double>
   gather_over_ranks (const std::vector<double> &mine,
                      std::size_t               *offset = nullptr);
+
+  /// Combines every rank's tally of its own cells into the tally of all
+  /// cells, the same on every rank (collective): sums limb by limb,
+  /// maxima, and the components' edges rank after rank.
+  void
+  reduce_over_ranks (Tally &tally);
 
   class CellDistribution
   {
@@ -53,11 +62,23 @@ namespace cello
      * Whether the cells of @p population can be distributed: more than one
      * MPI rank, every effect implements Effect::distributes(), and
      * @p not_allowed is empty (else it says why the time loop cannot). The
-     * population starts replicated on every rank.
+     * population starts replicated on every rank. The ghost layer covers
+     * the effects' interaction ranges and @p observed_range, how far
+     * apart two cells a measurement relates may be (the sorting
+     * observer's contact gap).
      */
     CellDistribution (Population                                 &population,
                       const std::vector<std::unique_ptr<Effect>> &effects,
-                      const std::string                          &not_allowed);
+                      const std::string                          &not_allowed,
+                      double observed_range = 0);
+
+    /// True while the cells are spread over the ranks (after the first
+    /// update(), until a gather()); false while replicated or gathered.
+    bool
+    spread () const
+    {
+      return is_active && state == State::distributed;
+    }
 
     bool
     active () const

@@ -90,9 +90,11 @@ namespace cello
     void
     step_cells (const StepContext &context);
 
-    /// Scalar observables of the current state.
+    /// Scalar observables of the current state (collective with cells
+    /// distributed); @p tally, if given, receives the reduced tally they
+    /// came from (the aggregates' labels: Tally::component_of()).
     Observables
-    observe () const;
+    observe (Tally *tally = nullptr) const;
 
   private:
     void
@@ -154,6 +156,10 @@ namespace cello
     {
       return distribution.active ();
     }
+    void
+    write_cell_pieces (const std::string &frame, const Tally &tally);
+    void
+    measure_sorting_over_ranks (double time);
     /// Writes DIR/failure/ and returns its path.
     std::string
     write_failure_dump ();
@@ -242,8 +248,11 @@ namespace cello
     SortingObserver sorting;
     double          stability_limit = 0; ///< s; 0 until first computed
     unsigned long   substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
-    unsigned long   field_steps            = 0; ///< field.advance() calls
-    const StateArchive            *restart = nullptr;
+    /// The whole population's size, which a rank holding part of it
+    /// reports (summary.json).
+    unsigned int                   total_cells = 0, total_nodes = 0;
+    unsigned long                  field_steps = 0; ///< field.advance() calls
+    const StateArchive            *restart     = nullptr;
     Timings::Clock::time_point     last_checkpoint_wall;
     static constexpr unsigned long maximum_substeps_allowed = 1000000;
   };
