@@ -14,6 +14,7 @@
 // Run under `mpirun -np 2` for two ranks (the triad then runs on both;
 // the point evaluations run a fixed number of iterations, so that the
 // ranks meet in every MPI sum).
+#include <cello/scenes/cell_distribution.h>
 #include <cello/scenes/scene.h>
 
 #include <benchmark/benchmark.h>
@@ -21,11 +22,13 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <string>
 
@@ -292,6 +295,51 @@ namespace
     state.SetLabel (domain_names[state.range (0)]);
   }
   BENCHMARK (point_evaluation)
+    ->DenseRange (0, 3)
+    ->Iterations (20)
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime ();
+
+  // The same 40,000 points held as cells distributed over the ranks hold
+  // them: the cells sorted by x and cut into one slab a rank (what the
+  // bisection of the centroids makes on two ranks), each rank passing its
+  // own points (values_and_gradients_of_own_points()). Items are all
+  // ranks' points, so points per second compare with point_evaluation's
+  // on one rank.
+  void
+  own_point_evaluation (benchmark::State &state)
+  {
+    cello::Scene            &scene = domain_scene (int (state.range (0)));
+    std::mt19937             random (11);
+    const auto               points  = clustered_points (3334, random);
+    const auto               rank    = std::size_t (cello::mpi_rank ());
+    const auto               ranks   = std::size_t (cello::mpi_ranks ());
+    const std::size_t        n_cells = points.size () / 12;
+    std::vector<std::size_t> order (n_cells);
+    std::iota (order.begin (), order.end (), 0);
+    std::sort (order.begin (), order.end (), [&] (auto a, auto b) {
+      return points[12 * a][0] < points[12 * b][0];
+    });
+    std::vector<cello::Vec3> mine;
+    for (std::size_t k = n_cells * rank / ranks;
+         k < n_cells * (rank + 1) / ranks;
+         ++k)
+      mine.insert (mine.end (),
+                   points.begin () + long (12 * order[k]),
+                   points.begin () + long (12 * order[k] + 12));
+    std::vector<double>      c;
+    std::vector<cello::Vec3> g;
+    for (auto _ : state)
+      {
+        scene.field->values_and_gradients_of_own_points (mine, c, g);
+        benchmark::DoNotOptimize (g.data ());
+      }
+    state.SetItemsProcessed (state.iterations () * points.size ());
+    state.counters["outside"] =
+      observable (*scene.field, "field_points_outside");
+    state.SetLabel (domain_names[state.range (0)]);
+  }
+  BENCHMARK (own_point_evaluation)
     ->DenseRange (0, 3)
     ->Iterations (20)
     ->Unit (benchmark::kMillisecond)

@@ -285,6 +285,7 @@ namespace cello
                                                        update_gradients);
       tabulate_reference ();
       build_lookup ();
+      compute_rank_boxes ();
       copy_relevant_values ();
     }
 

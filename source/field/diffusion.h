@@ -126,6 +126,30 @@ namespace cello
       void
       share_evaluations ();
 
+      // Each rank's own points (cells distributed over ranks): a point
+      // goes only to the ranks whose part of the mesh may hold it
+      // (rank_boxes), is evaluated there as above, and comes back.
+      bool
+      evaluates_own_points () const override
+      {
+        return true;
+      }
+
+      void
+      values_and_gradients_of_own_points (
+        const std::vector<Vec3> &points,
+        std::vector<double>     &values,
+        std::vector<Vec3>       &gradients) override;
+
+      /// Value, gradient x and y, and 1 into e[0..3] if this rank owns
+      /// the cell that holds @p p (else e is left as it is).
+      void
+      evaluate_point (const Point<dim> &p, double *e);
+
+      /// Every rank's box of the cells it owns (the mapping's boxes).
+      void
+      compute_rank_boxes ();
+
       void
       reference_values_and_gradients (const std::vector<Vec3> &points,
                                       std::vector<double>     &values,
@@ -309,7 +333,16 @@ namespace cello
       /// Scratch of share_evaluations().
       std::vector<int>    shared_index, all_index, counts, offsets;
       std::vector<double> shared_values, all_values;
-      std::vector<types::global_dof_index> dofs;
+      /// Scratch of values_and_gradients_of_own_points(), and the ranks'
+      /// boxes (grown by a hair, so that a point on a part's edge is sent
+      /// to both sides, where locate() picks one owner).
+      std::vector<BoundingBox<dim>> rank_boxes;
+      std::vector<int>              send_counts, send_offsets, receive_counts,
+        receive_offsets;
+      std::vector<double> send_points, received_points, send_results,
+        received_results;
+      std::vector<std::pair<int, std::size_t>> sent_to;
+      std::vector<types::global_dof_index>     dofs;
       // The direct lookup on the uniform square (see build_lookup()).
       std::vector<char>                    lookup_owned;
       std::vector<unsigned int>            lookup_dofs;

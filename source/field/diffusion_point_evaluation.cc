@@ -9,6 +9,54 @@ namespace cello
   {
 
     void
+    Diffusion::evaluate_point (const Point<dim> &p, double *e)
+    {
+      if (!lookup_owned.empty ())
+        {
+          evaluate_by_lookup (p, e);
+          return;
+        }
+      std::pair<Triangulation<dim>::active_cell_iterator, Point<dim>> found;
+      if (!locate (p, found))
+        return; // outside the domain, or another rank's
+      const DoFHandler<dim>::active_cell_iterator dof_cell (
+        triangulation.get (),
+        found.first->level (),
+        found.first->index (),
+        dof_handler.get ());
+      Tensor<1, dim> g;
+      if (domain.structured ())
+        {
+          // An axis-parallel square cell: the Jacobian is h I.
+          dof_cell->get_dof_indices (dofs);
+          const double h = found.first->extent_in_direction (0);
+          for (unsigned int k = 0; k < fe->dofs_per_cell; ++k)
+            {
+              const double u = ghosted[dofs[k]];
+              e[0] += u * fe->shape_value (k, found.second);
+              g += u * fe->shape_grad (k, found.second) / h;
+            }
+        }
+      else
+        {
+          dof_cell->get_dof_values (ghosted, local.begin (), local.end ());
+          point_evaluation->reinit (found.first,
+                                    ArrayView<const Point<dim>> (&found.second,
+                                                                 1));
+          point_evaluation->evaluate (ArrayView<const double> (local.data (),
+                                                               local.size ()),
+                                      EvaluationFlags::values |
+                                        EvaluationFlags::gradients);
+          e[0] = point_evaluation->get_value (0);
+          g    = point_evaluation->get_gradient (0);
+        }
+      e[1] = g[0];
+      e[2] = g[1];
+      e[3] = 1;
+    }
+
+
+    void
     Diffusion::values_and_gradients (const std::vector<Vec3> &points,
                                      std::vector<double>     &values,
                                      std::vector<Vec3>       &gradients)
@@ -19,52 +67,9 @@ namespace cello
       dofs.resize (fe->dofs_per_cell);
       local.resize (fe->dofs_per_cell);
       for (std::size_t i = 0; i < n; ++i)
-        {
-          const Point<dim> p (points[i][0] - chemo.centre[0],
-                              points[i][1] - chemo.centre[1]);
-          if (!lookup_owned.empty ())
-            {
-              evaluate_by_lookup (p, &evaluation[4 * i]);
-              continue;
-            }
-          std::pair<Triangulation<dim>::active_cell_iterator, Point<dim>> found;
-          if (!locate (p, found))
-            continue; // outside the domain, or another rank's
-          const DoFHandler<dim>::active_cell_iterator dof_cell (
-            triangulation.get (),
-            found.first->level (),
-            found.first->index (),
-            dof_handler.get ());
-          double        *e = &evaluation[4 * i];
-          Tensor<1, dim> g;
-          if (domain.structured ())
-            {
-              // An axis-parallel square cell: the Jacobian is h I.
-              dof_cell->get_dof_indices (dofs);
-              const double h = found.first->extent_in_direction (0);
-              for (unsigned int k = 0; k < fe->dofs_per_cell; ++k)
-                {
-                  const double u = ghosted[dofs[k]];
-                  e[0] += u * fe->shape_value (k, found.second);
-                  g += u * fe->shape_grad (k, found.second) / h;
-                }
-            }
-          else
-            {
-              dof_cell->get_dof_values (ghosted, local.begin (), local.end ());
-              point_evaluation->reinit (
-                found.first,
-                ArrayView<const Point<dim>> (&found.second, 1));
-              point_evaluation->evaluate (
-                ArrayView<const double> (local.data (), local.size ()),
-                EvaluationFlags::values | EvaluationFlags::gradients);
-              e[0] = point_evaluation->get_value (0);
-              g    = point_evaluation->get_gradient (0);
-            }
-          e[1] = g[0];
-          e[2] = g[1];
-          e[3] = 1;
-        }
+        evaluate_point (Point<dim> (points[i][0] - chemo.centre[0],
+                                    points[i][1] - chemo.centre[1]),
+                        &evaluation[4 * i]);
       if (Utilities::MPI::n_mpi_processes (communicator) > 1)
         share_evaluations ();
       values.resize (n);
@@ -77,6 +82,176 @@ namespace cello
           values[i]    = evaluation[4 * i];
           gradients[i] = Vec3 (evaluation[4 * i + 1], evaluation[4 * i + 2], 0);
         }
+    }
+
+
+    void
+    Diffusion::compute_rank_boxes ()
+    {
+      // The union of the owned cells' boxes from the cache's R-tree (the
+      // mapping's boxes: a curved boundary cell's bulge is inside).
+      BoundingBox<dim> mine;
+      bool             any = false;
+      for (const auto &[box, cell] : cache->get_cell_bounding_boxes_rtree ())
+        if (cell->is_locally_owned ())
+          {
+            if (any)
+              mine.merge_with (box);
+            else
+              mine = box;
+            any = true;
+          }
+      // An empty part (more ranks than cells) is a box no point is in.
+      std::array<double, 2 * dim> corners;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          corners[d]       = any ? mine.get_boundary_points ().first[d] : 1;
+          corners[dim + d] = any ? mine.get_boundary_points ().second[d] : -1;
+        }
+      const int ranks = int (Utilities::MPI::n_mpi_processes (communicator));
+      std::vector<double> all (2 * dim * std::size_t (ranks));
+      MPI_Allgather (corners.data (),
+                     2 * dim,
+                     MPI_DOUBLE,
+                     all.data (),
+                     2 * dim,
+                     MPI_DOUBLE,
+                     communicator);
+      const double hair = 1e-9 * domain.half_width;
+      rank_boxes.clear ();
+      for (int r = 0; r < ranks; ++r)
+        {
+          Point<dim> lower, upper;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              lower[d] = all[2 * dim * r + d] - hair;
+              upper[d] = all[2 * dim * r + dim + d] + hair;
+            }
+          rank_boxes.emplace_back (std::make_pair (lower, upper));
+        }
+    }
+
+
+    // A point in this rank's part is evaluated here; the others, and those
+    // of the box's edge that another rank owns, go to every other rank
+    // whose box holds them (one, but near a part's corner), which
+    // evaluates them as values_and_gradients() does and returns value,
+    // gradient and whether it owns the point; the owner's answer is taken
+    // (locate() gives a point one owner however many ranks see it). Two
+    // MPI_Alltoallv of the points that are not this rank's: no rank
+    // handles another's points but those in its part.
+    void
+    Diffusion::values_and_gradients_of_own_points (
+      const std::vector<Vec3> &points,
+      std::vector<double>     &values,
+      std::vector<Vec3>       &gradients)
+    {
+      const int ranks = int (Utilities::MPI::n_mpi_processes (communicator));
+      const int me    = int (Utilities::MPI::this_mpi_process (communicator));
+      if (ranks == 1)
+        {
+          values_and_gradients (points, values, gradients);
+          return;
+        }
+      const std::size_t n = points.size ();
+      dofs.resize (fe->dofs_per_cell);
+      local.resize (fe->dofs_per_cell);
+      evaluation.assign (4 * n, 0.0);
+      // (rank, point) of the points to send, in rank order.
+      std::vector<std::pair<int, std::size_t>> &to = sent_to;
+      to.clear ();
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const Point<dim> p (points[i][0] - chemo.centre[0],
+                              points[i][1] - chemo.centre[1]);
+          double          *e = &evaluation[4 * i];
+          if (rank_boxes[me].point_inside (p))
+            {
+              evaluate_point (p, e);
+              if (e[3] != 0)
+                continue;
+            }
+          for (int r = 0; r < ranks; ++r)
+            if (r != me && rank_boxes[r].point_inside (p))
+              to.emplace_back (r, i);
+        }
+      std::stable_sort (to.begin (), to.end (), [] (auto &a, auto &b) {
+        return a.first < b.first;
+      });
+      send_counts.assign (ranks, 0);
+      send_offsets.assign (ranks, 0);
+      send_points.clear ();
+      for (const auto &[r, i] : to)
+        {
+          send_counts[r] += 2;
+          send_points.push_back (points[i][0] - chemo.centre[0]);
+          send_points.push_back (points[i][1] - chemo.centre[1]);
+        }
+      for (int r = 1; r < ranks; ++r)
+        send_offsets[r] = send_offsets[r - 1] + send_counts[r - 1];
+      receive_counts.assign (ranks, 0);
+      MPI_Alltoall (send_counts.data (),
+                    1,
+                    MPI_INT,
+                    receive_counts.data (),
+                    1,
+                    MPI_INT,
+                    communicator);
+      receive_offsets.assign (ranks, 0);
+      for (int r = 1; r < ranks; ++r)
+        receive_offsets[r] = receive_offsets[r - 1] + receive_counts[r - 1];
+      received_points.resize (std::size_t (receive_offsets.back ()) +
+                              std::size_t (receive_counts.back ()));
+      MPI_Alltoallv (send_points.data (),
+                     send_counts.data (),
+                     send_offsets.data (),
+                     MPI_DOUBLE,
+                     received_points.data (),
+                     receive_counts.data (),
+                     receive_offsets.data (),
+                     MPI_DOUBLE,
+                     communicator);
+      // Evaluate what came, 4 numbers a point, and send them back.
+      const std::size_t m = received_points.size () / 2;
+      send_results.assign (4 * m, 0.0);
+      for (std::size_t k = 0; k < m; ++k)
+        evaluate_point (Point<dim> (received_points[2 * k],
+                                    received_points[2 * k + 1]),
+                        &send_results[4 * k]);
+      for (int r = 0; r < ranks; ++r)
+        {
+          receive_counts[r] *= 2;
+          receive_offsets[r] *= 2;
+          send_counts[r] *= 2;
+          send_offsets[r] *= 2;
+        }
+      received_results.resize (2 * send_points.size ());
+      MPI_Alltoallv (send_results.data (),
+                     receive_counts.data (),
+                     receive_offsets.data (),
+                     MPI_DOUBLE,
+                     received_results.data (),
+                     send_counts.data (),
+                     send_offsets.data (),
+                     MPI_DOUBLE,
+                     communicator);
+      for (std::size_t k = 0; k < to.size (); ++k)
+        {
+          const double *e = &received_results[4 * k];
+          if (e[3] != 0)
+            std::copy (e, e + 4, &evaluation[4 * to[k].second]);
+        }
+      values.resize (n);
+      gradients.resize (n);
+      unsigned long mine_outside = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          // Zero value and gradient outside the domain, counted over ranks.
+          mine_outside += evaluation[4 * i + 3] == 0;
+          values[i]    = evaluation[4 * i];
+          gradients[i] = Vec3 (evaluation[4 * i + 1], evaluation[4 * i + 2], 0);
+        }
+      outside = Utilities::MPI::sum (mine_outside, communicator);
     }
 
 

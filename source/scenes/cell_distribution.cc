@@ -137,6 +137,39 @@ namespace cello
   }
 
 
+  namespace
+  {
+    bool
+    mpi_is_running ()
+    {
+      int initialised = 0, finalised = 0;
+      MPI_Initialized (&initialised);
+      MPI_Finalized (&finalised);
+      return initialised && !finalised;
+    }
+  } // namespace
+
+
+  int
+  mpi_rank ()
+  {
+    int rank = 0;
+    if (mpi_is_running ())
+      MPI_Comm_rank (MPI_COMM_WORLD, &rank);
+    return rank;
+  }
+
+
+  int
+  mpi_ranks ()
+  {
+    int size = 1;
+    if (mpi_is_running ())
+      MPI_Comm_size (MPI_COMM_WORLD, &size);
+    return size;
+  }
+
+
   void
   reduce_over_ranks (Tally &tally)
   {

@@ -25,8 +25,9 @@ namespace cello
 {
   namespace
   {
-    // A diffusion field may run on several MPI ranks; every rank then runs
-    // the whole (replicated) population, and rank 0 alone writes files.
+    // A run may be one of several MPI ranks: each holds the cells it owns
+    // (scenes/cell_distribution.h) or all of them, and rank 0 alone
+    // writes files but the pieces of distributed cells' frames.
     bool
     mpi_running ()
     {
@@ -34,15 +35,6 @@ namespace cello
       MPI_Initialized (&initialised);
       MPI_Finalized (&finalised);
       return initialised && !finalised;
-    }
-
-    int
-    mpi_rank ()
-    {
-      int rank = 0;
-      if (mpi_running ())
-        MPI_Comm_rank (MPI_COMM_WORLD, &rank);
-      return rank;
     }
 
     void
@@ -760,6 +752,19 @@ namespace cello
   void
   Simulator::sample_field ()
   {
+    // Distributed cells and a field that evaluates each rank's own points:
+    // a rank's nodes (its ghosts' too) go only where the field's mesh
+    // holds them.
+    if (distribution.spread () && scene.field->evaluation_is_collective () &&
+        scene.field->evaluates_own_points ())
+      {
+        ScopedTimer timer (timings, field_part);
+        scene.field->values_and_gradients_of_own_points (
+          scene.population.positions,
+          field_sample.values,
+          field_sample.gradients);
+        return;
+      }
     if (distributed () && scene.field->evaluation_is_collective ())
       {
         // The field wants the same points on every rank: all ranks' nodes,
@@ -820,7 +825,34 @@ namespace cello
         }
     std::vector<double> values;
     std::vector<Vec3>   gradients;
-    scene.field->values_and_gradients (points, values, gradients);
+    if (mpi_ranks () > 1 && scene.field->evaluates_own_points ())
+      {
+        // Each rank evaluates a block of the samples as its own points
+        // (the path distributed cells sample by), and all blocks are
+        // joined in rank order, which is the points' order.
+        const std::size_t n = points.size (), r = mpi_rank (),
+                          size = mpi_ranks ();
+        const std::vector<Vec3> mine (points.begin () + long (n * r / size),
+                                      points.begin () +
+                                        long (n * (r + 1) / size));
+        scene.field->values_and_gradients_of_own_points (mine,
+                                                         values,
+                                                         gradients);
+        std::vector<double> results;
+        for (std::size_t k = 0; k < mine.size (); ++k)
+          results.insert (results.end (),
+                          {values[k], gradients[k][0], gradients[k][1]});
+        results = gather_over_ranks (results);
+        values.resize (n);
+        gradients.resize (n);
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            values[k]    = results[3 * k];
+            gradients[k] = Vec3 (results[3 * k + 1], results[3 * k + 2], 0);
+          }
+      }
+    else
+      scene.field->values_and_gradients (points, values, gradients);
     if (!is_output_rank ())
       return;
     std::ostringstream csv;
@@ -1143,9 +1175,7 @@ namespace cello
     if (!p.aggregate.empty ())
       for (unsigned int c = 0; c < p.n_cells (); ++c)
         p.aggregate[c] = tally.component_of ("aggregates", p.id[c]);
-    int rank = 0, size = 1;
-    MPI_Comm_rank (MPI_COMM_WORLD, &rank);
-    MPI_Comm_size (MPI_COMM_WORLD, &size);
+    const int  rank = mpi_rank (), size = mpi_ranks ();
     const auto piece = [&frame] (const int r) {
       return frame + "_" + std::to_string (r) + ".vtp";
     };

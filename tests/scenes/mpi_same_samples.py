@@ -4,8 +4,11 @@ every domain type: Output/Field samples (value and gradient at 6,400
 points of a polar grid over 80-400 µm) after two steps, for the uniform square (points
 located by arithmetic), the square refined around the source, the disc and
 a gmsh mesh file (points located by the R-tree of the cells' boxes, each on
-the one rank that owns it). A point found on both ranks would come out
-doubled, one found on neither as zero; the fields themselves agree to the
+the one rank that owns it). On two ranks each rank passes half of the
+points as its own (Field::values_and_gradients_of_own_points(), the path
+distributed cells sample by): a point goes only to the ranks whose part of
+the mesh may hold it and is evaluated by its owner. A point found on both
+ranks would come out doubled, one found on neither as zero; the fields themselves agree to the
 solver's tolerance (1e-12 residual), so values and gradients must agree to
 1e-8 of the largest.
 

@@ -10,6 +10,7 @@
 #include <cello/cells/population.h>
 #include <cello/geometry/vec.h>
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -103,6 +104,30 @@ namespace cello
     evaluation_is_collective () const
     {
       return false;
+    }
+
+    /**
+     * For a collective field: whether it also evaluates each rank's own
+     * points (values_and_gradients_of_own_points()), so that cells
+     * distributed over ranks need not share all their nodes first.
+     */
+    virtual bool
+    evaluates_own_points () const
+    {
+      return false;
+    }
+
+    /**
+     * values_and_gradients() when every rank passes its own points
+     * (collective): the same values, each computed where one rank passing
+     * all points would. Only if evaluates_own_points().
+     */
+    virtual void
+    values_and_gradients_of_own_points (const std::vector<Vec3> &,
+                                        std::vector<double> &,
+                                        std::vector<Vec3> &)
+    {
+      throw std::logic_error ("this field cannot evaluate per-rank points");
     }
 
     /**

@@ -34,6 +34,13 @@
 
 namespace cello
 {
+  /// This process's MPI rank and the number of ranks (0 and 1 when MPI
+  /// does not run).
+  int
+  mpi_rank ();
+  int
+  mpi_ranks ();
+
   /// Every MPI rank's @p mine, rank after rank (MPI_Allgatherv), on every
   /// rank (collective); @p offset, if given, receives where this rank's
   /// part starts.
