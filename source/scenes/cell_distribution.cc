@@ -2,6 +2,7 @@
 #include <cello/cells/cell_pairs.h>
 #include <cello/scenes/cell_distribution.h>
 
+#include <malloc.h>
 #include <mpi.h>
 
 #include <algorithm>
@@ -504,7 +505,23 @@ namespace cello
           }
       }
 
-    // 4. The exchange.
+    // The records hold all that the old population's nodes and the
+    // extras' carry: those go now, before the exchange and the new
+    // population (the rebuild's peak memory).
+    for (auto *nodes :
+         {&p.positions, &p.velocities, &p.forces, &p.held_direction})
+      std::vector<Vec3> ().swap (*nodes);
+    for (auto *values : {&p.masses, &p.mobility})
+      std::vector<double> ().swap (*values);
+    std::vector<unsigned char> ().swap (p.node_owned);
+    if (extras.sample)
+      {
+        std::vector<double> ().swap (extras.sample->values);
+        std::vector<Vec3> ().swap (extras.sample->gradients);
+      }
+
+    // 4. The exchange: point to point, each rank's records to itself
+    // without a copy.
     std::vector<int> send_counts (size), receive_counts (size);
     for (int q = 0; q < size; ++q)
       {
@@ -520,49 +537,64 @@ namespace cello
                   1,
                   MPI_INT,
                   MPI_COMM_WORLD);
-    std::vector<int>  send_offsets (size, 0), receive_offsets (size, 0);
-    std::vector<char> sent;
+    std::vector<std::vector<char>> received (size);
+    std::vector<MPI_Request>       exchange;
+    constexpr int                  record_tag = 7318;
     for (int q = 0; q < size; ++q)
-      {
-        send_offsets[q] = int (sent.size ());
-        sent.insert (sent.end (), out[q].begin (), out[q].end ());
+      if (q != rank && receive_counts[q] > 0)
+        {
+          received[q].resize (std::size_t (receive_counts[q]));
+          exchange.emplace_back ();
+          MPI_Irecv (received[q].data (),
+                     receive_counts[q],
+                     MPI_CHAR,
+                     q,
+                     record_tag,
+                     MPI_COMM_WORLD,
+                     &exchange.back ());
+        }
+    for (int q = 0; q < size; ++q)
+      if (q != rank && send_counts[q] > 0)
+        {
+          exchange.emplace_back ();
+          MPI_Isend (out[q].data (),
+                     send_counts[q],
+                     MPI_CHAR,
+                     q,
+                     record_tag,
+                     MPI_COMM_WORLD,
+                     &exchange.back ());
+        }
+    MPI_Waitall (int (exchange.size ()), exchange.data (), MPI_STATUSES_IGNORE);
+    for (int q = 0; q < size; ++q)
+      if (q != rank)
         std::vector<char> ().swap (out[q]);
-        if (q > 0)
-          receive_offsets[q] = receive_offsets[q - 1] + receive_counts[q - 1];
-      }
-    std::vector<char> received (std::size_t (receive_offsets.back ()) +
-                                std::size_t (receive_counts.back ()));
-    MPI_Alltoallv (sent.data (),
-                   send_counts.data (),
-                   send_offsets.data (),
-                   MPI_CHAR,
-                   received.data (),
-                   receive_counts.data (),
-                   receive_offsets.data (),
-                   MPI_CHAR,
-                   MPI_COMM_WORLD);
-    std::vector<char> ().swap (sent);
+    received[rank].swap (out[rank]);
 
     // 5. The records received, in increasing id.
     struct Received
     {
-      unsigned int id;
+      unsigned int id, n_nodes;
       bool         owned;
       const char  *begin, *end;
     };
     std::vector<Received> records;
-    for (const char *at = received.data (), *end = at + received.size ();
-         at < end;)
-      {
-        ByteReader          head (at, end);
-        const std::uint64_t length = head.get<std::uint64_t> ();
-        const bool          owns   = head.get<unsigned char> () != 0;
-        const char         *begin  = at + sizeof (std::uint64_t) + 1;
-        unsigned int        id     = 0;
-        std::memcpy (&id, begin, sizeof id);
-        records.push_back ({id, owns, begin, begin + length});
-        at = begin + length;
-      }
+    std::size_t           total_nodes = 0;
+    for (const std::vector<char> &from : received)
+      for (const char *at = from.data (), *end = at + from.size (); at < end;)
+        {
+          ByteReader          head (at, end);
+          const std::uint64_t length = head.get<std::uint64_t> ();
+          const bool          owns   = head.get<unsigned char> () != 0;
+          const char         *begin  = at + sizeof (std::uint64_t) + 1;
+          // (id, shape, type, nodes: the record's first four words)
+          unsigned int id = 0, n = 0;
+          std::memcpy (&id, begin, sizeof id);
+          std::memcpy (&n, begin + 3 * sizeof n, sizeof n);
+          records.push_back ({id, n, owns, begin, begin + length});
+          total_nodes += n;
+          at = begin + length;
+        }
     std::sort (records.begin (),
                records.end (),
                [] (const Received &x, const Received &y) {
@@ -583,6 +615,15 @@ namespace cello
     std::vector<unsigned int> apical;
     std::vector<ByteReader>   readers;
     bool                      records_sampled = true;
+    for (auto *nodes : {&q.positions,
+                        &q.velocities,
+                        &q.forces,
+                        &q.held_direction,
+                        &sample.gradients})
+      nodes->reserve (total_nodes);
+    for (auto *values : {&q.masses, &q.mobility, &sample.values})
+      values->reserve (total_nodes);
+    q.node_owned.reserve (total_nodes);
     for (const Received &r : records)
       {
         ByteReader         in (r.begin, r.end);
@@ -683,6 +724,9 @@ namespace cello
           built_upper.push_back (upper[c]);
         }
     state = to_rank_zero ? State::gathered : State::distributed;
+    // What the old population and the records held goes back to the
+    // system: between rebuilds a rank's memory is its own cells'.
+    malloc_trim (0);
     ++rebuilds;
     if (!to_rank_zero)
       {
