@@ -2,7 +2,6 @@
 #include <cello/cells/cell_pairs.h>
 #include <cello/scenes/cell_distribution.h>
 
-#include <malloc.h>
 #include <mpi.h>
 
 #include <algorithm>
@@ -724,9 +723,6 @@ namespace cello
           built_upper.push_back (upper[c]);
         }
     state = to_rank_zero ? State::gathered : State::distributed;
-    // What the old population and the records held goes back to the
-    // system: between rebuilds a rank's memory is its own cells'.
-    malloc_trim (0);
     ++rebuilds;
     if (!to_rank_zero)
       {
