@@ -301,9 +301,12 @@ namespace
     ->UseRealTime ();
 
   // The same 40,000 points held as cells distributed over the ranks hold
-  // them: the cells sorted by x and cut into one slab a rank (what the
-  // bisection of the centroids makes on two ranks), each rank passing its
-  // own points (values_and_gradients_of_own_points()). Items are all
+  // them: the cells sorted along an axis (the second argument: 0 = x,
+  // 1 = y) and cut into one slab a rank (what the bisection of the
+  // centroids makes on two ranks), each rank passing its own points
+  // (values_and_gradients_of_own_points()). p4est splits the square
+  // domains in y on two ranks, so cutting the cells in x sends half of a
+  // rank's points to the other, and in y almost none. Items are all
   // ranks' points, so points per second compare with point_evaluation's
   // on one rank.
   void
@@ -317,8 +320,9 @@ namespace
     const std::size_t        n_cells = points.size () / 12;
     std::vector<std::size_t> order (n_cells);
     std::iota (order.begin (), order.end (), 0);
+    const auto axis = long (state.range (1));
     std::sort (order.begin (), order.end (), [&] (auto a, auto b) {
-      return points[12 * a][0] < points[12 * b][0];
+      return points[12 * a][axis] < points[12 * b][axis];
     });
     std::vector<cello::Vec3> mine;
     for (std::size_t k = n_cells * rank / ranks;
@@ -337,10 +341,11 @@ namespace
     state.SetItemsProcessed (state.iterations () * points.size ());
     state.counters["outside"] =
       observable (*scene.field, "field_points_outside");
-    state.SetLabel (domain_names[state.range (0)]);
+    state.SetLabel (std::string (domain_names[state.range (0)]) +
+                    (axis == 0 ? ", cells cut in x" : ", cells cut in y"));
   }
   BENCHMARK (own_point_evaluation)
-    ->DenseRange (0, 3)
+    ->ArgsProduct ({{0, 1, 2, 3}, {0, 1}})
     ->Iterations (20)
     ->Unit (benchmark::kMillisecond)
     ->UseRealTime ();
