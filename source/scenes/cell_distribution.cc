@@ -137,24 +137,21 @@ namespace cello
   }
 
 
-  namespace
+  bool
+  mpi_running ()
   {
-    bool
-    mpi_is_running ()
-    {
-      int initialised = 0, finalised = 0;
-      MPI_Initialized (&initialised);
-      MPI_Finalized (&finalised);
-      return initialised && !finalised;
-    }
-  } // namespace
+    int initialised = 0, finalised = 0;
+    MPI_Initialized (&initialised);
+    MPI_Finalized (&finalised);
+    return initialised && !finalised;
+  }
 
 
   int
   mpi_rank ()
   {
     int rank = 0;
-    if (mpi_is_running ())
+    if (mpi_running ())
       MPI_Comm_rank (MPI_COMM_WORLD, &rank);
     return rank;
   }
@@ -164,7 +161,7 @@ namespace cello
   mpi_ranks ()
   {
     int size = 1;
-    if (mpi_is_running ())
+    if (mpi_running ())
       MPI_Comm_size (MPI_COMM_WORLD, &size);
     return size;
   }
@@ -205,14 +202,8 @@ namespace cello
     : population (population)
     , effects (effects)
   {
-    int initialised = 0, finalised = 0;
-    MPI_Initialized (&initialised);
-    MPI_Finalized (&finalised);
-    if (initialised && !finalised)
-      {
-        MPI_Comm_rank (MPI_COMM_WORLD, &rank);
-        MPI_Comm_size (MPI_COMM_WORLD, &size);
-      }
+    rank = mpi_rank ();
+    size = mpi_ranks ();
     if (size == 1)
       return;
     reason = not_allowed;

@@ -17,17 +17,6 @@ namespace cello
 {
   namespace
   {
-    bool
-    several_ranks ()
-    {
-      int initialised = 0, finalised = 0, size = 1;
-      MPI_Initialized (&initialised);
-      MPI_Finalized (&finalised);
-      if (initialised && !finalised)
-        MPI_Comm_size (MPI_COMM_WORLD, &size);
-      return size > 1;
-    }
-
     std::string
     checkpoint_name (const unsigned long step)
     {
@@ -153,7 +142,7 @@ namespace cello
     int due = std::chrono::duration<double> (Timings::Clock::now () -
                                              last_checkpoint_wall)
                 .count () >= 60 * s.checkpoint_wall_minutes;
-    if (several_ranks ())
+    if (mpi_ranks () > 1)
       MPI_Bcast (&due, 1, MPI_INT, 0, MPI_COMM_WORLD);
     return due != 0;
   }
@@ -227,7 +216,7 @@ namespace cello
         if (scene.settings.write_vtk && fs::exists (root / "field.pvd"))
           field_series.open (directory + "/field.pvd", time);
       }
-    if (several_ranks ())
+    if (mpi_ranks () > 1)
       MPI_Barrier (MPI_COMM_WORLD);
   }
 } // namespace cello

@@ -25,17 +25,10 @@ namespace cello
 {
   namespace
   {
-    // A run may be one of several MPI ranks: each holds the cells it owns
-    // (scenes/cell_distribution.h) or all of them, and rank 0 alone
-    // writes files but the pieces of distributed cells' frames.
-    bool
-    mpi_running ()
-    {
-      int initialised = 0, finalised = 0;
-      MPI_Initialized (&initialised);
-      MPI_Finalized (&finalised);
-      return initialised && !finalised;
-    }
+    // A run may be one of several MPI ranks (mpi_running() and the rank
+    // in scenes/cell_distribution.h): each holds the cells it owns or
+    // all of them, and rank 0 alone writes files but the pieces of
+    // distributed cells' frames.
 
     void
     mpi_barrier ()

@@ -34,6 +34,10 @@
 
 namespace cello
 {
+  /// Whether MPI is running (started and not finished).
+  bool
+  mpi_running ();
+
   /// This process's MPI rank and the number of ranks (0 and 1 when MPI
   /// does not run).
   int
