@@ -14,11 +14,14 @@
 // evaluated at the reference point (directly on the square's
 // axis-parallel cells, through FEPointEvaluation on others): never
 // VectorTools::point_gradient per node, which searches the whole mesh each
-// call. Evaluation is collective: every rank passes the same points (the
-// time loop shares the nodes of cells distributed over ranks first), each
-// evaluates those in its own part of the mesh — a point of another rank's
-// part is dismissed in O(log cells), never searched for — and an
-// MPI_Allgatherv gives all ranks every value.
+// call. Evaluation is collective, by one of two protocols:
+// - Every rank passes the same points (replicated cells, field samples on
+//   one rank). Each rank evaluates those in its own part of the mesh: a
+//   point of another rank's part is dismissed in O(log cells), never
+//   searched for. An MPI_Allgatherv then gives all ranks every value.
+// - Each rank passes its own points (distributed cells:
+//   values_and_gradients_of_own_points()). A point goes only to the ranks
+//   whose box of owned cells holds it, and the owner's value comes back.
 //
 // The class is split by responsibility over diffusion*.cc (this header is
 // theirs alone): parameters and set-up (diffusion.cc), the time schemes,

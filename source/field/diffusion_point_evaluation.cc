@@ -1,6 +1,7 @@
 // The diffusion field at points: located by lookup on the uniform square
 // or through the R-tree of cell boxes, evaluated on the rank that owns
-// the cell, shared with every rank (class in diffusion.h).
+// the cell, and either shared with every rank or returned to the rank
+// that asked (class in diffusion.h).
 #include "diffusion.h"
 
 namespace cello
