@@ -3,6 +3,7 @@
 #include <cello/base/counter_random.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <iterator>
 #include <sstream>
@@ -76,13 +77,7 @@ namespace cello
       }
     std::vector<ContactGraph::Edge> found;
     find_contacts (p, found);
-    measure (group,
-             centroids,
-             std::move (found),
-             p.group_names.empty () ? p.type_names : p.group_names,
-             p.random_seed,
-             time,
-             output);
+    measure (group, centroids, std::move (found), p, time, output);
   }
 
 
@@ -90,16 +85,18 @@ namespace cello
   SortingObserver::measure (const std::vector<int>         &group,
                             const std::vector<Vec3>        &centroids_,
                             std::vector<ContactGraph::Edge> contacts,
-                            const std::vector<std::string> &group_names,
-                            const std::uint64_t             random_seed,
+                            const Population               &p,
                             const double                    time,
                             const unsigned long             output)
   {
     if (!on)
       return;
-    const unsigned int n_cells  = unsigned (group.size ());
-    const unsigned int n_groups = unsigned (group_names.size ());
-    edges                       = std::move (contacts);
+    const std::vector<std::string> &group_names =
+      p.group_names.empty () ? p.type_names : p.group_names;
+    const std::uint64_t random_seed = p.random_seed;
+    const unsigned int  n_cells     = unsigned (group.size ());
+    const unsigned int  n_groups    = unsigned (group_names.size ());
+    edges                           = std::move (contacts);
     const SortingStatistics s =
       sorting_statistics (group,
                           n_groups,

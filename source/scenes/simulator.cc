@@ -1082,9 +1082,10 @@ namespace cello
             cells_series.add (time, frame.str () + ".vtp");
           }
         if (scene.settings.cells_vtk && pieces)
-          write_cell_pieces (frame.str (), tally);
-        if (scene.settings.cells_vtk && pieces)
-          cells_series.add (time, frame.str () + ".pvtp");
+          {
+            write_cell_pieces (frame.str (), tally);
+            cells_series.add (time, frame.str () + ".pvtp");
+          }
         if (scene.settings.cells_hdf5 && lead)
           trajectory.write_frame (scene.population, time, n_outputs);
 
@@ -1146,13 +1147,8 @@ namespace cello
       contacts.emplace_back (unsigned (all_edges[e]),
                              unsigned (all_edges[e + 1]));
     std::sort (contacts.begin (), contacts.end ());
-    sorting.measure (group,
-                     centroids,
-                     std::move (contacts),
-                     p.group_names.empty () ? p.type_names : p.group_names,
-                     p.random_seed,
-                     time,
-                     n_outputs);
+    sorting
+      .measure (group, centroids, std::move (contacts), p, time, n_outputs);
   }
 
 

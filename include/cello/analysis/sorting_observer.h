@@ -15,7 +15,6 @@
 #include <cello/cells/contact_graph.h>
 #include <cello/cells/population.h>
 
-#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,15 +54,14 @@ namespace cello
     /**
      * measure() from a graph found elsewhere (cells distributed over MPI
      * ranks): per cell, by id, its sorting group (−1: not counted) and its
-     * centroid; the contacts between ids (first < second, sorted); and
-     * the groups' names (Population::group_names, or the type names).
+     * centroid; the contacts between ids (first < second, sorted). The
+     * groups' names and the seed are @p p's (any part of the population).
      */
     void
     measure (const std::vector<int>         &group,
              const std::vector<Vec3>        &centroids,
              std::vector<ContactGraph::Edge> contacts,
-             const std::vector<std::string> &group_names,
-             std::uint64_t                   random_seed,
+             const Population               &p,
              double                          time,
              unsigned long                   output);
 
