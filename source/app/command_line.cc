@@ -433,7 +433,14 @@ namespace cello
       // be distributed) as for the field.
       if (launched_on_several_ranks ())
         start_mpi ();
-      Scene scene = Scene::load (prm_file, overrides, notes);
+      // A run (not a check, not a restart, which restores every cell on
+      // every rank) builds only its block of cells where they will be
+      // distributed.
+      Scene scene =
+        Scene::load (prm_file,
+                     overrides,
+                     notes,
+                     o.restart.empty () && !o.check && !o.print_directory);
       if (!o.restart.empty ())
         check_restart_parameters (o.restart, checkpoint, scene);
       // Under mpirun every rank reads the same scene: one prints.

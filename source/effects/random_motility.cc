@@ -57,10 +57,11 @@ namespace cello
         remaining.assign (p.n_cells (), 0.0);
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
-            // Stream 1 of cell c (the placement used the scene's stream).
+            // Stream 1 of the cell (the placement used the scene's
+            // stream), by its id: the same on whichever rank builds it.
             std::seed_seq sequence{p.random_seed,
                                    1UL,
-                                   static_cast<unsigned long> (c)};
+                                   static_cast<unsigned long> (p.id[c])};
             generators.emplace_back (sequence);
             draw (c, p);
           }

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 namespace cello
 {
@@ -198,7 +199,8 @@ namespace cello
     Population                                 &population,
     const std::vector<std::unique_ptr<Effect>> &effects,
     const std::string                          &not_allowed,
-    const double                                observed_range)
+    const double                                observed_range,
+    const bool                                  in_blocks)
     : population (population)
     , effects (effects)
   {
@@ -216,6 +218,11 @@ namespace cello
       }
     range     = std::max (range, observed_range);
     is_active = reason.empty ();
+    if (in_blocks && !is_active)
+      throw std::logic_error ("cells built in blocks cannot stay replicated: " +
+                              reason);
+    if (in_blocks)
+      state = State::blocks;
     // The ghost layer is range + skin wide; the skin sets how far cells
     // may move between rebuilds (half of it, per box face).
     double extent = 0;
@@ -231,6 +238,14 @@ namespace cello
           }
         extent = std::max (extent, (hi - lo).maxCoeff ());
       }
+    // In blocks, the largest over all the cells.
+    if (in_blocks)
+      MPI_Allreduce (MPI_IN_PLACE,
+                     &extent,
+                     1,
+                     MPI_DOUBLE,
+                     MPI_MAX,
+                     MPI_COMM_WORLD);
     skin = range > 0 ? 0.5 * range : 0.25 * extent;
   }
 
@@ -311,7 +326,7 @@ namespace cello
   void
   CellDistribution::gather (const Extras &extras)
   {
-    if (is_active && state == State::distributed)
+    if (is_active && (state == State::distributed || state == State::blocks))
       rebuild (true, extras);
   }
 
@@ -598,6 +613,7 @@ namespace cello
     q.type_group              = std::move (p.type_group);
     q.group_names             = std::move (p.group_names);
     q.random_seed             = p.random_seed;
+    q.largest_cell_size       = p.largest_cell_size;
     const bool  has_aggregate = !p.aggregate.empty ();
     FieldSample sample;
     if (extras.sample)

@@ -243,55 +243,94 @@ namespace cello
           }
     }
 
+    // Where the builder puts a cell: its shape translated by offset.
+    struct Placement
+    {
+      Vec3         offset;
+      unsigned int type;
+    };
+
+    // The nodes of a placed cell, as Population::add_cell() makes them.
+    std::vector<Vec3>
+    placed_nodes (const SurfaceMesh &shape, const Placement &cell)
+    {
+      std::vector<Vec3> nodes;
+      nodes.reserve (shape.vertices.size ());
+      for (const Vec3 &v : shape.vertices)
+        nodes.push_back (v + cell.offset);
+      return nodes;
+    }
+
     // Cells that overlap at t = 0 start with a contact force as large as
     // the overlap (or none, inside each other): refused, naming the two
-    // cells and the spacing that keeps this mesh's cells apart. Cost:
-    // the nodes of a cell that lie in a neighbour's bounding box only.
-    void
-    refuse_overlaps (const ParameterValues &section, const Population &p)
+    // cells and the spacing that keeps this mesh's cells apart. Checked on
+    // the placements, so that a rank that builds only some of the cells
+    // refuses what one rank would. Cost: the nodes of a cell that lie in a
+    // neighbour's bounding box only. Returns the largest bounding-box
+    // diagonal of a cell (largest_cell_size() of the whole population).
+    double
+    refuse_overlaps (const ParameterValues        &section,
+                     const SurfaceMesh            &shape,
+                     const std::vector<Placement> &cells,
+                     const unsigned int            clump_type)
     {
-      // First, every node within reach of the arithmetic that follows (the
-      // grid of the pair search, areas, volumes): a km from the origin.
-      for (const Vec3 &x : p.positions)
-        if (!(x.cwiseAbs ().maxCoeff () <= max_coordinate))
-          {
-            std::ostringstream where;
-            where.precision (3);
-            where << "places a node at (" << x[0] << ", " << x[1] << ", "
-                  << x[2]
-                  << ") µm, farther than 1e9 µm from the origin; check "
-                     "Spacing, Scatter radii, Height and Field/Clump centre";
-            section.fail ("Placement", where.str ());
-          }
+      std::vector<Vec3> lower (cells.size ()), upper (cells.size ());
+      double            largest = 0;
+      for (std::size_t c = 0; c < cells.size (); ++c)
+        {
+          const std::vector<Vec3> nodes = placed_nodes (shape, cells[c]);
+          lower[c] = upper[c] = nodes.front ();
+          for (const Vec3 &x : nodes)
+            {
+              // Every node within reach of the arithmetic that follows
+              // (the grid of the pair search, areas, volumes): a km from
+              // the origin.
+              if (!(x.cwiseAbs ().maxCoeff () <= max_coordinate))
+                {
+                  std::ostringstream where;
+                  where.precision (3);
+                  where << "places a node at (" << x[0] << ", " << x[1] << ", "
+                        << x[2]
+                        << ") µm, farther than 1e9 µm from the origin; check "
+                           "Spacing, Scatter radii, Height and Field/Clump "
+                           "centre";
+                  section.fail ("Placement", where.str ());
+                }
+              lower[c] = lower[c].cwiseMin (x);
+              upper[c] = upper[c].cwiseMax (x);
+            }
+          largest = std::max (largest, (upper[c] - lower[c]).norm ());
+        }
       CellPairFinder                    finder;
       std::vector<CellPairFinder::Pair> pairs;
-      finder.find (p, 0, pairs);
+      finder.find (lower, upper, 0, pairs);
       for (const auto &[a, b] : pairs)
         for (const auto &[from, to] : {std::pair (a, b), std::pair (b, a)})
-          for (unsigned int i = p.first_node[from]; i < p.first_node[from + 1];
-               ++i)
-            {
-              const Vec3 &x = p.positions[i];
-              if ((x.array () < finder.lower[to].array ()).any () ||
-                  (x.array () > finder.upper[to].array ()).any () ||
-                  !is_inside (x,
-                              p.positions,
-                              p.first_node[to],
-                              p.facets_of (to)))
-                continue;
-              double width = 0;
-              for (const Vec3 &v : p.shapes[p.shape[to]].vertices)
-                width = std::max (width, Vec3 (v[0], v[1], 0).norm ());
-              const bool clump = int (p.type[a]) == p.clump_type () &&
-                                 int (p.type[b]) == p.clump_type ();
-              std::ostringstream why;
-              why << "cells " << a << " and " << b << " overlap at t = 0 (node "
-                  << i - p.first_node[from] << " of cell " << from
-                  << " is inside cell " << to << "); cells of this mesh are "
-                  << 2 * width
-                  << " µm wide: keep their centres at least that far apart";
-              section.fail (clump ? "Clump spacing" : "Spacing", why.str ());
-            }
+          {
+            const std::vector<Vec3> inner = placed_nodes (shape, cells[to]);
+            const std::vector<Vec3> outer = placed_nodes (shape, cells[from]);
+            for (std::size_t i = 0; i < outer.size (); ++i)
+              {
+                const Vec3 &x = outer[i];
+                if ((x.array () < lower[to].array ()).any () ||
+                    (x.array () > upper[to].array ()).any () ||
+                    !is_inside (x, inner, 0, shape.facets))
+                  continue;
+                double width = 0;
+                for (const Vec3 &v : shape.vertices)
+                  width = std::max (width, Vec3 (v[0], v[1], 0).norm ());
+                const bool clump =
+                  cells[a].type == clump_type && cells[b].type == clump_type;
+                std::ostringstream why;
+                why << "cells " << a << " and " << b
+                    << " overlap at t = 0 (node " << i << " of cell " << from
+                    << " is inside cell " << to << "); cells of this mesh are "
+                    << 2 * width
+                    << " µm wide: keep their centres at least that far apart";
+                section.fail (clump ? "Clump spacing" : "Spacing", why.str ());
+              }
+          }
+      return largest > 0 ? largest : 1.0;
     }
 
     // Centres of a hexagonal lattice of pitch a, nearest the origin first.
@@ -318,7 +357,8 @@ namespace cello
   build_population (const ParameterValues &section,
                     SurfaceMesh            cell_shape,
                     const unsigned long    seed,
-                    const Vec3            &clump_centre)
+                    const Vec3            &clump_centre,
+                    const CellBlock       &block)
   {
     Population population;
     population.random_seed = seed;
@@ -339,22 +379,23 @@ namespace cello
                       "give distinct, non-empty names other than 'clump'");
     const unsigned int n_types =
       static_cast<unsigned int> (population.type_names.size ());
+    const SurfaceMesh &mesh = population.shapes[shape];
 
-    const long clump = section.get_integer ("Clump cells");
+    // Where every cell goes, before any is made: the clump first, then the
+    // others in order; a cell's index here is its id.
+    std::vector<Placement> cells;
+    const long             clump = section.get_integer ("Clump cells");
     if (clump > 0)
       {
         population.type_names.push_back ("clump");
         double radius = 0;
-        for (const Vec3 &v : population.shapes[shape].vertices)
+        for (const Vec3 &v : mesh.vertices)
           radius = std::max (radius, Vec3 (v[0], v[1], 0).norm ());
         double pitch = section.get_double ("Clump spacing");
         if (pitch == 0)
           pitch = 2.1 * radius;
         for (const Vec3 &p : hexagonal_cluster (clump, pitch))
-          population.add_cell (shape,
-                               clump_centre + p + Vec3 (0, 0, height),
-                               n_types,
-                               node_mass);
+          cells.push_back ({clump_centre + p + Vec3 (0, 0, height), n_types});
       }
 
     assign_type_groups (section, population);
@@ -365,59 +406,74 @@ namespace cello
           static_cast<long> (std::ceil (std::sqrt (double (n))));
         const double start = -0.5 * spacing * static_cast<double> (columns - 1);
         for (long i = 0; i < n; ++i)
-          {
-            const Vec3 offset (start +
-                                 spacing * static_cast<double> (i % columns),
-                               start +
-                                 spacing * static_cast<double> (i / columns),
-                               height);
-            population.add_cell (shape, offset, i % n_types, node_mass);
-          }
-        refuse_overlaps (section, population);
-        return population;
+          cells.push_back (
+            {Vec3 (start + spacing * static_cast<double> (i % columns),
+                   start + spacing * static_cast<double> (i / columns),
+                   height),
+             unsigned (i % n_types)});
       }
-
-    // Scattered: uniform in area over the annulus, by rejection of centres
-    // closer than Spacing to one already placed (or to the clump's cells).
-    const auto radii = section.get_reals ("Scatter radii");
-    if (!(radii[0] < radii[1]))
-      section.fail ("Scatter radii", "give inner < outer radius");
-    std::mt19937_64                        random (seed);
-    std::uniform_real_distribution<double> uniform (0, 1);
-    std::vector<Vec3>                      placed;
-    for (unsigned int c = 0; c < population.n_cells (); ++c)
-      placed.push_back (population.centroid (c));
-    const double inner2 = radii[0] * radii[0], outer2 = radii[1] * radii[1];
-    for (long i = 0; i < n; ++i)
+    else
       {
-        Vec3 centre;
-        bool found = false;
-        for (int attempt = 0; attempt < 100000 && !found; ++attempt)
+        // Scattered: uniform in area over the annulus, by rejection of
+        // centres closer than Spacing to one already placed (or to the
+        // clump's cells).
+        const auto radii = section.get_reals ("Scatter radii");
+        if (!(radii[0] < radii[1]))
+          section.fail ("Scatter radii", "give inner < outer radius");
+        std::mt19937_64                        random (seed);
+        std::uniform_real_distribution<double> uniform (0, 1);
+        std::vector<Vec3>                      placed;
+        for (const Placement &cell : cells)
           {
-            const double r =
-              std::sqrt (inner2 + uniform (random) * (outer2 - inner2));
-            const double phi = 2 * M_PI * uniform (random);
-            centre =
-              clump_centre + Vec3 (r * std::cos (phi), r * std::sin (phi), 0);
-            centre[2] = height;
-            found     = std::none_of (
-              placed.begin (),
-              placed.end (),
-              [&] (const Vec3 &q) {
-                return (Vec3 (q[0], q[1], height) - centre).norm () < spacing;
-              });
+            // The centroid, as Population::centroid() gives it.
+            Vec3 centre = Vec3::Zero ();
+            for (const Vec3 &x : placed_nodes (mesh, cell))
+              centre += x;
+            placed.push_back (centre / double (mesh.vertices.size ()));
           }
-        if (!found)
-          section.fail ("Number of cells",
-                        "cannot place " + std::to_string (n) +
-                          " cells at least Spacing = " +
-                          std::to_string (spacing) +
-                          " µm apart in the annulus; widen Scatter radii or "
-                          "lower Spacing");
-        placed.push_back (centre);
-        population.add_cell (shape, centre, i % n_types, node_mass);
+        const double inner2 = radii[0] * radii[0], outer2 = radii[1] * radii[1];
+        for (long i = 0; i < n; ++i)
+          {
+            Vec3 centre;
+            bool found = false;
+            for (int attempt = 0; attempt < 100000 && !found; ++attempt)
+              {
+                const double r =
+                  std::sqrt (inner2 + uniform (random) * (outer2 - inner2));
+                const double phi = 2 * M_PI * uniform (random);
+                centre           = clump_centre +
+                         Vec3 (r * std::cos (phi), r * std::sin (phi), 0);
+                centre[2] = height;
+                found     = std::none_of (
+                  placed.begin (),
+                  placed.end (),
+                  [&] (const Vec3 &q) {
+                    return (Vec3 (q[0], q[1], height) - centre).norm () <
+                           spacing;
+                  });
+              }
+            if (!found)
+              section.fail ("Number of cells",
+                            "cannot place " + std::to_string (n) +
+                              " cells at least Spacing = " +
+                              std::to_string (spacing) +
+                              " µm apart in the annulus; widen Scatter radii "
+                              "or lower Spacing");
+            placed.push_back (centre);
+            cells.push_back ({centre, unsigned (i % n_types)});
+          }
       }
-    refuse_overlaps (section, population);
+    population.largest_cell_size =
+      refuse_overlaps (section, mesh, cells, n_types);
+
+    // The cells of this block only, each with its id.
+    const std::size_t first = cells.size () * block.part / block.parts,
+                      last  = cells.size () * (block.part + 1) / block.parts;
+    for (std::size_t c = first; c < last; ++c)
+      {
+        population.add_cell (shape, cells[c].offset, cells[c].type, node_mass);
+        population.id.back () = unsigned (c);
+      }
     return population;
   }
 } // namespace cello

@@ -3,6 +3,7 @@
 #include <cello/base/parameter_handler.h>
 #include <cello/base/prm_reader.h>
 #include <cello/geometry/mesh_io.h>
+#include <cello/scenes/cell_distribution.h>
 #include <cello/scenes/fit.h>
 #include <cello/scenes/population_builder.h>
 #include <cello/scenes/resource_estimate.h>
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -747,7 +749,8 @@ namespace cello
   Scene
   Scene::load (const std::string              &prm_file,
                const std::vector<std::string> &overrides,
-               std::vector<std::string>       &notes)
+               std::vector<std::string>       &notes,
+               const bool                      in_blocks_if_distributed)
   {
     std::vector<Assignment> assignments = read_prm_file (prm_file);
     // An empty file is a truncated or a wrong one far more often than a
@@ -806,12 +809,6 @@ namespace cello
     const Chemoattractant chemo = read_chemoattractant (scene);
     scene.estimate              = estimate_resources (scene, shape, chemo);
 
-    scene.population = build_population (
-      cells,
-      std::move (shape),
-      scene.settings.random_seed,
-      to_vec (scene.values.section ("Field").get_point ("Clump centre")));
-
     for (const auto &name : effect_names)
       {
         scene.effects.push_back (create (EffectRegistry::instance (), name));
@@ -819,6 +816,25 @@ namespace cello
       }
     scene.integrator =
       create (IntegratorRegistry::instance (), integrator_name.front ());
+
+    // On several ranks whose cells will be distributed, each builds one
+    // block of them (by id), not the whole population: the first step's
+    // rebuild gives every rank its part (scenes/cell_distribution.h).
+    CellBlock block;
+    if (in_blocks_if_distributed && mpi_ranks () > 1 &&
+        scene.why_cells_replicated ().empty () &&
+        requested_cells (cells) >= static_cast<unsigned long> (mpi_ranks ()))
+      {
+        block.part            = static_cast<unsigned long> (mpi_rank ());
+        block.parts           = static_cast<unsigned long> (mpi_ranks ());
+        scene.cells_in_blocks = true;
+      }
+    scene.population = build_population (
+      cells,
+      std::move (shape),
+      scene.settings.random_seed,
+      to_vec (scene.values.section ("Field").get_point ("Clump centre")),
+      block);
 
     if (scene.integrator->needs_drag () && !(scene.settings.drag > 0))
       scene.values.fail ("Medium/Drag coefficient",
@@ -860,6 +876,23 @@ namespace cello
                              ", or Scene/Time step control = substep");
       }
     return scene;
+  }
+
+
+  std::string
+  Scene::why_cells_replicated () const
+  {
+    if (integrator->is_quasi_static ())
+      return "a quasi-static integrator relaxes all cells as one";
+    for (const auto &effect : effects)
+      if (!effect->distributes ())
+        return "the effect '" + effect->name +
+               "' does not support distributed cells";
+    // A testing aid: the same run with replicated cells, to compare.
+    const char *choice = std::getenv ("CELLO_CELLS_OVER_RANKS");
+    if (choice && std::string (choice) == "replicated")
+      return "CELLO_CELLS_OVER_RANKS=replicated";
+    return "";
   }
 
 

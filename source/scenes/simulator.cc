@@ -37,20 +37,6 @@ namespace cello
         MPI_Barrier (MPI_COMM_WORLD);
     }
 
-    // Why the time loop keeps the cells on every rank even on several
-    // (empty: it may distribute them, if the effects allow).
-    std::string
-    why_replicated (const Scene &scene)
-    {
-      if (scene.integrator->is_quasi_static ())
-        return "a quasi-static integrator relaxes all cells as one";
-      // A testing aid: the same run with replicated cells, to compare.
-      const char *choice = std::getenv ("CELLO_CELLS_OVER_RANKS");
-      if (choice && std::string (choice) == "replicated")
-        return "CELLO_CELLS_OVER_RANKS=replicated";
-      return "";
-    }
-
     // How far apart two cells the sorting measurement relates can be: a
     // rank must hold, as ghosts, the cells its own cells may touch.
     double
@@ -129,14 +115,28 @@ namespace cello
     , output_part (timings.part ("output"))
     , distribution (scene.population,
                     scene.effects,
-                    why_replicated (scene),
-                    sorting_range (scene))
+                    scene.why_cells_replicated (),
+                    sorting_range (scene),
+                    scene.cells_in_blocks)
     , guard (scene.population)
     , sorting (scene.values.section ("Sorting"))
   {
     restart     = options.restart;
     total_cells = scene.population.n_cells ();
     total_nodes = scene.population.n_nodes ();
+    if (scene.cells_in_blocks)
+      {
+        // Each rank built one block of the cells.
+        unsigned int counts[2] = {total_cells, total_nodes};
+        MPI_Allreduce (MPI_IN_PLACE,
+                       counts,
+                       2,
+                       MPI_UNSIGNED,
+                       MPI_SUM,
+                       MPI_COMM_WORLD);
+        total_cells = counts[0];
+        total_nodes = counts[1];
+      }
     for (const auto &effect : scene.effects)
       {
         force_parts.push_back (timings.part ("forces/" + effect->name));
@@ -1258,6 +1258,9 @@ namespace cello
         distribution.replicated_because ();
     if (distributed ())
       {
+        // Whether each rank built only its block of the cells, or all.
+        cells_over_ranks["built"] =
+          scene.cells_in_blocks ? "in blocks" : "whole on every rank";
         cells_over_ranks["rebuilds"] = distribution.n_rebuilds ();
         cells_over_ranks["cells migrated as they moved"] =
           distribution.migrations ();

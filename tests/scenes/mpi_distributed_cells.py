@@ -11,7 +11,8 @@ run one rank gives.
   gathered for output). Each multi-rank run must really have distributed
   its cells (summary.json: 'cells over ranks'), refreshed ghosts, and, in
   the aggregation scene, moved cells between ranks as they crawled, with
-  links made; its statistics (sums, maxima, aggregates, the sorting
+  links made, and no rank may have built the whole population (each builds
+  one block of the cells by id, summary.json 'built': 'in blocks'); its statistics (sums, maxima, aggregates, the sorting
   measurement) are reductions over the ranks, not over gathered cells.
 - The aggregation scene with the diffusion field, 100 s, on 2 ranks: with
   distributed cells the files equal those of the same run with the cells
@@ -92,6 +93,9 @@ def distributed(summary, label, ranks):
           f"{label}: cells not distributed ({over})")
     check(over.get("ghost refresh bytes sent by rank 0", 0) > 0,
           f"{label}: rank 0 refreshed no ghosts")
+    # No rank held the whole population: each built one block of the cells.
+    check(over.get("built") == "in blocks",
+          f"{label}: the cells were not built in blocks ({over.get('built')})")
     return over
 
 

@@ -8,10 +8,14 @@
 
 namespace cello
 {
-  /// The largest bounding-box diagonal of any cell, µm (1 if there is none).
+  /// The largest bounding-box diagonal of any cell, µm (1 if there is none):
+  /// as the builder measured it over every cell it placed, so that ranks
+  /// holding different cells agree, or else of the cells held.
   inline double
   largest_cell_size (const Population &p)
   {
+    if (p.largest_cell_size > 0)
+      return p.largest_cell_size;
     double size = 0;
     for (unsigned int c = 0; c < p.n_cells (); ++c)
       {

@@ -126,6 +126,11 @@ namespace cello
 
     /// Scene/Random seed: every random stream of the run derives from it.
     unsigned long random_seed = 0;
+
+    /// The largest bounding-box diagonal of a cell as built, µm, over all
+    /// the cells the scene placed (also those a rank did not build); 0
+    /// when the population was not made by the builder.
+    double largest_cell_size = 0;
   };
 } // namespace cello
 

@@ -73,7 +73,10 @@ namespace cello
      * Whether the cells of @p population can be distributed: more than one
      * MPI rank, every effect implements Effect::distributes(), and
      * @p not_allowed is empty (else it says why the time loop cannot). The
-     * population starts replicated on every rank. The ghost layer covers
+     * population starts replicated on every rank or, with @p in_blocks,
+     * as one block of the cells per rank (Scene::cells_in_blocks): each
+     * rank owns the block it built and holds no ghosts until the first
+     * update(). The ghost layer covers
      * the effects' interaction ranges and @p observed_range, how far
      * apart two cells a measurement relates may be (the sorting
      * observer's contact gap).
@@ -81,7 +84,8 @@ namespace cello
     CellDistribution (Population                                 &population,
                       const std::vector<std::unique_ptr<Effect>> &effects,
                       const std::string                          &not_allowed,
-                      double observed_range = 0);
+                      double observed_range = 0,
+                      bool   in_blocks      = false);
 
     /// True while the cells are spread over the ranks (after the first
     /// update(), until a gather()); false while replicated or gathered.
@@ -159,6 +163,7 @@ namespace cello
     enum class State
     {
       replicated, ///< every rank holds every cell (the start, a restart)
+      blocks,     ///< each rank owns the block of cells it built, no ghosts
       distributed,
       gathered ///< all on rank 0
     };

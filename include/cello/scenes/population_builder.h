@@ -31,11 +31,24 @@ namespace cello
   unsigned long
   requested_cells (const ParameterValues &section);
 
+  /**
+   * Which of the cells a build makes: those whose index (their id) lies in
+   * part @p part of @p parts equal, consecutive blocks. Every cell is
+   * placed and checked for overlaps whatever the block, so that a block
+   * holds exactly the cells a whole build would hold with those ids.
+   */
+  struct CellBlock
+  {
+    unsigned long part  = 0;
+    unsigned long parts = 1;
+  };
+
   Population
   build_population (const ParameterValues &section,
                     SurfaceMesh            shape,
                     unsigned long          random_seed,
-                    const Vec3            &clump_centre);
+                    const Vec3            &clump_centre,
+                    const CellBlock       &block = {});
 } // namespace cello
 
 #endif

@@ -88,11 +88,24 @@ namespace cello
      * validates every entry and builds the scene. Sections of plugins the
      * scene does not name are skipped, each with a line in @p notes.
      * Throws InputError on any bad input.
+     *
+     * With @p in_blocks_if_distributed, on several MPI ranks whose cells
+     * the time loop will distribute (why_cells_replicated() empty), each
+     * rank builds only its block of the cells (cells_in_blocks), so that
+     * no rank ever holds the whole population; a run from a checkpoint,
+     * which restores every cell on every rank, passes false.
      */
     static Scene
     load (const std::string              &prm_file,
           const std::vector<std::string> &overrides,
-          std::vector<std::string>       &notes);
+          std::vector<std::string>       &notes,
+          bool                            in_blocks_if_distributed = false);
+
+    /// Why the time loop keeps the cells replicated on every rank (an
+    /// effect or the integrator cannot distribute them, or
+    /// CELLO_CELLS_OVER_RANKS=replicated), or empty.
+    std::string
+    why_cells_replicated () const;
 
     /// Every section cello declares, all plugins included.
     static SectionSpec
@@ -113,6 +126,9 @@ namespace cello
     std::unique_ptr<Field>               field;
     /// Made before the population and the field's mesh existed.
     ResourceEstimate estimate;
+    /// Whether this rank's population is one block of the cells (by id),
+    /// not all of them (load()).
+    bool cells_in_blocks = false;
   };
 } // namespace cello
 
