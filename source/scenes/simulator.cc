@@ -126,16 +126,24 @@ namespace cello
     total_nodes = scene.population.n_nodes ();
     if (scene.cells_in_blocks)
       {
-        // Each rank built one block of the cells.
-        unsigned int counts[2] = {total_cells, total_nodes};
-        MPI_Allreduce (MPI_IN_PLACE,
-                       counts,
-                       2,
+        // Each rank built one block of the cells: the counts of all.
+        built_per_rank.assign (std::size_t (mpi_ranks ()), 0);
+        MPI_Allgather (&total_cells,
+                       1,
+                       MPI_UNSIGNED,
+                       built_per_rank.data (),
+                       1,
+                       MPI_UNSIGNED,
+                       MPI_COMM_WORLD);
+        unsigned int nodes = total_nodes;
+        MPI_Allreduce (&nodes,
+                       &total_nodes,
+                       1,
                        MPI_UNSIGNED,
                        MPI_SUM,
                        MPI_COMM_WORLD);
-        total_cells = counts[0];
-        total_nodes = counts[1];
+        total_cells =
+          std::accumulate (built_per_rank.begin (), built_per_rank.end (), 0u);
       }
     for (const auto &effect : scene.effects)
       {
@@ -1261,6 +1269,8 @@ namespace cello
         // Whether each rank built only its block of the cells, or all.
         cells_over_ranks["built"] =
           scene.cells_in_blocks ? "in blocks" : "whole on every rank";
+        if (scene.cells_in_blocks)
+          cells_over_ranks["cells built per rank"] = built_per_rank;
         cells_over_ranks["rebuilds"] = distribution.n_rebuilds ();
         cells_over_ranks["cells migrated as they moved"] =
           distribution.migrations ();

@@ -96,6 +96,11 @@ def distributed(summary, label, ranks):
     # No rank held the whole population: each built one block of the cells.
     check(over.get("built") == "in blocks",
           f"{label}: the cells were not built in blocks ({over.get('built')})")
+    built = over.get("cells built per rank", [])
+    total = summary["cells"]
+    check(len(built) == ranks and sum(built) == total and
+          max(built) <= -(-total // ranks),
+          f"{label}: {built} cells built per rank, not {ranks} blocks of {total}")
     return over
 
 

@@ -250,7 +250,9 @@ namespace cello
     unsigned long   substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
     /// The whole population's size, which a rank holding part of it
     /// reports (summary.json).
-    unsigned int                   total_cells = 0, total_nodes = 0;
+    unsigned int total_cells = 0, total_nodes = 0;
+    /// With cells built in blocks, how many each rank built.
+    std::vector<unsigned int>      built_per_rank;
     unsigned long                  field_steps = 0; ///< field.advance() calls
     const StateArchive            *restart     = nullptr;
     Timings::Clock::time_point     last_checkpoint_wall;
