@@ -4,8 +4,8 @@
 // plane, or uniform on the sphere) and a new duration. The force is spread
 // evenly over the cell's nodes, so it moves the cell without deforming it.
 // Every cell draws from its own generator, seeded from Scene/Random seed
-// and the cell's index: a run is the same whatever the thread count or the
-// order in which cells are visited.
+// and the cell's id: a run is the same whatever the thread count, the
+// order in which cells are visited or the rank that builds the cell.
 #include <cello/effects/interface.h>
 #include <cello/effects/per_type.h>
 
