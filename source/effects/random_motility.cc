@@ -6,12 +6,12 @@
 // Every cell draws from its own generator, seeded from Scene/Random seed
 // and the cell's id: a run is the same whatever the thread count, the
 // order in which cells are visited or the rank that builds the cell.
+#include <cello/base/replayed_stream.h>
 #include <cello/effects/interface.h>
 #include <cello/effects/per_type.h>
 
 #include <cmath>
 #include <random>
-#include <sstream>
 
 namespace cello
 {
@@ -52,17 +52,15 @@ namespace cello
       {
         force       = per_type_values (section, "Force", p);
         persistence = per_type_values (section, "Persistence", p);
-        generators.clear ();
+        streams.clear ();
+        streams.reserve (p.n_cells ());
         direction.assign (p.n_cells (), Vec3::Zero ());
         remaining.assign (p.n_cells (), 0.0);
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
             // Stream 1 of the cell (the placement used the scene's
             // stream), by its id: the same on whichever rank builds it.
-            std::seed_seq sequence{p.random_seed,
-                                   1UL,
-                                   static_cast<unsigned long> (p.id[c])};
-            generators.emplace_back (sequence);
+            streams.emplace_back (p.random_seed, 1, p.id[c]);
             draw (c, p);
           }
         changes.assign (p.n_cells (), 0);
@@ -90,7 +88,9 @@ namespace cello
             remaining[c] -= context.dt;
             if (remaining[c] <= 0)
               {
-                draw (c, p);
+                // A stream drawn from within a thousand steps of the last
+                // keeps its generator (base/replayed_stream.h).
+                draw (c, p, persistence[p.type[c]] < 1000 * context.dt);
                 ++changes[c];
               }
           }
@@ -117,7 +117,7 @@ namespace cello
                  const unsigned int c,
                  ByteWriter        &out) const override
       {
-        out.put (generators[c]);
+        out.put (streams[c].count ());
         out.put (direction[c]);
         out.put (remaining[c]);
         out.put (changes[c]);
@@ -126,28 +126,30 @@ namespace cello
       void
       begin_cells (Population &p) override
       {
-        generators.resize (p.n_cells ());
+        streams.resize (p.n_cells ());
         direction.resize (p.n_cells ());
         remaining.resize (p.n_cells ());
         changes.resize (p.n_cells ());
       }
 
       void
-      unpack_cell (Population &, const unsigned int c, ByteReader &in) override
+      unpack_cell (Population &p, const unsigned int c, ByteReader &in) override
       {
-        generators[c] = in.get<std::mt19937_64> ();
-        direction[c]  = in.get<Vec3> ();
-        remaining[c]  = in.get<double> ();
-        changes[c]    = in.get<unsigned long> ();
+        streams[c] =
+          ReplayedStream (p.random_seed, 1, p.id[c], in.get<std::uint64_t> ());
+        direction[c] = in.get<Vec3> ();
+        remaining[c] = in.get<double> ();
+        changes[c]   = in.get<unsigned long> ();
       }
 
       void
       save_state (const std::string &prefix, StateArchive &a) const override
       {
-        std::ostringstream streams;
-        for (const auto &g : generators)
-          streams << g << '\n';
-        a.put (prefix + "generators", streams.str ());
+        // Each cell's stream as the count of numbers it has given.
+        std::vector<std::uint64_t> counts;
+        for (const ReplayedStream &stream : streams)
+          counts.push_back (stream.count ());
+        a.put (prefix + "numbers drawn", counts);
         a.put (prefix + "direction", direction);
         a.put (prefix + "remaining", remaining);
         a.put (prefix + "changes",
@@ -159,11 +161,12 @@ namespace cello
                   const StateArchive &a,
                   Population         &p) override
       {
-        std::istringstream streams (a.get_text (prefix + "generators"));
-        for (auto &g : generators)
-          if (!(streams >> g))
-            throw RunError ("checkpoint entry '" + prefix +
-                            "generators' holds fewer generators than cells");
+        const auto &drawn = a.get_integers (prefix + "numbers drawn");
+        if (drawn.size () != p.n_cells ())
+          throw RunError ("checkpoint entry '" + prefix +
+                          "numbers drawn' does not hold one count per cell");
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          streams[c] = ReplayedStream (p.random_seed, 1, p.id[c], drawn[c]);
         direction          = a.get_vectors (prefix + "direction", p.n_cells ());
         remaining          = a.get_reals (prefix + "remaining");
         const auto &counts = a.get_integers (prefix + "changes");
@@ -175,29 +178,34 @@ namespace cello
 
     private:
       void
-      draw (const unsigned int c, const Population &p)
+      draw (const unsigned int c, const Population &p, const bool often = false)
       {
-        auto                                  &g = generators[c];
-        std::uniform_real_distribution<double> uniform (0, 1);
-        const double                           angle = 2 * M_PI * uniform (g);
-        if (planar)
-          direction[c] = Vec3 (std::cos (angle), std::sin (angle), 0);
-        else
-          {
-            const double z = 2 * uniform (g) - 1, s = std::sqrt (1 - z * z);
-            direction[c] = Vec3 (s * std::cos (angle), s * std::sin (angle), z);
-          }
-        // −p log(1 − r), r in [0, 1): never infinite.
-        remaining[c] = -persistence[p.type[c]] * std::log1p (-uniform (g));
+        streams[c].draw (
+          [&] (auto &g) {
+            std::uniform_real_distribution<double> uniform (0, 1);
+            const double angle = 2 * M_PI * uniform (g);
+            if (planar)
+              direction[c] = Vec3 (std::cos (angle), std::sin (angle), 0);
+            else
+              {
+                const double z = 2 * uniform (g) - 1, s = std::sqrt (1 - z * z);
+                direction[c] =
+                  Vec3 (s * std::cos (angle), s * std::sin (angle), z);
+              }
+            // −p log(1 − r), r in [0, 1): never infinite.
+            remaining[c] = -persistence[p.type[c]] * std::log1p (-uniform (g));
+          },
+          often);
       }
 
-      const ParameterValues        section;
-      const bool                   planar;
-      std::vector<double>          force, persistence;
-      std::vector<std::mt19937_64> generators;
-      std::vector<Vec3>            direction;
-      std::vector<double>          remaining;
-      std::vector<unsigned long>   changes; ///< per cell
+      const ParameterValues section;
+      const bool            planar;
+      std::vector<double>   force, persistence;
+      /// Per cell, its random stream (base/replayed_stream.h).
+      std::vector<ReplayedStream> streams;
+      std::vector<Vec3>           direction;
+      std::vector<double>         remaining;
+      std::vector<unsigned long>  changes; ///< per cell
     };
   } // namespace
 

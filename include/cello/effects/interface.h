@@ -141,7 +141,7 @@ namespace cello
 
     /**
      * What the effect carries from step to step beyond what initialize()
-     * rebuilds from the scene (links and their ages, random generators,
+     * rebuilds from the scene (links and their ages, random streams,
      * directions and timers, running maxima and counts), under @p prefix
      * ("effects/NAME/"), so that a restart from a checkpoint continues
      * bit for bit. Effects whose state is all rebuilt write nothing.

@@ -28,8 +28,11 @@ namespace cello
 
     /// Heap per node of a population with the aggregation scene's effects
     /// (positions, velocities, forces, shape-memory frames, contact and
-    /// adhesion scratch, the step guard's copy): 660–700 B measured.
-    static constexpr double bytes_per_node = 700;
+    /// adhesion scratch, the step guard's copy): 275–332 B measured
+    /// (scene.memory_estimate, 100,000 and 10,000 cells), since random
+    /// motility keeps each cell's stream as a count (660–700 B with a
+    /// generator held per cell).
+    static constexpr double bytes_per_node = 300;
     /// Per DoF of the diffusion field (mesh, DoF handler, three PETSc
     /// matrices, vectors, the reference tables): 1.24–1.34 kB measured for
     /// Q1 and Q2.
