@@ -13,10 +13,16 @@ namespace cello
 {
   namespace
   {
+    // zlib's crc32() given a null buffer returns the initial value: an
+    // empty entry (whose data() may be null) must add nothing, not reset
+    // the sum (format 1 did, so its checksum covered only the entries
+    // after the last empty one).
     void
     crc (uLong &sum, const void *data, const std::size_t size)
     {
-      sum = crc32 (sum, static_cast<const Bytef *> (data), uInt (size));
+      if (size == 0)
+        return;
+      sum = crc32_z (sum, static_cast<const Bytef *> (data), size);
     }
 
     // Closes an HDF5 handle when it goes out of scope.
@@ -272,9 +278,10 @@ namespace cello
     header.format  = attribute_text ("format");
     header.version = attribute_text ("cello version");
     header.scene   = attribute_text ("scene");
-    if (header.format != "cello checkpoint 1")
+    if (header.format != CheckpointHeader ().format)
       throw InputError (path + ": not a cello checkpoint (format '" +
-                        header.format + "', expected 'cello checkpoint 1')");
+                        header.format + "', expected '" +
+                        CheckpointHeader ().format + "')");
     {
       Handle a{H5Aopen (file.id, "checksum", H5P_DEFAULT), H5Aclose};
       if (a.id < 0 || H5Aread (a.id, H5T_NATIVE_UINT64, &header.checksum) < 0)

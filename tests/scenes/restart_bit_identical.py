@@ -198,13 +198,20 @@ os.makedirs(bad)
 truncated = os.path.join(bad, "truncated.h5")
 data = open(source, "rb").read()
 open(truncated, "wb").write(data[: len(data) // 2])
+import h5py  # noqa: E402
+# A byte inside the node positions' stored data (where HDF5 put it: the
+# middle of the file may be padding no dataset owns).
+with h5py.File(source, "r") as f:
+    positions = f["population/positions"]
+    offset = positions.id.get_offset()
+    check(offset is not None, "population/positions has no contiguous storage to corrupt")
+    offset += positions.id.get_storage_size() // 2
 flipped = os.path.join(bad, "flipped.h5")
 corrupt = bytearray(data)
-corrupt[len(corrupt) // 2] ^= 0xFF  # a byte inside the datasets
+corrupt[offset] ^= 0xFF
 open(flipped, "wb").write(bytes(corrupt))
 other_version = os.path.join(bad, "other_version.h5")
 shutil.copyfile(source, other_version)
-import h5py  # noqa: E402
 with h5py.File(other_version, "r+") as f:
     f.attrs["cello version"] = "0.0.1"
 for label, arguments, expected in [

@@ -17,7 +17,9 @@ namespace cello
 {
   struct CheckpointHeader
   {
-    std::string   format = "cello checkpoint 1";
+    /// 2: the checksum covers every entry; random motility's streams
+    /// as counts.
+    std::string   format = "cello checkpoint 2";
     std::string   version;
     std::string   scene;
     std::uint64_t checksum = 0;
