@@ -182,28 +182,33 @@ namespace cello
     arrays.add (out, "Float64", "force", 3, node_values (population.forces));
     out << "</PointData>\n";
 
-    // Facet data: each facet carries its cell's values.
-    std::vector<int32_t> cell_id, type, aggregate;
-    std::vector<double>  volume;
-    cell_id.reserve (n_facets);
-    for (const unsigned int c : cells)
-      {
-        const double v = population.volume (c);
-        const int    a =
-          c < population.aggregate.size () ? population.aggregate[c] : -1;
-        for (std::size_t f = 0; f < population.facets_of (c).size (); ++f)
-          {
-            cell_id.push_back (int32_t (population.id[c]));
-            type.push_back (int32_t (population.type[c]));
-            aggregate.push_back (a);
-            volume.push_back (v);
-          }
-      }
+    // Facet data: each facet carries its cell's values. Each array is
+    // made, added and freed in turn, so that a frame of many cells holds
+    // one array beside the appended section, not all of them.
+    const auto per_facet = [&] (const auto value_of) {
+      std::vector<decltype (value_of (0u))> values;
+      values.reserve (n_facets);
+      for (const unsigned int c : cells)
+        values.insert (values.end (),
+                       population.facets_of (c).size (),
+                       value_of (c));
+      return values;
+    };
     out << "<CellData Scalars=\"type\">\n";
-    arrays.add (out, "Int32", "cell_id", 1, cell_id);
-    arrays.add (out, "Int32", "type", 1, type);
-    arrays.add (out, "Int32", "aggregate", 1, aggregate);
-    arrays.add (out, "Float64", "volume", 1, volume);
+    arrays.add (out, "Int32", "cell_id", 1, per_facet ([&] (unsigned int c) {
+                  return int32_t (population.id[c]);
+                }));
+    arrays.add (out, "Int32", "type", 1, per_facet ([&] (unsigned int c) {
+                  return int32_t (population.type[c]);
+                }));
+    arrays.add (out, "Int32", "aggregate", 1, per_facet ([&] (unsigned int c) {
+                  return int32_t (c < population.aggregate.size ()
+                                    ? population.aggregate[c]
+                                    : -1);
+                }));
+    arrays.add (out, "Float64", "volume", 1, per_facet ([&] (unsigned int c) {
+                  return population.volume (c);
+                }));
     out << "</CellData>\n";
 
     out << "<Points>\n";
@@ -214,7 +219,7 @@ namespace cello
                 node_values (population.positions));
     out << "</Points>\n";
 
-    std::vector<int64_t> connectivity, offsets;
+    std::vector<int64_t> connectivity;
     connectivity.reserve (3 * std::size_t (n_facets));
     int64_t first = 0;
     for (const unsigned int c : cells)
@@ -224,10 +229,13 @@ namespace cello
             connectivity.push_back (first + int64_t (f[k]));
         first += population.first_node[c + 1] - population.first_node[c];
       }
-    for (unsigned int i = 1; i <= n_facets; ++i)
-      offsets.push_back (3 * int64_t (i));
     out << "<Polys>\n";
     arrays.add (out, "Int64", "connectivity", 1, connectivity, 3);
+    std::vector<int64_t> ().swap (connectivity);
+    std::vector<int64_t> offsets;
+    offsets.reserve (n_facets);
+    for (unsigned int i = 1; i <= n_facets; ++i)
+      offsets.push_back (3 * int64_t (i));
     arrays.add (out, "Int64", "offsets", 1, offsets);
     out << "</Polys>\n</Piece>\n</PolyData>\n";
     arrays.finish (out);
