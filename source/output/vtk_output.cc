@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -20,13 +21,37 @@ namespace cello
   {
     // The arrays of one .vtp, as text inline (ascii), or in the appended
     // section with UInt64 headers: raw (binary) or as zlib blocks
-    // (compressed: vtkZLibDataCompressor).
+    // (compressed: vtkZLibDataCompressor). The appended section goes to a
+    // file beside the frame as each array is added and is copied behind
+    // the XML at the end, so that a frame holds one array's blocks in
+    // memory, not the whole section (162 MB at 100,000 cells).
     class VtpArrays
     {
     public:
-      explicit VtpArrays (const VtkEncoding encoding_)
+      VtpArrays (const VtkEncoding encoding_, const std::string &frame)
         : encoding (encoding_)
-      {}
+        , section_path (frame + ".appended.tmp")
+      {
+        if (encoding == VtkEncoding::ascii)
+          return;
+        section = std::fopen (section_path.c_str (), "w+b");
+        if (section == nullptr)
+          throw RunError ("cannot write '" + section_path +
+                          "': " + std::strerror (errno));
+      }
+
+      ~VtpArrays ()
+      {
+        if (section != nullptr)
+          {
+            std::fclose (section);
+            std::remove (section_path.c_str ());
+          }
+      }
+
+      VtpArrays (const VtpArrays &) = delete;
+      VtpArrays &
+      operator= (const VtpArrays &) = delete;
 
       // @p per_line: values per line of text (ascii), the components by
       // default (a triangle's three nodes for the connectivity).
@@ -52,47 +77,63 @@ namespace cello
             out << "</DataArray>\n";
             return;
           }
-        out << " format=\"appended\" offset=\"" << appended.size () << "\"/>\n";
+        out << " format=\"appended\" offset=\"" << size << "\"/>\n";
         const auto *data =
           reinterpret_cast<const unsigned char *> (values.data ());
-        const std::size_t size = values.size () * sizeof (T);
+        const std::size_t bytes = values.size () * sizeof (T);
         if (encoding == VtkEncoding::compressed)
-          compress (data, size);
+          compress (data, bytes);
         else
           {
-            const uint64_t header = size;
-            const auto *h = reinterpret_cast<const unsigned char *> (&header);
-            appended.insert (appended.end (), h, h + 8);
-            appended.insert (appended.end (), data, data + size);
+            const uint64_t header = bytes;
+            append (&header, 8);
+            append (data, bytes);
           }
       }
 
       /// The appended section (binary) after the last array.
       void
-      finish (std::ostream &out) const
+      finish (std::ostream &out)
       {
         if (encoding == VtkEncoding::ascii)
           return;
         out << "<AppendedData encoding=\"raw\">\n_";
-        out.write (reinterpret_cast<const char *> (appended.data ()),
-                   std::streamsize (appended.size ()));
+        std::rewind (section);
+        std::vector<char> chunk (1 << 20);
+        for (std::size_t left = size; left > 0;)
+          {
+            const std::size_t n = std::min (left, chunk.size ());
+            if (std::fread (chunk.data (), 1, n, section) != n)
+              throw RunError ("cannot read back '" + section_path + "'");
+            out.write (chunk.data (), std::streamsize (n));
+            left -= n;
+          }
         out << "\n</AppendedData>\n";
       }
 
     private:
+      void
+      append (const void *data, const std::size_t bytes)
+      {
+        if (bytes > 0 && std::fwrite (data, 1, bytes, section) != bytes)
+          throw RunError ("cannot write '" + section_path +
+                          "': " + std::strerror (errno));
+        size += bytes;
+      }
+
       // Blocks of 64 KiB, each deflated; the header lists their number,
       // the block size, the last partial block's size and each
       // compressed size.
       void
-      compress (const unsigned char *data, const std::size_t size)
+      compress (const unsigned char *data, const std::size_t bytes)
       {
         constexpr std::size_t      block = 1 << 16;
-        const std::size_t          n     = (size + block - 1) / block;
-        std::vector<uint64_t>      header{n, block, size % block};
+        const std::size_t          n     = (bytes + block - 1) / block;
+        std::vector<uint64_t>      header{n, block, bytes % block};
         std::vector<unsigned char> blocks;
         for (std::size_t b = 0; b < n; ++b)
           {
-            const std::size_t length = std::min (block, size - b * block);
+            const std::size_t length = std::min (block, bytes - b * block);
             uLongf            bound  = compressBound (uLong (length));
             const std::size_t at     = blocks.size ();
             blocks.resize (at + bound);
@@ -105,14 +146,14 @@ namespace cello
             blocks.resize (at + bound);
             header.push_back (bound);
           }
-        const auto *h =
-          reinterpret_cast<const unsigned char *> (header.data ());
-        appended.insert (appended.end (), h, h + header.size () * 8);
-        appended.insert (appended.end (), blocks.begin (), blocks.end ());
+        append (header.data (), header.size () * 8);
+        append (blocks.data (), blocks.size ());
       }
 
-      const VtkEncoding          encoding;
-      std::vector<unsigned char> appended;
+      const VtkEncoding encoding;
+      const std::string section_path;
+      std::FILE        *section = nullptr;
+      std::size_t       size    = 0; ///< of the appended section so far
     };
 
   } // namespace
@@ -171,7 +212,7 @@ namespace cello
         << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
            "NumberOfPolys=\""
         << n_facets << "\">\n";
-    VtpArrays arrays (encoding);
+    VtpArrays arrays (encoding, path);
 
     out << "<PointData Vectors=\"velocity\">\n";
     arrays.add (out,
@@ -184,7 +225,7 @@ namespace cello
 
     // Facet data: each facet carries its cell's values. Each array is
     // made, added and freed in turn, so that a frame of many cells holds
-    // one array beside the appended section, not all of them.
+    // one array at a time.
     const auto per_facet = [&] (const auto value_of) {
       std::vector<decltype (value_of (0u))> values;
       values.reserve (n_facets);
