@@ -58,9 +58,7 @@ namespace cello
         remaining.assign (p.n_cells (), 0.0);
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
-            // Stream 1 of the cell (the placement used the scene's
-            // stream), by its id: the same on whichever rank builds it.
-            streams.emplace_back (p.random_seed, 1, p.id[c]);
+            streams.push_back (stream_of (p, c, 0));
             draw (c, p);
           }
         changes.assign (p.n_cells (), 0);
@@ -135,8 +133,7 @@ namespace cello
       void
       unpack_cell (Population &p, const unsigned int c, ByteReader &in) override
       {
-        streams[c] =
-          ReplayedStream (p.random_seed, 1, p.id[c], in.get<std::uint64_t> ());
+        streams[c]   = stream_of (p, c, in.get<std::uint64_t> ());
         direction[c] = in.get<Vec3> ();
         remaining[c] = in.get<double> ();
         changes[c]   = in.get<unsigned long> ();
@@ -166,7 +163,7 @@ namespace cello
           throw RunError ("checkpoint entry '" + prefix +
                           "numbers drawn' does not hold one count per cell");
         for (unsigned int c = 0; c < p.n_cells (); ++c)
-          streams[c] = ReplayedStream (p.random_seed, 1, p.id[c], drawn[c]);
+          streams[c] = stream_of (p, c, drawn[c]);
         direction          = a.get_vectors (prefix + "direction", p.n_cells ());
         remaining          = a.get_reals (prefix + "remaining");
         const auto &counts = a.get_integers (prefix + "changes");
@@ -177,6 +174,17 @@ namespace cello
       }
 
     private:
+      // Stream 1 of cell c (the placement used the scene's stream), named
+      // by its id: the same on whichever rank holds the cell, after
+      // @p given numbers.
+      static ReplayedStream
+      stream_of (const Population   &p,
+                 const unsigned int  c,
+                 const std::uint64_t given)
+      {
+        return ReplayedStream (p.random_seed, 1, p.id[c], given);
+      }
+
       void
       draw (const unsigned int c, const Population &p, const bool often = false)
       {

@@ -24,7 +24,7 @@ namespace cello
     // (compressed: vtkZLibDataCompressor). The appended section goes to a
     // file beside the frame as each array is added and is copied behind
     // the XML at the end, so that a frame holds one array's blocks in
-    // memory, not the whole section (162 MB at 100,000 cells).
+    // memory, not the whole section.
     class VtpArrays
     {
     public:

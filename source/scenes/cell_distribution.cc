@@ -210,12 +210,7 @@ namespace cello
       return;
     reason = not_allowed;
     for (const auto &effect : effects)
-      {
-        if (reason.empty () && !effect->distributes ())
-          reason = "the effect '" + effect->name +
-                   "' does not support distributed cells";
-        range = std::max (range, effect->interaction_range ());
-      }
+      range = std::max (range, effect->interaction_range ());
     range     = std::max (range, observed_range);
     is_active = reason.empty ();
     if (in_blocks && !is_active)

@@ -71,8 +71,9 @@ namespace cello
 
     /**
      * Whether the cells of @p population can be distributed: more than one
-     * MPI rank, every effect implements Effect::distributes(), and
-     * @p not_allowed is empty (else it says why the time loop cannot). The
+     * MPI rank and @p not_allowed empty (else it says why the time loop
+     * cannot: Scene::why_cells_replicated(), which asks every effect
+     * whether it implements Effect::distributes()). The
      * population starts replicated on every rank or, with @p in_blocks,
      * as one block of the cells per rank (Scene::cells_in_blocks): each
      * rank owns the block it built and holds no ghosts until the first
