@@ -138,7 +138,8 @@ namespace cello
         const double       V0    = rest_volume[c];
 
         // Most calls find the cell already at its volume: check first.
-        double       error         = p.volume (c) - V0;
+        const double volume        = p.volume (c);
+        double       error         = volume - V0;
         const double initial_error = std::abs (error) / V0;
         if (std::abs (error) <= tolerance * V0)
           return initial_error;
@@ -155,19 +156,19 @@ namespace cello
         if (std::abs (slope) > 0)
           {
             // Along x + λ d the volume is a cubic, 6 V(λ) = c0 + c1 λ +
-            // c2 λ² + c3 λ³, with c1 = 6 ∇V · d. One pass over the facets
-            // gives c0, c2, c3; Newton on the scalar cubic then gives the
-            // λ of the exact volume, to round-off, from λ = 0.
-            const Vec3 o  = x[0];
-            double     c0 = 0, c2 = 0, c3 = 0;
+            // c2 λ² + c3 λ³, with c0 = 6 V and c1 = 6 ∇V · d. One pass
+            // over the facets gives c2, c3; Newton on the scalar cubic then
+            // gives the λ of the exact volume, to round-off, from λ = 0.
+            const Vec3   o  = x[0];
+            const double c0 = 6 * volume;
+            double       c2 = 0, c3 = 0;
             for (const auto &f : p.facets_of (c))
               {
                 const Vec3  A = x[f[0]] - o, B = x[f[1]] - o, C = x[f[2]] - o;
                 const Vec3 &a = d[f[0]], &b = d[f[1]], &e = d[f[2]];
-                const Vec3  bxC = b.cross (C), Bxe = B.cross (e);
-                c0 += A.dot (B.cross (C));
-                c2 += a.dot (bxC + Bxe) + A.dot (b.cross (e));
-                c3 += a.dot (b.cross (e));
+                const Vec3  bxe = b.cross (e);
+                c2 += a.dot (b.cross (C) + B.cross (e)) + A.dot (bxe);
+                c3 += a.dot (bxe);
               }
             const double c1     = 6 * slope;
             const double target = 6 * V0;

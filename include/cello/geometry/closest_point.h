@@ -15,7 +15,10 @@ namespace cello
     double weights[3]; ///< barycentric, of a, b, c
   };
 
-  inline ClosestPoint
+  // Always inlined: it is the inner step of contact's narrow phase, where
+  // the call and the result passed through memory cost as much as the
+  // arithmetic.
+  [[gnu::always_inline]] inline ClosestPoint
   closest_point_on_triangle (const Vec3 &p,
                              const Vec3 &a,
                              const Vec3 &b,
