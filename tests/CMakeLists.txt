@@ -227,6 +227,15 @@ if(CELLO_MPIRUN)
             --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi-distributed)
   set_tests_properties(mpi.distributed_cells_as_one_rank PROPERTIES
     LABELS "mpi;scene" PROCESSORS 2 RUN_SERIAL TRUE)
+  # A run with distributed cells that fails on one rank: every rank stops,
+  # that rank dumps its cells and writes summary.json (status failed).
+  add_test(NAME mpi.failure_dump_of_the_failing_rank
+    COMMAND ${PY} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/mpi_failure_dump.py
+            --cello ${CELLO_EXE} --mpirun ${CELLO_MPIRUN}
+            --prms ${CMAKE_SOURCE_DIR}/prms
+            --output ${CMAKE_CURRENT_BINARY_DIR}/scene-output/mpi-failure)
+  set_tests_properties(mpi.failure_dump_of_the_failing_rank PROPERTIES
+    LABELS "mpi;stability" PROCESSORS 2)
   # Checkpoints and restart: byte-identical continuation (threads 1/2,
   # ranks 1/2), SIGKILL then restart, the refusals.
   add_test(NAME mpi.restart_bit_identical

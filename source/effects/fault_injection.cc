@@ -5,6 +5,7 @@
 #include <cello/base/exceptions.h>
 #include <cello/effects/interface.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -23,7 +24,12 @@ namespace cello
                          Pattern::integer (1),
                          "",
                          "The step (1 = the first) whose forces are spoilt.");
-        section.declare ("Cell", "0", Pattern::integer (0), "", "Cell index.");
+        section.declare ("Cell",
+                         "0",
+                         Pattern::integer (0),
+                         "",
+                         "The cell, by its index in the scene (the order in "
+                         "which the scene placed it, on any number of ranks).");
         section.declare ("Node",
                          "0",
                          Pattern::integer (0),
@@ -49,26 +55,45 @@ namespace cello
       void
       initialize (Population &p) override
       {
-        if (cell >= p.n_cells ())
+        const unsigned int in_scene =
+          p.cells_in_scene > 0 ? p.cells_in_scene : p.n_cells ();
+        if (cell >= in_scene)
           section.fail ("Cell",
-                        "the scene has " + std::to_string (p.n_cells ()) +
+                        "the scene has " + std::to_string (in_scene) +
                           " cells");
-        if (node >= p.first_node[cell + 1] - p.first_node[cell])
+        // The node against the cell's mesh where this rank holds the cell,
+        // else against the largest mesh (the same answer on every rank
+        // for a scene of one mesh).
+        unsigned int nodes = 0;
+        for (const SurfaceMesh &shape : p.shapes)
+          nodes = std::max (nodes, unsigned (shape.vertices.size ()));
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          if (p.id[c] == cell)
+            nodes = p.first_node[c + 1] - p.first_node[c];
+        if (node >= nodes)
           section.fail ("Node",
                         "cell " + std::to_string (cell) + " has " +
-                          std::to_string (p.first_node[cell + 1] -
-                                          p.first_node[cell]) +
-                          " nodes");
+                          std::to_string (nodes) + " nodes");
       }
 
       void
       add_forces (Population &p, const StepContext &context) override
       {
-        if (context.step == step && !done)
-          {
-            p.forces[p.first_node[cell] + node][0] = value;
-            done = true; // once, also when the step has sub-steps
-          }
+        if (context.step != step || done)
+          return;
+        done = true; // once, also when the step has sub-steps
+        // On the rank that owns the cell (with cells distributed, the
+        // others hold it as a ghost or not at all).
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          if (p.id[c] == cell && p.owned[c])
+            p.forces[p.first_node[c] + node][0] = value;
+      }
+
+      // It holds nothing per cell, and spoils the cell where it is owned.
+      bool
+      distributes () const override
+      {
+        return true;
       }
 
     private:

@@ -191,7 +191,7 @@ namespace cello
           }
         std::ostringstream message;
         message << "step " << context.step << " (t = " << context.time
-                << " s): the volume of cell " << c << " is off by "
+                << " s): the volume of cell " << p.id[c] << " is off by "
                 << std::abs (error) / V0
                 << " (relative) and cannot be corrected: all its nodes are "
                    "fixed or held";

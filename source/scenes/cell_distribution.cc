@@ -609,6 +609,7 @@ namespace cello
     q.group_names             = std::move (p.group_names);
     q.random_seed             = p.random_seed;
     q.largest_cell_size       = p.largest_cell_size;
+    q.cells_in_scene          = p.cells_in_scene;
     const bool  has_aggregate = !p.aggregate.empty ();
     FieldSample sample;
     if (extras.sample)

@@ -465,6 +465,7 @@ namespace cello
       }
     population.largest_cell_size =
       refuse_overlaps (section, mesh, cells, n_types);
+    population.cells_in_scene = unsigned (cells.size ());
 
     // The cells of this block only, each with its id.
     const std::size_t first = cells.size () * block.part / block.parts,

@@ -655,30 +655,90 @@ namespace cello
     const std::string dump = directory + "/failure";
     Population       &p    = scene.population;
     if (is_output_rank ())
-      {
-        std::error_code error;
-        fs::create_directories (dump, error);
-        write_cells_vtp (p, dump + "/cells_failed.vtp");
-        std::swap (p.positions, guard.good_positions);
-        std::swap (p.velocities, guard.good_velocities);
-        write_cells_vtp (p, dump + "/cells_last_good.vtp");
-        std::ostringstream csv;
-        csv.precision (17);
-        csv << "# step " << guard.good_step << ", t = " << guard.good_time
-            << " s\ncell,node,x,y,z,vx,vy,vz\n";
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
-            csv << c << ',' << i - p.first_node[c] << ',' << p.positions[i][0]
-                << ',' << p.positions[i][1] << ',' << p.positions[i][2] << ','
-                << p.velocities[i][0] << ',' << p.velocities[i][1] << ','
-                << p.velocities[i][2] << '\n';
-        write_file_atomically (dump + "/state_last_good.csv", csv.str ());
-        std::swap (p.positions, guard.good_positions);
-        std::swap (p.velocities, guard.good_velocities);
-      }
+      write_failed_cells (dump);
     mpi_barrier ();
     scene.field->save (dump + "/field");
     return dump + "/";
+  }
+
+
+  void
+  Simulator::write_failed_cells (const std::string &dump)
+  {
+    Population     &p = scene.population;
+    std::error_code error;
+    std::filesystem::create_directories (dump, error);
+    write_cells_vtp (p, dump + "/cells_failed.vtp");
+    // The last good state has the layout of the cells now unless they
+    // were exchanged between ranks since (then only the failed state).
+    if (guard.good_positions.size () != p.positions.size ())
+      return;
+    std::swap (p.positions, guard.good_positions);
+    std::swap (p.velocities, guard.good_velocities);
+    write_cells_vtp (p, dump + "/cells_last_good.vtp");
+    std::ostringstream csv;
+    csv.precision (17);
+    csv << "# step " << guard.good_step << ", t = " << guard.good_time
+        << " s\ncell,node,x,y,z,vx,vy,vz\n";
+    for (unsigned int c = 0; c < p.n_cells (); ++c)
+      if (p.owned[c])
+        for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+          csv << p.id[c] << ',' << i - p.first_node[c] << ','
+              << p.positions[i][0] << ',' << p.positions[i][1] << ','
+              << p.positions[i][2] << ',' << p.velocities[i][0] << ','
+              << p.velocities[i][1] << ',' << p.velocities[i][2] << '\n';
+    std::swap (p.positions, guard.good_positions);
+    std::swap (p.velocities, guard.good_velocities);
+    write_file_atomically (dump + "/state_last_good.csv", csv.str ());
+  }
+
+
+  std::string
+  Simulator::write_rank_failure (const std::string  &error,
+                                 const unsigned long step,
+                                 const double        time,
+                                 const double        wall_seconds)
+  {
+    const int   rank    = mpi_rank ();
+    std::string message = error;
+    if (!write_files)
+      return message;
+    const std::string dump =
+      directory + "/failure/rank-" + std::to_string (rank);
+    try
+      {
+        write_failed_cells (dump);
+        message +=
+          "; the cells of MPI rank " + std::to_string (rank) +
+          (guard.good_positions.size () == scene.population.positions.size ()
+             ? " at their last good state (step " +
+                 std::to_string (guard.good_step) + ") and"
+             : "") +
+          " as they failed are in " + dump + "/";
+      }
+    catch (const RunError &dump_error)
+      {
+        message += "; the failure dump could not be written either (" +
+                   std::string (dump_error.what ()) + ")";
+      }
+    try
+      {
+        nlohmann::ordered_json summary =
+          summary_header ("failed", message, step, time, wall_seconds);
+        nlohmann::ordered_json cells_over_ranks;
+        cells_over_ranks["ranks"]          = mpi_ranks ();
+        cells_over_ranks["cells"]          = "distributed";
+        cells_over_ranks["failed on rank"] = rank;
+        summary["cells over ranks"]        = cells_over_ranks;
+        write_file_atomically (directory + "/summary.json",
+                               summary.dump (2) + "\n");
+      }
+    catch (const RunError &summary_error)
+      {
+        message += "; summary.json could not be written (" +
+                   std::string (summary_error.what ()) + ")";
+      }
+    return message;
   }
 
 
@@ -1189,15 +1249,13 @@ namespace cello
   }
 
 
-  void
-  Simulator::write_summary (const std::string  &status,
-                            const std::string  &error,
-                            const unsigned long steps,
-                            const double        time,
-                            const double        wall_seconds) const
+  nlohmann::ordered_json
+  Simulator::summary_header (const std::string  &status,
+                             const std::string  &error,
+                             const unsigned long steps,
+                             const double        time,
+                             const double        wall_seconds) const
   {
-    if (!write_files)
-      return;
     const SceneSettings   &s = scene.settings;
     nlohmann::ordered_json summary;
     summary["scene"]       = s.name;
@@ -1220,7 +1278,22 @@ namespace cello
     nlohmann::ordered_json parts = nlohmann::ordered_json::object ();
     for (const auto &[name, seconds] : timings.all ())
       parts[name] = seconds;
-    summary["timings"]        = parts;
+    summary["timings"] = parts;
+    return summary;
+  }
+
+
+  void
+  Simulator::write_summary (const std::string  &status,
+                            const std::string  &error,
+                            const unsigned long steps,
+                            const double        time,
+                            const double        wall_seconds) const
+  {
+    if (!write_files)
+      return;
+    nlohmann::ordered_json summary =
+      summary_header (status, error, steps, time, wall_seconds);
     const ResourceEstimate &e = scene.estimate;
     nlohmann::ordered_json  estimate;
     estimate["peak memory bytes"] = e.peak_bytes ();
@@ -1414,13 +1487,18 @@ namespace cello
     catch (const RunError &e)
       {
         // With cells distributed, the rank that failed may be alone in it
-        // while the others wait in a collective: it says why and stops
-        // them all. (No failure dump: its cells are a part of the whole.)
+        // while the others wait in a collective: it writes what it holds,
+        // says why and stops them all.
         if (distributed ())
           {
-            int rank = 0;
-            MPI_Comm_rank (MPI_COMM_WORLD, &rank);
-            std::cerr << "error (MPI rank " << rank << "): " << e.what ()
+            const std::string message =
+              write_rank_failure (e.what (),
+                                  step,
+                                  time,
+                                  std::chrono::duration<double> (
+                                    Timings::Clock::now () - start)
+                                    .count ());
+            std::cerr << "error (MPI rank " << mpi_rank () << "): " << message
                       << std::endl;
             MPI_Abort (MPI_COMM_WORLD, 1);
           }

@@ -105,7 +105,7 @@ namespace cello
               : nullptr;
           if (what != nullptr)
             {
-              message << "node " << i - p.first_node[c] << " of cell " << c
+              message << "node " << i - p.first_node[c] << " of cell " << p.id[c]
                       << " has a non-finite " << what;
               return message.str ();
             }
@@ -125,7 +125,7 @@ namespace cello
               {
                 message << "facet " << f << " (nodes " << facets[f][0] << ", "
                         << facets[f][1] << ", " << facets[f][2] << ") of cell "
-                        << c << " has collapsed to " << ratio
+                        << p.id[c] << " has collapsed to " << ratio
                         << " of its rest area (limit " << collapsed_area_ratio
                         << ")";
                 return message.str ();
@@ -134,7 +134,7 @@ namespace cello
           }
         if (!(volume > 0))
           {
-            message << "cell " << c << " has turned inside out (volume "
+            message << "cell " << p.id[c] << " has turned inside out (volume "
                     << volume << " µm³)";
             return message.str ();
           }

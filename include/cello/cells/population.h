@@ -131,6 +131,11 @@ namespace cello
     /// the cells the scene placed (also those a rank did not build); 0
     /// when the population was not made by the builder.
     double largest_cell_size = 0;
+
+    /// How many cells the scene placed, over all ranks (a rank built in
+    /// blocks holds only some: Population::id runs up to this); 0 when
+    /// the population was not made by the builder (then it is n_cells()).
+    unsigned int cells_in_scene = 0;
   };
 } // namespace cello
 

@@ -17,6 +17,8 @@
 #include <cello/scenes/scene.h>
 #include <cello/scenes/step_guard.h>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 #include <vector>
 
@@ -107,6 +109,13 @@ namespace cello
                    unsigned long      steps,
                    double             time,
                    double             wall_seconds) const;
+    /// What summary.json says before the figures that need every rank.
+    nlohmann::ordered_json
+    summary_header (const std::string &status,
+                    const std::string &error,
+                    unsigned long      steps,
+                    double             time,
+                    double             wall_seconds) const;
     /// One step of Scene/Time step, in sub-steps as Time step control says.
     void
     advance_cells (const StepContext &context);
@@ -163,6 +172,18 @@ namespace cello
     /// Writes DIR/failure/ and returns its path.
     std::string
     write_failure_dump ();
+    /// This rank's cells, failed and last good, into @p dump.
+    void
+    write_failed_cells (const std::string &dump);
+    /// With cells distributed, a failure may be one rank's alone while
+    /// the others wait in a collective: that rank writes its own cells to
+    /// DIR/failure/rank-R/ and a summary.json of what it knows, and
+    /// returns the message, before it stops them all.
+    std::string
+    write_rank_failure (const std::string &error,
+                        unsigned long      step,
+                        double             time,
+                        double             wall_seconds);
     /// The field at the current node positions, into field_sample.
     void
     sample_field ();
