@@ -10,7 +10,7 @@
 // constraint is met.
 #include <cello/base/exceptions.h>
 #include <cello/base/threads.h>
-#include <cello/cells/surface_gradients.h>
+#include <cello/cells/lanes.h>
 #include <cello/effects/cell_projections.h>
 #include <cello/effects/interface.h>
 
@@ -22,6 +22,135 @@ namespace cello
 {
   namespace
   {
+    using lanes::L;
+    using lanes::V;
+
+    // Four cells of one shape (n nodes, facets): their pointers, what
+    // they should hold, and which lanes are cells (the others pad a block
+    // of fewer than four and are neither read for results nor written).
+    struct FourCells
+    {
+      Vec3         *x[4];
+      const double *mobility[4];
+      const Vec3   *held[4];
+      double        rest_volume[4];
+      bool          real[4];
+    };
+
+    // The projection of Incompressibility::project() for four cells at
+    // once, lane by lane: each cell's volume, and for those off it the
+    // gradient, the direction, the cubic's coefficients and, per cell, the
+    // Newton solve and the move. initial_error[l]: the relative error
+    // found; cannot[l]: off its volume with every node fixed or held.
+    // y, g, d: scratch of n lanes each. On AVX2 machines the loader picks
+    // the clone compiled for it (fused multiply-adds: a cell's numbers are
+    // those of this kernel on any grouping, any thread and any rank).
+    __attribute__ ((target_clones ("arch=x86-64-v3", "default"))) void
+    project_four_cells (const FourCells          &cells,
+                        const std::vector<Facet> &facets,
+                        const unsigned int        n,
+                        const double              tolerance,
+                        const unsigned int        max_iterations,
+                        V<4>                     *y,
+                        V<4>                     *g,
+                        V<4>                     *d,
+                        double                   *initial_error,
+                        bool                     *cannot)
+    {
+      // The nodes relative to each cell's first (against cancellation far
+      // from the origin), and six times the volumes.
+      const V<4> o = lanes::load<4> (cells.x, 0);
+      for (unsigned int i = 0; i < n; ++i)
+        y[i] = lanes::load<4> (cells.x, i) - o;
+      L<4> six_volume = lanes::splat<4> (0.0);
+      for (const Facet &f : facets)
+        six_volume += lanes::dot (y[f[0]], lanes::cross (y[f[1]], y[f[2]]));
+      bool any = false;
+      bool off[4];
+      for (int l = 0; l < 4; ++l)
+        {
+          const double V0    = cells.rest_volume[l];
+          const double error = six_volume[l] / 6 - V0;
+          initial_error[l]   = std::abs (error) / V0;
+          cannot[l]          = false;
+          off[l] = cells.real[l] && std::abs (error) > tolerance * V0;
+          any    = any || off[l];
+        }
+      if (!any)
+        return;
+      // ∇V (times 6), the direction d = w ∇V less its part along a held
+      // direction, and ∇V · d.
+      for (unsigned int i = 0; i < n; ++i)
+        g[i] = {lanes::splat<4> (0.0),
+                lanes::splat<4> (0.0),
+                lanes::splat<4> (0.0)};
+      for (const Facet &f : facets)
+        {
+          const V<4> &a = y[f[0]], &b = y[f[1]], &c = y[f[2]];
+          g[f[0]] = g[f[0]] + lanes::cross (b, c);
+          g[f[1]] = g[f[1]] + lanes::cross (c, a);
+          g[f[2]] = g[f[2]] + lanes::cross (a, b);
+        }
+      const L<4> sixth = lanes::splat<4> (1.0 / 6.0);
+      L<4>       slope = lanes::splat<4> (0.0);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          g[i] = sixth * g[i];
+          L<4> w;
+          V<4> h;
+          for (int l = 0; l < 4; ++l)
+            {
+              w[l]   = cells.mobility[l][i];
+              h.x[l] = cells.held[l][i][0];
+              h.y[l] = cells.held[l][i][1];
+              h.z[l] = cells.held[l][i][2];
+            }
+          V<4> di = w * g[i];
+          di      = di - lanes::dot (di, h) * h;
+          d[i]    = di;
+          slope += lanes::dot (g[i], di);
+        }
+      // Along x + λ d, 6 V(λ) = c0 + c1 λ + c2 λ² + c3 λ³.
+      L<4> c2 = lanes::splat<4> (0.0), c3 = lanes::splat<4> (0.0);
+      for (const Facet &f : facets)
+        {
+          const V<4> &A = y[f[0]], &B = y[f[1]], &C = y[f[2]];
+          const V<4> &a = d[f[0]], &b = d[f[1]], &e = d[f[2]];
+          const V<4>  bxe = lanes::cross (b, e);
+          c2 += lanes::dot (a, lanes::cross (b, C) + lanes::cross (B, e)) +
+                lanes::dot (A, bxe);
+          c3 += lanes::dot (a, bxe);
+        }
+      for (int l = 0; l < 4; ++l)
+        {
+          if (!off[l])
+            continue;
+          if (!(std::abs (slope[l]) > 0))
+            {
+              cannot[l] = true;
+              continue;
+            }
+          const double c0 = six_volume[l], c1 = 6 * slope[l];
+          const double target = 6 * cells.rest_volume[l];
+          double       lambda = 0;
+          for (unsigned int it = 0; it < max_iterations; ++it)
+            {
+              const double residual =
+                c0 + lambda * (c1 + lambda * (c2[l] + lambda * c3[l])) - target;
+              const double derivative =
+                c1 + lambda * (2 * c2[l] + 3 * lambda * c3[l]);
+              const double step = residual / derivative;
+              lambda -= step;
+              if (std::abs (step) <= 1e-16 * std::abs (lambda))
+                break;
+            }
+          Vec3 *x = cells.x[l];
+          for (unsigned int i = 0; i < n; ++i)
+            x[i] += lambda * Vec3 (d[i].x[l], d[i].y[l], d[i].z[l]);
+        }
+    }
+
+
     class Incompressibility : public Effect
     {
     public:
@@ -46,8 +175,6 @@ namespace cello
         rest_volume.resize (p.n_cells ());
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           rest_volume[c] = p.volume (c);
-        gradient.resize (p.n_nodes ());
-        direction.resize (p.n_nodes ());
       }
 
       bool
@@ -64,18 +191,41 @@ namespace cello
         return 1;
       }
 
-      // Cells in parallel (effects/cell_projections.h).
+      // Blocks of up to four consecutive cells of one shape, in parallel;
+      // every cell goes through the four-lane kernel (a block of fewer is
+      // padded), so its numbers do not depend on the block it is in. The
+      // largest error leaves out ghosts (their owner reports them); a cell
+      // that cannot be corrected stops the run, the lowest such cell
+      // whatever the number of threads.
       double
       impose (Population &p, const StepContext &context) override
       {
-        // ~35 ns a node and pass on one thread (10,000 packed
+        block_first.clear ();
+        for (unsigned int c = 0; c < p.n_cells ();)
+          {
+            block_first.push_back (c);
+            unsigned int w = 1;
+            while (w < 4 && c + w < p.n_cells () &&
+                   p.shape[c + w] == p.shape[c])
+              ++w;
+            c += w;
+          }
+        block_first.push_back (p.n_cells ());
+        cell_error.assign (p.n_cells (), 0.0);
+        failed.assign (block_first.size () - 1, -1);
+        // ~25 ns a node and pass on one thread (10,000 packed
         // aggregation cells).
-        return project_cells (
-          p.n_cells (),
-          35.0 * p.n_nodes (),
-          cell_error,
-          [&] (unsigned c) { return project (p, c, context); },
-          &p.owned);
+        parallel_for (long (block_first.size () - 1),
+                      25.0 * p.n_nodes (),
+                      [&] (const long b) { failed[b] = project_block (p, b); });
+        for (const long c : failed)
+          if (c >= 0)
+            fail_on_cell (p, unsigned (c), context);
+        double worst = 0;
+        for (unsigned int c = 0; c < p.n_cells (); ++c)
+          if (p.owned[c])
+            worst = std::max (worst, cell_error[c]);
+        return worst;
       }
 
       // The rest volume travels with the cell.
@@ -97,8 +247,6 @@ namespace cello
       begin_cells (Population &p) override
       {
         rest_volume.resize (p.n_cells ());
-        gradient.resize (p.n_nodes ());
-        direction.resize (p.n_nodes ());
         cell_error.clear ();
       }
 
@@ -127,72 +275,60 @@ namespace cello
     private:
       std::vector<double> cell_error; ///< of the last pass, per cell
 
-      double
-      project (Population &p, const unsigned int c, const StepContext &context)
+      // Block b (cells block_first[b] … block_first[b + 1] − 1); the
+      // lowest of its cells that cannot be corrected, or −1.
+      long
+      project_block (Population &p, const long b)
       {
-        const unsigned int first = p.first_node[c];
-        const unsigned int n     = p.first_node[c + 1] - first;
-        Vec3              *x     = p.positions.data () + first;
-        Vec3              *g     = gradient.data () + first;
-        Vec3              *d     = direction.data () + first;
-        const double       V0    = rest_volume[c];
-
-        // Most calls find the cell already at its volume: check first.
-        const double volume        = p.volume (c);
-        double       error         = volume - V0;
-        const double initial_error = std::abs (error) / V0;
-        if (std::abs (error) <= tolerance * V0)
-          return initial_error;
-
-        volume_gradient (x, p.facets_of (c), n, g);
-        double slope = 0;
-        for (unsigned int i = 0; i < n; ++i)
+        const unsigned int first = block_first[b],
+                           w     = block_first[b + 1] - first;
+        const unsigned int n = p.first_node[first + 1] - p.first_node[first];
+        thread_local std::vector<V<4>> y, g, d;
+        y.resize (n);
+        g.resize (n);
+        d.resize (n);
+        FourCells cells;
+        for (unsigned int l = 0; l < 4; ++l)
           {
-            d[i]             = p.mobility[first + i] * g[i];
-            const Vec3 &held = p.held_direction[first + i];
-            d[i] -= d[i].dot (held) * held;
-            slope += g[i].dot (d[i]);
+            const unsigned int c = first + (l < w ? l : 0);
+            const unsigned int i = p.first_node[c];
+            cells.x[l]           = p.positions.data () + i;
+            cells.mobility[l]    = p.mobility.data () + i;
+            cells.held[l]        = p.held_direction.data () + i;
+            cells.rest_volume[l] = rest_volume[c];
+            cells.real[l]        = l < w;
           }
-        if (std::abs (slope) > 0)
+        double error[4];
+        bool   cannot[4];
+        project_four_cells (cells,
+                            p.facets_of (first),
+                            n,
+                            tolerance,
+                            max_iterations,
+                            y.data (),
+                            g.data (),
+                            d.data (),
+                            error,
+                            cannot);
+        long failed_cell = -1;
+        for (unsigned int l = 0; l < w; ++l)
           {
-            // Along x + λ d the volume is a cubic, 6 V(λ) = c0 + c1 λ +
-            // c2 λ² + c3 λ³, with c0 = 6 V and c1 = 6 ∇V · d. One pass
-            // over the facets gives c2, c3; Newton on the scalar cubic then
-            // gives the λ of the exact volume, to round-off, from λ = 0.
-            const Vec3   o  = x[0];
-            const double c0 = 6 * volume;
-            double       c2 = 0, c3 = 0;
-            for (const auto &f : p.facets_of (c))
-              {
-                const Vec3  A = x[f[0]] - o, B = x[f[1]] - o, C = x[f[2]] - o;
-                const Vec3 &a = d[f[0]], &b = d[f[1]], &e = d[f[2]];
-                const Vec3  bxe = b.cross (e);
-                c2 += a.dot (b.cross (C) + B.cross (e)) + A.dot (bxe);
-                c3 += a.dot (bxe);
-              }
-            const double c1     = 6 * slope;
-            const double target = 6 * V0;
-            double       lambda = 0;
-            for (unsigned int it = 0; it < max_iterations; ++it)
-              {
-                const double residual =
-                  c0 + lambda * (c1 + lambda * (c2 + lambda * c3)) - target;
-                const double derivative =
-                  c1 + lambda * (2 * c2 + 3 * lambda * c3);
-                const double step = residual / derivative;
-                lambda -= step;
-                if (std::abs (step) <= 1e-16 * std::abs (lambda))
-                  break;
-              }
-            for (unsigned int i = 0; i < n; ++i)
-              x[i] += lambda * d[i];
-            // The next pass over the constraints checks the volume again.
-            return initial_error;
+            cell_error[first + l] = error[l];
+            if (cannot[l] && failed_cell < 0)
+              failed_cell = first + l;
           }
+        return failed_cell;
+      }
+
+      [[noreturn]] void
+      fail_on_cell (const Population  &p,
+                    const unsigned int c,
+                    const StepContext &context) const
+      {
         std::ostringstream message;
         message << "step " << context.step << " (t = " << context.time
                 << " s): the volume of cell " << p.id[c] << " is off by "
-                << std::abs (error) / V0
+                << cell_error[c]
                 << " (relative) and cannot be corrected: all its nodes are "
                    "fixed or held";
         throw RunError (message.str ());
@@ -202,8 +338,8 @@ namespace cello
       // Newton steps on the scalar cubic; it converges in a handful.
       static constexpr unsigned int max_iterations = 50;
       std::vector<double>           rest_volume;
-      std::vector<Vec3>             gradient;
-      std::vector<Vec3>             direction;
+      std::vector<unsigned int>     block_first; ///< of this pass
+      std::vector<long>             failed;      ///< per block
     };
   } // namespace
 

@@ -8,6 +8,7 @@
 #ifndef CELLO_CELLS_SHAPE_MEMORY_KERNEL_H
 #define CELLO_CELLS_SHAPE_MEMORY_KERNEL_H
 
+#include <cello/cells/lanes.h>
 #include <cello/cells/local_frame.h>
 #include <cello/geometry/node_rings.h>
 #include <cello/geometry/vec.h>
@@ -22,110 +23,6 @@ namespace cello
     reaction,
     energy
   };
-
-  namespace lanes
-  {
-    // GCC vector types: arithmetic on them is SIMD arithmetic (split into
-    // narrower instructions where the target has no 256-bit registers).
-    typedef double lanes_of_1 __attribute__ ((vector_size (8)));
-    typedef double lanes_of_4 __attribute__ ((vector_size (32)));
-    template <int W>
-    struct LaneType;
-    template <>
-    struct LaneType<1>
-    {
-      using type = lanes_of_1;
-    };
-    template <>
-    struct LaneType<4>
-    {
-      using type = lanes_of_4;
-    };
-    template <int W>
-    using L = typename LaneType<W>::type;
-
-    template <int W>
-    inline L<W>
-    splat (const double a)
-    {
-      return L<W>{} + a;
-    }
-
-    template <int W>
-    inline L<W>
-    inverse_sqrt (const L<W> &a)
-    {
-      L<W> r;
-      for (int l = 0; l < W; ++l)
-        r[l] = std::sqrt (a[l]);
-      return 1.0 / r;
-    }
-
-    template <int W>
-    struct V
-    {
-      L<W> x, y, z;
-    };
-
-    template <int W>
-    inline V<W>
-    operator+ (const V<W> &a, const V<W> &b)
-    {
-      return {a.x + b.x, a.y + b.y, a.z + b.z};
-    }
-    template <int W>
-    inline V<W>
-    operator- (const V<W> &a, const V<W> &b)
-    {
-      return {a.x - b.x, a.y - b.y, a.z - b.z};
-    }
-    template <int W>
-    inline V<W>
-    operator* (const L<W> &s, const V<W> &a)
-    {
-      return {s * a.x, s * a.y, s * a.z};
-    }
-    template <int W>
-    inline L<W>
-    dot (const V<W> &a, const V<W> &b)
-    {
-      return a.x * b.x + a.y * b.y + a.z * b.z;
-    }
-    template <int W>
-    inline V<W>
-    cross (const V<W> &a, const V<W> &b)
-    {
-      return {a.y * b.z - a.z * b.y,
-              a.z * b.x - a.x * b.z,
-              a.x * b.y - a.y * b.x};
-    }
-
-    template <int W>
-    inline V<W>
-    load (const Vec3 *const *x, const unsigned int i)
-    {
-      V<W> r;
-      for (int l = 0; l < W; ++l)
-        {
-          r.x[l] = x[l][i][0];
-          r.y[l] = x[l][i][1];
-          r.z[l] = x[l][i][2];
-        }
-      return r;
-    }
-
-    template <int W>
-    inline void
-    add_to (Vec3 *const *f, const unsigned int i, const V<W> &a)
-    {
-      for (int l = 0; l < W; ++l)
-        {
-          f[l][i][0] += a.x[l];
-          f[l][i][1] += a.y[l];
-          f[l][i][2] += a.z[l];
-        }
-    }
-  } // namespace lanes
 
 
   /**
