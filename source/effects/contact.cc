@@ -18,6 +18,7 @@
 // same bit for bit on any number of threads.
 #include <cello/base/exceptions.h>
 #include <cello/base/threads.h>
+#include <cello/cells/lanes.h>
 #include <cello/effects/interface.h>
 #include <cello/geometry/closest_point.h>
 #include <cello/geometry/pseudo_normal.h>
@@ -53,6 +54,43 @@ namespace cello
       std::vector<std::pair<unsigned int, double>> deepest;
       double                                       penetration = 0;
     };
+
+    // The sphere about each facet of four cells of one shape (x[l]: the
+    // first node of cell l): its centroid into centre[l][f] and the
+    // radius that holds the facet into radius[l][f], lane by lane (the
+    // square roots of four cells in one instruction). On AVX2 machines
+    // the loader picks the clone compiled for it; every cell goes through
+    // this kernel, so its spheres do not depend on its block.
+    __attribute__ ((target_clones ("arch=x86-64-v3", "default"))) void
+    facet_spheres_of_four_cells (const Vec3 *const        *x,
+                                 const std::vector<Facet> &facets,
+                                 Vec3 *const              *centre,
+                                 double *const            *radius)
+    {
+      using lanes::L;
+      using lanes::V;
+      const L<4> three = lanes::splat<4> (3.0);
+      for (unsigned int f = 0; f < facets.size (); ++f)
+        {
+          const V<4> A = lanes::load<4> (x, facets[f][0]),
+                     B = lanes::load<4> (x, facets[f][1]),
+                     C = lanes::load<4> (x, facets[f][2]);
+          const V<4> s = A + B + C;
+          const V<4> m = {s.x / three, s.y / three, s.z / three};
+          const V<4> a = A - m, b = B - m, c = C - m;
+          L<4>       r2 = lanes::dot (a, a), rb = lanes::dot (b, b),
+               rc      = lanes::dot (c, c);
+          r2           = r2 > rb ? r2 : rb;
+          r2           = r2 > rc ? r2 : rc;
+          const L<4> r = lanes::sqrt<4> (r2);
+          for (int l = 0; l < 4; ++l)
+            {
+              centre[l][f] = Vec3 (m.x[l], m.y[l], m.z[l]);
+              radius[l][f] = r[l];
+            }
+        }
+    }
+
 
     class Contact : public Effect
     {
@@ -309,35 +347,52 @@ namespace cello
             facet_centre.resize (facet_start.back ());
             facet_radius.resize (facet_start.back ());
           }
-        // ~8 ns a node on one thread.
+        // Blocks of four cells of one shape with a cell in a pair; ~5 ns
+        // a node on one thread.
+        lanes::blocks_of_four (p.shape, block_first);
         parallel_for (
-          long (p.n_cells ()),
-          8.0 * p.n_nodes (),
-          [&] (const long c) {
-            if (needed[c])
+          long (block_first.size () - 1),
+          5.0 * p.n_nodes (),
+          [&] (const long block) {
+            const unsigned int first = block_first[block],
+                               w     = block_first[block + 1] - first;
+            bool any                 = false;
+            for (unsigned int c = first; c < first + w; ++c)
+              if (needed[c])
+                {
+                  any               = true;
+                  const Vec3 middle = 0.5 * ((*box_lower)[c] + (*box_upper)[c]);
+                  double     r2     = 0;
+                  for (unsigned int i = p.first_node[c];
+                       i < p.first_node[c + 1];
+                       ++i)
+                    r2 =
+                      std::max (r2, (p.positions[i] - middle).squaredNorm ());
+                  centre[c] = middle;
+                  radius[c] = std::sqrt (r2);
+                }
+            if (!any)
+              return;
+            // A block of fewer than four is padded with its first cell,
+            // whose spheres then go to scratch.
+            const unsigned int nf = unsigned (p.facets_of (first).size ());
+            thread_local std::vector<Vec3>   spare_centre;
+            thread_local std::vector<double> spare_radius;
+            spare_centre.resize (nf);
+            spare_radius.resize (nf);
+            const Vec3 *x[4];
+            Vec3       *fc[4];
+            double     *fr[4];
+            for (unsigned int l = 0; l < 4; ++l)
               {
-                const Vec3 middle = 0.5 * ((*box_lower)[c] + (*box_upper)[c]);
-                double     r2     = 0;
-                for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1];
-                     ++i)
-                  r2 = std::max (r2, (p.positions[i] - middle).squaredNorm ());
-                centre[c]               = middle;
-                radius[c]               = std::sqrt (r2);
-                const auto        &fs   = p.facets_of (c);
-                const unsigned int base = p.first_node[c];
-                for (unsigned int f = 0; f < fs.size (); ++f)
-                  {
-                    const Vec3 &A = p.positions[base + fs[f][0]],
-                               &B = p.positions[base + fs[f][1]],
-                               &C = p.positions[base + fs[f][2]];
-                    const Vec3 m  = (A + B + C) / 3.0;
-                    facet_centre[facet_start[c] + f] = m;
-                    facet_radius[facet_start[c] + f] =
-                      std::sqrt (std::max ({(A - m).squaredNorm (),
-                                            (B - m).squaredNorm (),
-                                            (C - m).squaredNorm ()}));
-                  }
+                const unsigned int c = first + (l < w ? l : 0);
+                x[l]                 = p.positions.data () + p.first_node[c];
+                fc[l] = l < w ? facet_centre.data () + facet_start[c]
+                              : spare_centre.data ();
+                fr[l] = l < w ? facet_radius.data () + facet_start[c]
+                              : spare_radius.data ();
               }
+            facet_spheres_of_four_cells (x, p.facets_of (first), fc, fr);
           });
       }
 
@@ -484,7 +539,8 @@ namespace cello
       std::vector<Vec3>               centre, facet_centre;
       std::vector<double>             radius, facet_radius;
       std::vector<unsigned int>       facet_start;
-      std::vector<FacetAdjacency>     adjacency; ///< per shape
+      std::vector<unsigned int>       block_first; ///< blocks of four
+      std::vector<FacetAdjacency>     adjacency;   ///< per shape
       /// Per cell: touching pairs it is the lower cell of (last forces),
       /// the deepest penetration of its nodes and their largest step.
       std::vector<unsigned int> touching;

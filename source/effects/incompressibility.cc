@@ -200,17 +200,7 @@ namespace cello
       double
       impose (Population &p, const StepContext &context) override
       {
-        block_first.clear ();
-        for (unsigned int c = 0; c < p.n_cells ();)
-          {
-            block_first.push_back (c);
-            unsigned int w = 1;
-            while (w < 4 && c + w < p.n_cells () &&
-                   p.shape[c + w] == p.shape[c])
-              ++w;
-            c += w;
-          }
-        block_first.push_back (p.n_cells ());
+        lanes::blocks_of_four (p.shape, block_first);
         cell_error.assign (p.n_cells (), 0.0);
         failed.assign (block_first.size () - 1, -1);
         // ~25 ns a node and pass on one thread (10,000 packed

@@ -9,6 +9,7 @@
 #include <cello/geometry/vec.h>
 
 #include <cmath>
+#include <vector>
 
 namespace cello
 {
@@ -38,6 +39,16 @@ namespace cello
     splat (const double a)
     {
       return L<W>{} + a;
+    }
+
+    template <int W>
+    inline L<W>
+    sqrt (const L<W> &a)
+    {
+      L<W> r;
+      for (int l = 0; l < W; ++l)
+        r[l] = std::sqrt (a[l]);
+      return r;
     }
 
     template <int W>
@@ -116,6 +127,25 @@ namespace cello
           f[l][i][1] += a.y[l];
           f[l][i][2] += a.z[l];
         }
+    }
+
+    /// Blocks of up to four consecutive cells of one shape (@p shape per
+    /// cell): block b is cells first[b] … first[b + 1] − 1.
+    inline void
+    blocks_of_four (const std::vector<unsigned int> &shape,
+                    std::vector<unsigned int>       &first)
+    {
+      first.clear ();
+      const unsigned int n = unsigned (shape.size ());
+      for (unsigned int c = 0; c < n;)
+        {
+          first.push_back (c);
+          unsigned int w = 1;
+          while (w < 4 && c + w < n && shape[c + w] == shape[c])
+            ++w;
+          c += w;
+        }
+      first.push_back (n);
     }
   } // namespace lanes
 } // namespace cello
