@@ -1,3 +1,4 @@
+#include <cello/cells/lanes.h>
 #include <cello/scenes/step_guard.h>
 
 #include <cmath>
@@ -11,6 +12,37 @@ namespace cello
     doubled_area_vector (const Vec3 *x, const Facet &f)
     {
       return (x[f[1]] - x[f[0]]).cross (x[f[2]] - x[f[0]]);
+    }
+
+    // check() for four cells of one shape at once (x[l]: the first node
+    // of cell l), lane by lane: true if no facet of any has collapsed and
+    // each has a positive volume. On AVX2 machines the loader picks the
+    // clone compiled for it; at the very threshold its rounding may
+    // differ from describe()'s, which then finds nothing and the step
+    // passes, as it would have.
+    __attribute__ ((target_clones ("arch=x86-64-v3", "default"))) bool
+    four_cells_sound (const Vec3 *const         *x,
+                      const std::vector<Facet>  &facets,
+                      const std::vector<double> &threshold)
+    {
+      using lanes::L;
+      using lanes::V;
+      L<4> volume6 = lanes::splat<4> (0.0);
+      bool large   = true;
+      for (std::size_t f = 0; f < facets.size (); ++f)
+        {
+          const V<4> A     = lanes::load<4> (x, facets[f][0]),
+                     B     = lanes::load<4> (x, facets[f][1]),
+                     C     = lanes::load<4> (x, facets[f][2]);
+          const V<4> n     = lanes::cross (B - A, C - A);
+          const L<4> area2 = lanes::dot (n, n);
+          for (int l = 0; l < 4; ++l)
+            large = large && area2[l] > threshold[f];
+          volume6 += lanes::dot (A, n);
+        }
+      for (int l = 0; l < 4; ++l)
+        large = large && volume6[l] > 0;
+      return large;
     }
   } // namespace
 
@@ -68,20 +100,19 @@ namespace cello
       sum += p.positions[i].sum () + p.velocities[i].sum ();
     // Overflow of the sum itself would only make the guard look closer.
     bool ok = std::isfinite (sum);
-    for (unsigned int c = 0; ok && c < p.n_cells (); ++c)
+    // Blocks of four cells of one shape, a short one padded with its
+    // first cell.
+    lanes::blocks_of_four (p.shape, block_first);
+    for (std::size_t b = 0; ok && b + 1 < block_first.size (); ++b)
       {
-        const Vec3                *x         = &p.positions[p.first_node[c]];
-        const std::vector<Facet>  &facets    = p.facets_of (c);
-        const std::vector<double> &threshold = collapse_threshold[p.shape[c]];
-        double                     volume6   = 0;
-        bool                       large     = true;
-        for (std::size_t f = 0; f < facets.size (); ++f)
-          {
-            const Vec3 n = doubled_area_vector (x, facets[f]);
-            large        = large && n.squaredNorm () > threshold[f];
-            volume6 += x[facets[f][0]].dot (n);
-          }
-        ok = large && volume6 > 0;
+        const unsigned int first = block_first[b],
+                           w     = block_first[b + 1] - first;
+        const Vec3 *x[4];
+        for (unsigned int l = 0; l < 4; ++l)
+          x[l] = &p.positions[p.first_node[first + (l < w ? l : 0)]];
+        ok = four_cells_sound (x,
+                               p.facets_of (first),
+                               collapse_threshold[p.shape[first]]);
       }
     return ok ? std::string () : describe (p, field_values);
   }
@@ -105,8 +136,8 @@ namespace cello
               : nullptr;
           if (what != nullptr)
             {
-              message << "node " << i - p.first_node[c] << " of cell " << p.id[c]
-                      << " has a non-finite " << what;
+              message << "node " << i - p.first_node[c] << " of cell "
+                      << p.id[c] << " has a non-finite " << what;
               return message.str ();
             }
         }

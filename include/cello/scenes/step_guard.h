@@ -60,6 +60,8 @@ namespace cello
 
     /// Per shape and facet: |(b − a) × (c − a)|² at rest, times the ratio².
     std::vector<std::vector<double>> collapse_threshold;
+    /// Scratch of check(): the blocks of four cells of one shape.
+    mutable std::vector<unsigned int> block_first;
   };
 } // namespace cello
 
