@@ -156,12 +156,12 @@ namespace
     state.SetItemsProcessed (state.iterations () * p.n_nodes ());
     state.counters["nodes"]              = p.n_nodes ();
     state.counters["allocs_in_10_steps"] = double (allocated);
-    // State the step touches, per node: the population's arrays, the
-    // effects' per-node arrays and the simulator's scratch positions.
-    const double per_node = 4 * sizeof (cello::Vec3) +
-                            2 * sizeof (double) +     // x v f m w
-                            sizeof (cello::Vec3) +    // scratch x
-                            2 * sizeof (cello::Vec3); // volume
+    // State the step touches, per node: the population's arrays (x, v,
+    // F, held direction, mass, mobility) and the simulator's scratch
+    // positions; the volume projection's gradient and direction are
+    // per block of four cells (effects/incompressibility.cc).
+    const double per_node =
+      4 * sizeof (cello::Vec3) + 2 * sizeof (double) + sizeof (cello::Vec3);
     state.counters["state_bytes_per_node"] = per_node;
     // Everything the scene and the time loop hold on the heap, per node.
     state.counters["heap_bytes_per_node"] = heap_bytes / p.n_nodes ();

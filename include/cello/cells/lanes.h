@@ -55,10 +55,7 @@ namespace cello
     inline L<W>
     inverse_sqrt (const L<W> &a)
     {
-      L<W> r;
-      for (int l = 0; l < W; ++l)
-        r[l] = std::sqrt (a[l]);
-      return 1.0 / r;
+      return 1.0 / sqrt<W> (a);
     }
 
     // Aligned as an AVX2 clone expects its lanes of four to be: built
