@@ -1,11 +1,19 @@
 #!/usr/bin/python3
-"""`mpirun -np 2 cello` runs the coupled aggregation scene as one rank does:
-every rank holds the whole population, each evaluates the field at the
-nodes in its part of the mesh and at the footprints it owns, and MPI sums
-make the rest. With two-way coupling on, the first 60 s (before the first
-collisions, whose on/off events would amplify round-off) agree to 1e-8
-(relative) in the field's amount and secretion and in the cells' mean
-distance to the clump and mean speed, at every output time.
+"""`mpirun -np 2 cello` runs the coupled aggregation scene as one rank does.
+With two-way coupling on, over the first 60 s:
+- the field's amount and secretion agree to 1e-8 (relative) at every
+  output time;
+- the cells' mean distance to the clump, their mean speed and the field
+  points outside agree to 1e-8 at every output time before the first
+  on/off event in either run (a contact, a node on the substrate, a
+  link), which must leave at least two output times after the start.
+
+The two runs differ at round-off from the start: the field's CG runs on
+another partition. An on/off event can turn that into far more: a contact
+that ends one step earlier in one run. A one-rank run whose round-off
+differs (another version's arithmetic) parts the same way at the same
+event. Which event parts them depends on the trajectory, so the cells are
+compared up to the first event.
 
 usage: mpi_same_coupled_run.py --cello EXE --mpirun MPIRUN --prm SCENE --output DIR
 """
@@ -23,7 +31,7 @@ parser.add_argument("--output", required=True)
 args = parser.parse_args()
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
-settings = ["--set", "Scene/End time=60", "--set", "Scene/Output interval=10",
+settings = ["--set", "Scene/End time=60", "--set", "Scene/Output interval=2",
             "--set", "Coupling/Type=two-way", "--set", "Output/VTK=false",
             "--set", "Output/Postprocess="]
 one, two = os.path.join(args.output, "np1"), os.path.join(args.output, "np2")
@@ -35,19 +43,30 @@ rows2 = list(csv.DictReader(open(os.path.join(two, "statistics.csv"))))
 problems = []
 if len(rows1) != len(rows2):
     problems.append(f"{len(rows1)} rows with one rank, {len(rows2)} with two")
-names = ["field_total_amount", "field_secretion_rate", "mean_distance_to_clump",
-         "mean_cell_speed", "field_points_outside"]
+field_names = ["field_total_amount", "field_secretion_rate"]
+cell_names = ["mean_distance_to_clump", "mean_cell_speed", "field_points_outside"]
+events = ["contact_pairs", "substrate_contact_nodes", "links"]
 worst = 0
+event_seen = False
+cells_compared = 0
 for a, b in zip(rows1, rows2):
+    event_seen = event_seen or any(float(r[e]) > 0 for r in (a, b) for e in events)
+    names = field_names if event_seen else field_names + cell_names
+    if not event_seen and float(a["time"]) > 0:
+        cells_compared += 1
     for name in names:
         x, y = float(a[name]), float(b[name])
         difference = abs(x - y) / max(abs(x), 1e-300) if x != y else 0
         worst = max(worst, difference)
         if difference > 1e-8:
             problems.append(f"t = {a['time']}: {name} {x!r} vs {y!r}")
+if cells_compared < 2:
+    problems.append(f"the cells were compared at {cells_compared} output times after the "
+                    "start before the first event: too few to test anything")
 if float(rows1[-1]["field_secretion_rate"]) <= 0:
     problems.append("no cell secreted: the two-way path was not exercised")
-print(f"{len(rows1)} output times compared, largest relative difference {worst:.1e}")
+print(f"{len(rows1)} output times compared (the cells at {cells_compared} after the start, "
+      f"before the first event), largest relative difference {worst:.1e}")
 if problems:
     sys.exit("FAILED:\n  " + "\n  ".join(problems))
 print("ok")
