@@ -60,24 +60,11 @@ namespace cello
   {
     // Relative to one of the cell's nodes: the same volume, without the
     // cancellation that coordinates far from the origin would bring.
-    // The nodes relative to it once, not three times a facet (the same
-    // differences, so the same sum); on the stack for cells of up to 256
-    // nodes.
-    const Vec3        *x          = positions.data () + first_node[cell];
-    const Vec3         o          = x[0];
-    const unsigned int n          = first_node[cell + 1] - first_node[cell];
-    double             six_volume = 0;
-    if (n <= 256)
-      {
-        Vec3 y[256];
-        for (unsigned int i = 0; i < n; ++i)
-          y[i] = x[i] - o;
-        for (const auto &f : facets_of (cell))
-          six_volume += y[f[0]].dot (y[f[1]].cross (y[f[2]]));
-      }
-    else
-      for (const auto &f : facets_of (cell))
-        six_volume += (x[f[0]] - o).dot ((x[f[1]] - o).cross (x[f[2]] - o));
+    const Vec3 *x          = positions.data () + first_node[cell];
+    const Vec3  o          = x[0];
+    double      six_volume = 0;
+    for (const auto &f : facets_of (cell))
+      six_volume += (x[f[0]] - o).dot ((x[f[1]] - o).cross (x[f[2]] - o));
     return six_volume / 6.0;
   }
 

@@ -37,8 +37,8 @@ namespace cello
       bool          real[4];
     };
 
-    // The projection of Incompressibility::project() for four cells at
-    // once, lane by lane: each cell's volume, and for those off it the
+    // The volume projection (the file's head) for four cells at once,
+    // lane by lane: each cell's volume, and for those off it the
     // gradient, the direction, the cubic's coefficients and, per cell, the
     // Newton solve and the move. initial_error[l]: the relative error
     // found; cannot[l]: off its volume with every node fixed or held.

@@ -662,7 +662,7 @@ namespace cello
   }
 
 
-  void
+  bool
   Simulator::write_failed_cells (const std::string &dump)
   {
     Population     &p = scene.population;
@@ -672,7 +672,7 @@ namespace cello
     // The last good state has the layout of the cells now unless they
     // were exchanged between ranks since (then only the failed state).
     if (guard.good_positions.size () != p.positions.size ())
-      return;
+      return false;
     std::swap (p.positions, guard.good_positions);
     std::swap (p.velocities, guard.good_velocities);
     write_cells_vtp (p, dump + "/cells_last_good.vtp");
@@ -690,6 +690,7 @@ namespace cello
     std::swap (p.positions, guard.good_positions);
     std::swap (p.velocities, guard.good_velocities);
     write_file_atomically (dump + "/state_last_good.csv", csv.str ());
+    return true;
   }
 
 
@@ -707,14 +708,12 @@ namespace cello
       directory + "/failure/rank-" + std::to_string (rank);
     try
       {
-        write_failed_cells (dump);
-        message +=
-          "; the cells of MPI rank " + std::to_string (rank) +
-          (guard.good_positions.size () == scene.population.positions.size ()
-             ? " at their last good state (step " +
-                 std::to_string (guard.good_step) + ") and"
-             : "") +
-          " as they failed are in " + dump + "/";
+        const bool last_good = write_failed_cells (dump);
+        message += "; the cells of MPI rank " + std::to_string (rank) +
+                   (last_good ? " at their last good state (step " +
+                                  std::to_string (guard.good_step) + ") and"
+                              : "") +
+                   " as they failed are in " + dump + "/";
       }
     catch (const RunError &dump_error)
       {

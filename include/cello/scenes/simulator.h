@@ -172,8 +172,10 @@ namespace cello
     /// Writes DIR/failure/ and returns its path.
     std::string
     write_failure_dump ();
-    /// This rank's cells, failed and last good, into @p dump.
-    void
+    /// This rank's cells, failed and last good, into @p dump; false if
+    /// only the failed state could be written (the cells were exchanged
+    /// between ranks since the last good step).
+    bool
     write_failed_cells (const std::string &dump);
     /// With cells distributed, a failure may be one rank's alone while
     /// the others wait in a collective: that rank writes its own cells to
