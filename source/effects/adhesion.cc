@@ -242,24 +242,30 @@ namespace cello
             for (std::size_t l = 0; l < links.size (); ++l)
               counts[links[l].a].re_anchored += moved[l];
           }
-        // Breaks.
+        // Breaks: each link's fate in parallel (its draws are its own),
+        // then the broken ones taken out in order.
         const double break2 = break_length * break_length;
-        links.erase (std::remove_if (links.begin (),
-                                     links.end (),
-                                     [&] (const Link &link) {
-                                       const int why = break_cause (p,
-                                                                    link,
-                                                                    break2,
-                                                                    now,
-                                                                    context);
-                                       if (why < 0)
-                                         return false;
-                                       Counts &c = counts[link.a];
-                                       ++c.broken_by[why];
-                                       c.lifetimes += now - link.born;
-                                       return true;
-                                     }),
-                     links.end ());
+        fate.resize (links.size ());
+        // ~60 ns a link on one thread (10,000 packed cells, 5,500 links).
+        parallel_for (long (links.size ()),
+                      60.0 * links.size (),
+                      [&] (const long l) {
+                        fate[l] = char (
+                          break_cause (p, links[l], break2, now, context));
+                      });
+        std::size_t kept = 0;
+        for (std::size_t l = 0; l < links.size (); ++l)
+          {
+            if (fate[l] < 0)
+              {
+                links[kept++] = links[l];
+                continue;
+              }
+            Counts &c = counts[links[l].a];
+            ++c.broken_by[int (fate[l])];
+            c.lifetimes += now - links[l].born;
+          }
+        links.resize (kept);
         // New links between close cells not linked yet: the candidates in
         // pair order, their closest facets in parallel, the links made in
         // candidate order.
@@ -267,10 +273,7 @@ namespace cello
         if (!context.pairs)
           own_pairs.update (p);
         const auto &pairs = list.within (p, link_distance);
-        linked.clear ();
-        for (const Link &link : links)
-          linked.emplace_back (link.a, link.b);
-        std::sort (linked.begin (), linked.end ());
+        index_partners (p.n_cells ());
         const unsigned int n_types = unsigned (p.type_names.size ());
         const double       p_bind =
           binding_time > 0 ? -std::expm1 (-context.dt / binding_time) : 1.0;
@@ -278,9 +281,7 @@ namespace cello
         for (const auto &[a, b] : pairs)
           {
             const double k = table[p.type[a] * n_types + p.type[b]];
-            if (k == 0 || std::binary_search (linked.begin (),
-                                              linked.end (),
-                                              CellPairList::Pair (a, b)))
+            if (k == 0 || is_linked (a, b))
               continue;
             if (p_bind < 1 &&
                 !(draw (binding_stream, p.id[a], p.id[b], context.step) <
@@ -656,13 +657,13 @@ namespace cello
       }
 
       // Why @p link breaks in this step: 0 stretch, 1 force (Bell), 2 age;
-      // −1 if it holds. Keeps the time for report().
+      // −1 if it holds.
       int
       break_cause (const Population  &p,
                    const Link        &link,
                    const double       break2,
                    const double       now,
-                   const StepContext &context)
+                   const StepContext &context) const
       {
         double tension = 0;
         for (unsigned int q = 0; q < link.n_pairs; ++q)
@@ -776,6 +777,30 @@ namespace cello
         return c;
       }
 
+      // Per cell, the cells it is the lower one of a link with (CSR): a
+      // cell has a few links, so a pair's lookup scans a few numbers.
+      void
+      index_partners (const unsigned int n_cells)
+      {
+        partner_start.assign (n_cells + 1, 0);
+        for (const Link &link : links)
+          ++partner_start[link.a + 1];
+        for (unsigned int c = 0; c < n_cells; ++c)
+          partner_start[c + 1] += partner_start[c];
+        partners.resize (links.size ());
+        next_partner.assign (partner_start.begin (), partner_start.end () - 1);
+        for (const Link &link : links)
+          partners[next_partner[link.a]++] = link.b;
+      }
+
+      bool
+      is_linked (const unsigned int a, const unsigned int b) const
+      {
+        return std::find (partners.begin () + partner_start[a],
+                          partners.begin () + partner_start[a + 1],
+                          b) != partners.begin () + partner_start[a + 1];
+      }
+
       void
       update_aggregates (Population &p)
       {
@@ -796,19 +821,21 @@ namespace cello
           }
       }
 
-      const ParameterValues           section;
-      const double                    link_distance, break_length, binding_time;
-      const bool                      re_anchor;
-      const double                    bell_rate, bell_length, maximum_age;
-      std::vector<double>             table;
-      std::vector<Link>               links;
-      std::vector<CellPairList::Pair> linked;
-      CellPairList                    own_pairs;  ///< outside the time loop
-      std::vector<Link>               candidates; ///< for new links
-      std::vector<char>               made_here;
-      std::vector<Scratch>            scratch; ///< per thread range
-      std::vector<unsigned int>       parent, size;
-      std::uint64_t                   random_seed = 0;
+      const ParameterValues section;
+      const double          link_distance, break_length, binding_time;
+      const bool            re_anchor;
+      const double          bell_rate, bell_length, maximum_age;
+      std::vector<double>   table;
+      std::vector<Link>     links;
+      /// Per cell, the upper cells of its links (index_partners()).
+      std::vector<unsigned int> partner_start, partners, next_partner;
+      std::vector<char>         fate; ///< per link this step: break_cause()
+      CellPairList              own_pairs;  ///< outside the time loop
+      std::vector<Link>         candidates; ///< for new links
+      std::vector<char>         made_here;
+      std::vector<Scratch>      scratch; ///< per thread range
+      std::vector<unsigned int> parent, size;
+      std::uint64_t             random_seed = 0;
       /// What happened to the links of which a cell is the lower one.
       struct Counts
       {

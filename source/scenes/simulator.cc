@@ -651,9 +651,7 @@ namespace cello
   std::string
   Simulator::write_failure_dump ()
   {
-    namespace fs           = std::filesystem;
     const std::string dump = directory + "/failure";
-    Population       &p    = scene.population;
     if (is_output_rank ())
       write_failed_cells (dump);
     mpi_barrier ();
