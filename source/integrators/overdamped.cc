@@ -2,6 +2,7 @@
 // where inertia is negligible: γ v = F, advanced by explicit Euler,
 //   v_{n+1} = F_n / γ,   x_{n+1} = x_n + dt v_{n+1}.
 // Stable while dt ≤ 2 γ / k for the stiffest mode k.
+#include <cello/base/threads.h>
 #include <cello/integrators/interface.h>
 
 #include <limits>
@@ -23,13 +24,17 @@ namespace cello
       void
       advance (Population &p, const double dt, const double drag) override
       {
-        const double       inverse_drag = 1.0 / drag;
-        const unsigned int n            = p.n_nodes ();
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            p.velocities[i] = inverse_drag * p.forces[i];
-            p.positions[i] += dt * p.velocities[i];
-          }
+        const double inverse_drag = 1.0 / drag;
+        Vec3        *x = p.positions.data (), *v = p.velocities.data ();
+        const Vec3  *F = p.forces.data ();
+        // ~2 ns a node on one thread.
+        parallel_over_nodes (p.n_nodes (), 2.0, [=] (long begin, long end) {
+          for (long i = begin; i < end; ++i)
+            {
+              v[i] = inverse_drag * F[i];
+              x[i] += dt * v[i];
+            }
+        });
       }
 
       double

@@ -1,5 +1,6 @@
 #include <cello/base/exceptions.h>
 #include <cello/base/parameter_handler.h>
+#include <cello/base/threads.h>
 #include <cello/base/version.h>
 #include <cello/output/atomic_file.h>
 #include <cello/output/progress_line.h>
@@ -220,13 +221,19 @@ namespace cello
     if (!constraints.empty ())
       {
         ScopedTimer timer (timings, constraints_part);
-        unconstrained_positions = p.positions;
+        unconstrained_positions.resize (p.n_nodes ());
+        Vec3 *x = p.positions.data (), *v = p.velocities.data (),
+             *free = unconstrained_positions.data ();
+        parallel_over_nodes (p.n_nodes (), 1.0, [=] (long begin, long end) {
+          std::copy (x + begin, x + end, free + begin);
+        });
         impose_constraints (context);
         // The imposed displacements become part of the velocity.
         const double inverse_dt = 1.0 / context.dt;
-        for (unsigned int i = 0; i < p.n_nodes (); ++i)
-          p.velocities[i] +=
-            (p.positions[i] - unconstrained_positions[i]) * inverse_dt;
+        parallel_over_nodes (p.n_nodes (), 2.0, [=] (long begin, long end) {
+          for (long i = begin; i < end; ++i)
+            v[i] += (x[i] - free[i]) * inverse_dt;
+        });
       }
     // The ghosts were stepped without all their neighbours: their owners'
     // results replace them before anything reads them.
@@ -333,8 +340,10 @@ namespace cello
     Population &p = scene.population;
     {
       ScopedTimer timer (timings, integration_part);
-      for (auto &f : p.forces)
-        f.setZero ();
+      Vec3       *F = p.forces.data ();
+      parallel_over_nodes (p.n_nodes (), 1.0, [=] (long begin, long end) {
+        std::fill (F + begin, F + end, Vec3::Zero ());
+      });
     }
     update_pairs ();
     for (std::size_t e = 0; e < scene.effects.size (); ++e)

@@ -1,6 +1,8 @@
+#include <cello/base/threads.h>
 #include <cello/cells/lanes.h>
 #include <cello/scenes/step_guard.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -67,10 +69,19 @@ namespace cello
                        const unsigned long step,
                        const double        time)
   {
-    good_positions  = population.positions;
-    good_velocities = population.velocities;
-    good_step       = step;
-    good_time       = time;
+    good_positions.resize (population.n_nodes ());
+    good_velocities.resize (population.n_nodes ());
+    const Vec3 *x = population.positions.data (),
+               *v = population.velocities.data ();
+    Vec3 *gx = good_positions.data (), *gv = good_velocities.data ();
+    parallel_over_nodes (population.n_nodes (),
+                         1.0,
+                         [=] (const long begin, const long end) {
+                           std::copy (x + begin, x + end, gx + begin);
+                           std::copy (v + begin, v + end, gv + begin);
+                         });
+    good_step = step;
+    good_time = time;
   }
 
 
@@ -93,27 +104,33 @@ namespace cello
                     const std::vector<double> &field_values) const
   {
     // Sums of finite numbers are finite: one reduction per array, no
-    // branch per node. Forces and field values were checked before the
-    // integration (check_forces) and have not changed since.
-    double sum = 0;
-    for (unsigned int i = 0; i < p.n_nodes (); ++i)
-      sum += p.positions[i].sum () + p.velocities[i].sum ();
-    // Overflow of the sum itself would only make the guard look closer.
-    bool ok = std::isfinite (sum);
-    // Blocks of four cells of one shape, a short one padded with its
-    // first cell.
+    // branch per node (an overflow of the sum would only make the guard
+    // look closer). Forces and field values were checked before the
+    // integration (check_forces) and have not changed since. Blocks of
+    // four cells of one shape, a short one padded with its first cell,
+    // each with a flag of its own (in parallel where that pays: at
+    // 100,000 cells the guard is a tenth of the step).
     lanes::blocks_of_four (p.shape, block_first);
-    for (std::size_t b = 0; ok && b + 1 < block_first.size (); ++b)
-      {
-        const unsigned int first = block_first[b],
-                           w     = block_first[b + 1] - first;
-        const Vec3 *x[4];
-        for (unsigned int l = 0; l < 4; ++l)
-          x[l] = &p.positions[p.first_node[first + (l < w ? l : 0)]];
-        ok = four_cells_sound (x,
-                               p.facets_of (first),
-                               collapse_threshold[p.shape[first]]);
-      }
+    const long blocks = long (block_first.size ()) - 1;
+    block_sound.assign (blocks, 1);
+    // ~4 ns a node on one thread.
+    parallel_for (blocks, 4.0 * p.n_nodes (), [&] (const long b) {
+      const unsigned int first = block_first[b], w = block_first[b + 1] - first;
+      double             sum = 0;
+      for (unsigned int i = p.first_node[first]; i < p.first_node[first + w];
+           ++i)
+        sum += p.positions[i].sum () + p.velocities[i].sum ();
+      const Vec3 *x[4];
+      for (unsigned int l = 0; l < 4; ++l)
+        x[l] = &p.positions[p.first_node[first + (l < w ? l : 0)]];
+      block_sound[b] = std::isfinite (sum) &&
+                       four_cells_sound (x,
+                                         p.facets_of (first),
+                                         collapse_threshold[p.shape[first]]);
+    });
+    const bool ok = std::all_of (block_sound.begin (),
+                                 block_sound.end (),
+                                 [] (const char sound) { return sound; });
     return ok ? std::string () : describe (p, field_values);
   }
 

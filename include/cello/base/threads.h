@@ -211,6 +211,27 @@ namespace cello
     });
   }
 
+  /// Nodes per chunk of parallel_over_nodes().
+  constexpr long nodes_per_chunk = 4096;
+
+  /**
+   * body(begin, end) over [0, n) in chunks of nodes_per_chunk (the last
+   * one shorter), in parallel or not as the loop's record says, for a pass
+   * over node arrays in which each node is its own (@p ns_per_node: its
+   * cost a node on one thread). Such a pass is bound by memory: at 10,000
+   * cells (0.2 ms) the loop's record keeps it on one thread, at 100,000
+   * (2 ms and more) both threads share it.
+   */
+  template <typename Body>
+  void
+  parallel_over_nodes (const long n, const double ns_per_node, const Body &body)
+  {
+    const long chunks = (n + nodes_per_chunk - 1) / nodes_per_chunk;
+    parallel_for (chunks, ns_per_node * n, [&] (const long k) {
+      body (k * nodes_per_chunk, std::min (n, (k + 1) * nodes_per_chunk));
+    });
+  }
+
   /// How many ranges parallel_ranges() may cut a loop of @p work_ns into
   /// (the buffers to have ready): one when it cannot pay, otherwise
   /// chunks_per_thread per thread.

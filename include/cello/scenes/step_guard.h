@@ -60,8 +60,10 @@ namespace cello
 
     /// Per shape and facet: |(b − a) × (c − a)|² at rest, times the ratio².
     std::vector<std::vector<double>> collapse_threshold;
-    /// Scratch of check(): the blocks of four cells of one shape.
+    /// Scratch of check(): the blocks of four cells of one shape, and
+    /// whether each passed.
     mutable std::vector<unsigned int> block_first;
+    mutable std::vector<char>         block_sound;
   };
 } // namespace cello
 
