@@ -12,7 +12,8 @@ namespace cello
    * The per-step check of the time loop (Scene/Step guards): positions,
    * velocities and forces finite, every facet larger than 1e-6 of its rest
    * area, every cell's volume positive, the sampled field values finite.
-   * One pass over nodes and facets that only accumulates a flag; only a
+   * One pass over nodes and facets that only sets a flag per block of four
+   * cells (in parallel where that pays); only a
    * failing step looks for the first culprit and describes it. The guard
    * also keeps a copy of the last state that passed, for the failure dump.
    */
