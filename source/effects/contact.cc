@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
@@ -55,28 +56,129 @@ namespace cello
       double                                       penetration = 0;
     };
 
+    // The spheres about the facets of the cells, a cell's facets from
+    // facet_start[c] (a multiple of four) and padded to lanes of four:
+    // centres by coordinate and radii, so that one node is measured
+    // against four facets in one instruction stream. A padding facet has
+    // its centre at infinity and radius 0: never nearest, never a
+    // candidate.
+    struct FacetSpheres
+    {
+      std::vector<double> x, y, z, radius;
+
+      void
+      resize (const std::size_t n)
+      {
+        constexpr double far = std::numeric_limits<double>::infinity ();
+        x.assign (n, far);
+        y.assign (n, far);
+        z.assign (n, far);
+        radius.assign (n, 0.0);
+      }
+    };
+
+    inline unsigned int
+    padded (const std::size_t n_facets)
+    {
+      return unsigned ((n_facets + 3) / 4 * 4);
+    }
+
+    // The node kernels below on two lanes, what the baseline x86-64
+    // target (SSE2) holds in a register, and without fused multiply–add:
+    // the same arithmetic as the scalar (x − centre).squaredNorm (), in
+    // facet order.
+    typedef double       two_doubles __attribute__ ((vector_size (16)));
+    typedef std::int64_t two_masks __attribute__ ((vector_size (16)));
+
+    inline two_doubles
+    load_two (const double *a)
+    {
+      two_doubles v;
+      __builtin_memcpy (&v, a, sizeof v);
+      return v;
+    }
+
+    // The squared distances from x to the centres of one cell's @p n facets
+    // (padded to @p n_padded) into d2, and the first facet, in facet order,
+    // whose centre is nearest (0 if none compares, as with a NaN).
+    inline unsigned int
+    nearest_facet_centre (const Vec3         &x,
+                          const FacetSpheres &s,
+                          const unsigned int  start,
+                          const unsigned int  n,
+                          const unsigned int  n_padded,
+                          double             *d2)
+    {
+      const two_doubles px = two_doubles{} + x[0], py = two_doubles{} + x[1],
+                        pz = two_doubles{} + x[2];
+      const double *cx = s.x.data () + start, *cy = s.y.data () + start,
+                   *cz = s.z.data () + start;
+      two_doubles lowest =
+        two_doubles{} + std::numeric_limits<double>::infinity ();
+      for (unsigned int f = 0; f < n_padded; f += 2)
+        {
+          const two_doubles dx = px - load_two (cx + f),
+                            dy = py - load_two (cy + f),
+                            dz = pz - load_two (cz + f);
+          const two_doubles d  = dx * dx + dy * dy + dz * dz;
+          __builtin_memcpy (d2 + f, &d, sizeof d);
+          lowest = d < lowest ? d : lowest;
+        }
+      const double m = std::min (lowest[0], lowest[1]);
+      for (unsigned int f = 0; f < n; ++f)
+        if (d2[f] == m)
+          return f;
+      return 0;
+    }
+
+    // Bit j: facet first + j (j < 64) may hold a point within @p upper of
+    // the node: its sphere's distance |x − centre| − radius is not above
+    // upper (d2: the squared distances to the centres).
+    inline std::uint64_t
+    candidate_facets (const double       *d2,
+                      const FacetSpheres &s,
+                      const unsigned int  start,
+                      const unsigned int  first,
+                      const unsigned int  n_padded,
+                      const double        upper)
+    {
+      const two_doubles  u    = two_doubles{} + upper;
+      const double      *r    = s.radius.data () + start;
+      const unsigned int last = std::min (n_padded, first + 64);
+      std::uint64_t      mask = 0;
+      for (unsigned int f = first; f < last; f += 2)
+        {
+          const two_doubles reach = u + load_two (r + f);
+          const two_masks   far   = load_two (d2 + f) > reach * reach;
+          // A lane's comparison is −1 (true) or 0: + 1 makes a candidate 1.
+          mask |= std::uint64_t (far[0] + 1) << (f - first);
+          mask |= std::uint64_t (far[1] + 1) << (f - first + 1);
+        }
+      return mask;
+    }
+
     // The sphere about each facet of four cells of one shape (x[l]: the
-    // first node of cell l): its centroid into centre[l][f] and the
-    // radius that holds the facet into radius[l][f], lane by lane (the
-    // square roots of four cells in one instruction). On AVX2 machines
-    // the loader picks the clone compiled for it; every cell goes through
-    // this kernel, so its spheres do not depend on its block.
+    // first node of cell l, start[l]: its facets in @p s): its centroid and
+    // the radius that holds the facet, lane by lane (the square roots of
+    // four cells in one instruction). On AVX2 machines the loader picks
+    // the clone compiled for it; every cell goes through this kernel, so
+    // its spheres do not depend on its block.
     __attribute__ ((target_clones ("arch=x86-64-v3", "default"))) void
     facet_spheres_of_four_cells (const Vec3 *const        *x,
                                  const std::vector<Facet> &facets,
-                                 Vec3 *const              *centre,
-                                 double *const            *radius)
+                                 FacetSpheres             &s,
+                                 const unsigned int       *start)
     {
       using lanes::L;
       using lanes::V;
       const L<4> three = lanes::splat<4> (3.0);
       for (unsigned int f = 0; f < facets.size (); ++f)
         {
-          const V<4> A = lanes::load<4> (x, facets[f][0]),
-                     B = lanes::load<4> (x, facets[f][1]),
-                     C = lanes::load<4> (x, facets[f][2]);
-          const V<4> s = A + B + C;
-          const V<4> m = {s.x / three, s.y / three, s.z / three};
+          const V<4> A   = lanes::load<4> (x, facets[f][0]),
+                     B   = lanes::load<4> (x, facets[f][1]),
+                     C   = lanes::load<4> (x, facets[f][2]);
+          const V<4> sum = A + B + C;
+          const V<4> m   = {sum.x / three, sum.y / three, sum.z / three};
           const V<4> a = A - m, b = B - m, c = C - m;
           L<4>       r2 = lanes::dot (a, a), rb = lanes::dot (b, b),
                rc      = lanes::dot (c, c);
@@ -85,8 +187,10 @@ namespace cello
           const L<4> r = lanes::sqrt<4> (r2);
           for (int l = 0; l < 4; ++l)
             {
-              centre[l][f] = Vec3 (m.x[l], m.y[l], m.z[l]);
-              radius[l][f] = r[l];
+              s.x[start[l] + f]      = m.x[l];
+              s.y[start[l] + f]      = m.y[l];
+              s.z[start[l] + f]      = m.z[l];
+              s.radius[start[l] + f] = r[l];
             }
         }
     }
@@ -343,9 +447,8 @@ namespace cello
             facet_start[0] = 0;
             for (unsigned int c = 0; c < p.n_cells (); ++c)
               facet_start[c + 1] =
-                facet_start[c] + unsigned (p.facets_of (c).size ());
-            facet_centre.resize (facet_start.back ());
-            facet_radius.resize (facet_start.back ());
+                facet_start[c] + padded (p.facets_of (c).size ());
+            spheres.resize (facet_start.back ());
           }
         // Blocks of four cells of one shape with a cell in a pair; ~5 ns
         // a node on one thread.
@@ -373,26 +476,20 @@ namespace cello
                 }
             if (!any)
               return;
-            // A block of fewer than four is padded with its first cell,
-            // whose spheres then go to scratch.
-            const unsigned int nf = unsigned (p.facets_of (first).size ());
-            thread_local std::vector<Vec3>   spare_centre;
-            thread_local std::vector<double> spare_radius;
-            spare_centre.resize (nf);
-            spare_radius.resize (nf);
-            const Vec3 *x[4];
-            Vec3       *fc[4];
-            double     *fr[4];
+            // A block of fewer than four is padded with its first cell:
+            // those lanes write the first cell's spheres once more.
+            const Vec3  *x[4];
+            unsigned int start[4];
             for (unsigned int l = 0; l < 4; ++l)
               {
                 const unsigned int c = first + (l < w ? l : 0);
                 x[l]                 = p.positions.data () + p.first_node[c];
-                fc[l] = l < w ? facet_centre.data () + facet_start[c]
-                              : spare_centre.data ();
-                fr[l] = l < w ? facet_radius.data () + facet_start[c]
-                              : spare_radius.data ();
+                start[l]             = facet_start[c];
               }
-            facet_spheres_of_four_cells (x, p.facets_of (first), fc, fr);
+            facet_spheres_of_four_cells (x,
+                                         p.facets_of (first),
+                                         spheres,
+                                         start);
           });
       }
 
@@ -418,12 +515,14 @@ namespace cello
                       const unsigned int b,
                       RangeWork         &w) const
       {
-        std::vector<double> &centre_d2 = w.centre_d2;
-        const auto          &facets    = p.facets_of (b);
-        const unsigned int   base      = p.first_node[b];
-        const Vec3          *fc        = facet_centre.data () + facet_start[b];
-        const double        *fr        = facet_radius.data () + facet_start[b];
-        bool                 touch     = false;
+        const auto        &facets   = p.facets_of (b);
+        const unsigned int base     = p.first_node[b];
+        const unsigned int start    = facet_start[b];
+        const unsigned int n        = unsigned (facets.size ());
+        const unsigned int n_padded = facet_start[b + 1] - start;
+        w.centre_d2.resize (n_padded);
+        double *const centre_d2 = w.centre_d2.data ();
+        bool          touch     = false;
         for (unsigned int i = p.first_node[a]; i < p.first_node[a + 1]; ++i)
           {
             const Vec3 &x = p.positions[i];
@@ -440,19 +539,8 @@ namespace cello
             // plain search over all facets finds it; facets that cannot be
             // closer than the facet with the nearest centroid (their
             // sphere's distance exceeds that facet's distance) are skipped.
-            unsigned int nearest_centre = 0;
-            double       nearest_d2     = std::numeric_limits<double>::max ();
-            centre_d2.resize (facets.size ());
-            for (unsigned int f = 0; f < facets.size (); ++f)
-              {
-                const double d2 = (x - fc[f]).squaredNorm ();
-                centre_d2[f]    = d2;
-                if (d2 < nearest_d2)
-                  {
-                    nearest_d2     = d2;
-                    nearest_centre = f;
-                  }
-              }
+            const unsigned int nearest_centre =
+              nearest_facet_centre (x, spheres, start, n, n_padded, centre_d2);
             const auto        &u = facets[nearest_centre];
             const ClosestPoint first =
               closest_point_on_triangle (x,
@@ -465,28 +553,36 @@ namespace cello
             double       best  = std::numeric_limits<double>::max ();
             ClosestPoint closest{Vec3::Zero (), {0, 0, 0}};
             unsigned int best_facet = 0;
-            for (unsigned int f = 0; f < facets.size (); ++f)
-              {
-                // |x − centre| − radius > upper: no point of f is nearer.
-                const double reach_f = upper + fr[f];
-                if (centre_d2[f] > reach_f * reach_f)
-                  continue;
-                const auto        &t = facets[f];
-                const ClosestPoint q =
-                  f == nearest_centre
-                    ? first
-                    : closest_point_on_triangle (x,
-                                                 p.positions[base + t[0]],
-                                                 p.positions[base + t[1]],
-                                                 p.positions[base + t[2]]);
-                const double d = (x - q.point).squaredNorm ();
-                if (d < best)
-                  {
-                    best       = d;
-                    closest    = q;
-                    best_facet = f;
-                  }
-              }
+            for (unsigned int chunk = 0; chunk < n_padded; chunk += 64)
+              // Only the facets whose sphere comes within upper:
+              // |x − centre| − radius > upper means no point of f is nearer.
+              for (std::uint64_t candidates = candidate_facets (centre_d2,
+                                                                spheres,
+                                                                start,
+                                                                chunk,
+                                                                n_padded,
+                                                                upper);
+                   candidates != 0;
+                   candidates &= candidates - 1)
+                {
+                  const unsigned int f =
+                    chunk + unsigned (__builtin_ctzll (candidates));
+                  const auto        &t = facets[f];
+                  const ClosestPoint q =
+                    f == nearest_centre
+                      ? first
+                      : closest_point_on_triangle (x,
+                                                   p.positions[base + t[0]],
+                                                   p.positions[base + t[1]],
+                                                   p.positions[base + t[2]]);
+                  const double d = (x - q.point).squaredNorm ();
+                  if (d < best)
+                    {
+                      best       = d;
+                      closest    = q;
+                      best_facet = f;
+                    }
+                }
             const auto &t = facets[best_facet];
             const Vec3 &A = p.positions[base + t[0]],
                        &B = p.positions[base + t[1]],
@@ -536,9 +632,10 @@ namespace cello
       std::vector<CellPairList::Pair> active; ///< pairs not both pinned
       std::vector<RangeWork>          work;   ///< per thread range
       std::vector<char>               pinned, needed;
-      std::vector<Vec3>               centre, facet_centre;
-      std::vector<double>             radius, facet_radius;
-      std::vector<unsigned int>       facet_start;
+      std::vector<Vec3>               centre;
+      std::vector<double>             radius;
+      FacetSpheres                    spheres;
+      std::vector<unsigned int>       facet_start; ///< per cell, in spheres
       std::vector<unsigned int>       block_first; ///< blocks of four
       std::vector<FacetAdjacency>     adjacency;   ///< per shape
       /// Per cell: touching pairs it is the lower cell of (last forces),
