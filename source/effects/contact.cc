@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace cello
 {
@@ -195,6 +196,10 @@ namespace cello
         }
     }
 
+
+    // How far (in units of δ) a cell's nodes may move before the bounds of
+    // its narrow phase are computed again.
+    constexpr double kept_bounds_reach = 1.0;
 
     class Contact : public Effect
     {
@@ -436,12 +441,22 @@ namespace cello
       // Per cell in a pair this step: a bounding sphere, and per facet its
       // centroid and the radius of the sphere about it that holds the facet.
       // They prune the narrow phase without changing its result (below).
+      // Computing them is most of a node's cost outside the narrow phase,
+      // so they are kept while the cell's nodes stay within
+      // kept_bounds_reach × δ of where they were computed, their radii
+      // grown by that distance (slack): every point of a facet is then
+      // still inside its sphere, as the pruning needs, and the forces are
+      // the same bit for bit.
       void
       compute_bounds (const Population &p)
       {
+        constexpr unsigned int unset =
+          std::numeric_limits<unsigned int>::max ();
         centre.resize (p.n_cells ());
         radius.resize (p.n_cells ());
-        if (facet_start.size () != p.n_cells () + 1)
+        slack.resize (p.n_cells ());
+        if (facet_start.size () != p.n_cells () + 1 ||
+            reference.size () != p.n_nodes ())
           {
             facet_start.resize (p.n_cells () + 1);
             facet_start[0] = 0;
@@ -449,33 +464,64 @@ namespace cello
               facet_start[c + 1] =
                 facet_start[c] + padded (p.facets_of (c).size ());
             spheres.resize (facet_start.back ());
+            reference.resize (p.n_nodes ());
+            computed_for.assign (p.n_cells (), {unset, unset});
           }
+        const double limit2 =
+          (kept_bounds_reach * delta) * (kept_bounds_reach * delta);
         // Blocks of four cells of one shape with a cell in a pair; ~5 ns
-        // a node on one thread.
+        // a node on one thread where they are computed, ~1 where kept.
         lanes::blocks_of_four (p.shape, block_first);
         parallel_for (
           long (block_first.size () - 1),
-          5.0 * p.n_nodes (),
+          2.0 * p.n_nodes (),
           [&] (const long block) {
             const unsigned int first = block_first[block],
                                w     = block_first[block + 1] - first;
-            bool any                 = false;
+            bool any = false, keep = true;
             for (unsigned int c = first; c < first + w; ++c)
               if (needed[c])
                 {
-                  any               = true;
-                  const Vec3 middle = 0.5 * ((*box_lower)[c] + (*box_upper)[c]);
-                  double     r2     = 0;
+                  any = true;
+                  if (computed_for[c] !=
+                      std::make_pair (p.first_node[c], p.shape[c]))
+                    {
+                      keep = false;
+                      break;
+                    }
+                  double d2 = 0;
                   for (unsigned int i = p.first_node[c];
                        i < p.first_node[c + 1];
                        ++i)
+                    d2 =
+                      std::max (d2,
+                                (p.positions[i] - reference[i]).squaredNorm ());
+                  if (!(d2 <= limit2))
+                    {
+                      keep = false;
+                      break;
+                    }
+                  // Above the rounding of the distance.
+                  slack[c] = std::sqrt (d2) * (1 + 1e-12);
+                }
+            if (!any || keep)
+              return;
+            for (unsigned int c = first; c < first + w; ++c)
+              {
+                const Vec3 middle = 0.5 * ((*box_lower)[c] + (*box_upper)[c]);
+                double     r2     = 0;
+                for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1];
+                     ++i)
+                  {
                     r2 =
                       std::max (r2, (p.positions[i] - middle).squaredNorm ());
-                  centre[c] = middle;
-                  radius[c] = std::sqrt (r2);
-                }
-            if (!any)
-              return;
+                    reference[i] = p.positions[i];
+                  }
+                centre[c]       = middle;
+                radius[c]       = std::sqrt (r2);
+                slack[c]        = 0;
+                computed_for[c] = {p.first_node[c], p.shape[c]};
+              }
             // A block of fewer than four is padded with its first cell:
             // those lanes write the first cell's spheres once more.
             const Vec3  *x[4];
@@ -532,7 +578,7 @@ namespace cello
                  (x.array () > (*box_upper)[b].array () + delta))
                   .any ())
               continue;
-            const double reach = radius[b] + delta;
+            const double reach = radius[b] + slack[b] + delta;
             if ((x - centre[b]).squaredNorm () > reach * reach)
               continue;
             // The closest facet, first in facet order among ties, as the
@@ -550,7 +596,9 @@ namespace cello
             // With a margin far above rounding (coordinates in µm), so that
             // no facet tied with the closest is skipped.
             const double upper = (x - first.point).norm () * (1 + 1e-12) + 1e-9;
-            double       best  = std::numeric_limits<double>::max ();
+            // A facet's sphere, grown by how far its nodes have moved since.
+            const double reach_facets = upper + slack[b];
+            double       best         = std::numeric_limits<double>::max ();
             ClosestPoint closest{Vec3::Zero (), {0, 0, 0}};
             unsigned int best_facet = 0;
             for (unsigned int chunk = 0; chunk < n_padded; chunk += 64)
@@ -561,7 +609,7 @@ namespace cello
                                                                 start,
                                                                 chunk,
                                                                 n_padded,
-                                                                upper);
+                                                                reach_facets);
                    candidates != 0;
                    candidates &= candidates - 1)
                 {
@@ -633,11 +681,15 @@ namespace cello
       std::vector<RangeWork>          work;   ///< per thread range
       std::vector<char>               pinned, needed;
       std::vector<Vec3>               centre;
-      std::vector<double>             radius;
+      std::vector<double>             radius, slack;
       FacetSpheres                    spheres;
-      std::vector<unsigned int>       facet_start; ///< per cell, in spheres
-      std::vector<unsigned int>       block_first; ///< blocks of four
-      std::vector<FacetAdjacency>     adjacency;   ///< per shape
+      /// Where the nodes were when their cell's bounds were computed, and
+      /// for which cell (first node, shape) they were.
+      std::vector<Vec3>                                  reference;
+      std::vector<std::pair<unsigned int, unsigned int>> computed_for;
+      std::vector<unsigned int>   facet_start; ///< per cell, in spheres
+      std::vector<unsigned int>   block_first; ///< blocks of four
+      std::vector<FacetAdjacency> adjacency;   ///< per shape
       /// Per cell: touching pairs it is the lower cell of (last forces),
       /// the deepest penetration of its nodes and their largest step.
       std::vector<unsigned int> touching;
