@@ -1,3 +1,4 @@
+#include <cello/base/threads.h>
 #include <cello/cells/cell_pair_list.h>
 
 #include <algorithm>
@@ -13,6 +14,35 @@ namespace cello
     // and from 0.25 up its cost (~0.4 ms a step) was lost in the noise of
     // the step (doc/performance.md).
     constexpr double skin_per_margin = 0.5;
+
+    // The candidates [begin, end) whose boxes grown by @p margin overlap,
+    // into @p out; how many. Every coordinate is tested and the pair
+    // written whether kept or not: no branch on the outcome, which is
+    // unpredictable.
+    std::size_t
+    pairs_within (const CellPairList::Pair *candidates,
+                  const long                begin,
+                  const long                end,
+                  const Vec3               *lower,
+                  const Vec3               *upper,
+                  const double              margin,
+                  CellPairList::Pair       *out)
+    {
+      std::size_t n = 0;
+      for (long q = begin; q < end; ++q)
+        {
+          const auto  a = candidates[q].first, b = candidates[q].second;
+          const Vec3 &la = lower[a], &ua = upper[a], &lb = lower[b],
+                     &ub = upper[b];
+          const bool keep =
+            (la[0] <= ub[0] + margin) & (la[1] <= ub[1] + margin) &
+            (la[2] <= ub[2] + margin) & (lb[0] <= ua[0] + margin) &
+            (lb[1] <= ua[1] + margin) & (lb[2] <= ua[2] + margin);
+          out[n] = candidates[q];
+          n += keep;
+        }
+      return n;
+    }
   } // namespace
 
 
@@ -60,13 +90,34 @@ namespace cello
         compute_cell_boxes (p, box_lower, box_upper);
         build ();
       }
-    answer.clear ();
-    for (const Pair &pair : candidates)
+    // The candidates in ranges, each range's pairs into its own list, the
+    // lists joined in range order: the pairs in sorted order on any number
+    // of threads. ~5 ns a candidate on one thread (10,000 packed
+    // aggregation cells, 39,000 candidates).
+    const long   n      = long (candidates.size ());
+    const double cost   = 5.0 * n;
+    const int    ranges = n_ranges_for (cost);
+    range_answers.resize (ranges);
+    parallel_ranges (n,
+                     ranges,
+                     cost,
+                     [&] (const int r, const long begin, const long end) {
+                       std::vector<Pair> &out =
+                         ranges == 1 ? answer : range_answers[r];
+                       out.resize (std::size_t (end - begin));
+                       out.resize (pairs_within (candidates.data (),
+                                                 begin,
+                                                 end,
+                                                 box_lower.data (),
+                                                 box_upper.data (),
+                                                 margin,
+                                                 out.data ()));
+                     });
+    if (ranges > 1)
       {
-        const auto a = pair.first, b = pair.second;
-        if ((box_lower[a].array () <= box_upper[b].array () + margin).all () &&
-            (box_lower[b].array () <= box_upper[a].array () + margin).all ())
-          answer.push_back (pair);
+        answer.clear ();
+        for (const std::vector<Pair> &part : range_answers)
+          answer.insert (answer.end (), part.begin (), part.end ());
       }
     return answer;
   }

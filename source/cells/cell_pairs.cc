@@ -1,3 +1,4 @@
+#include <cello/base/threads.h>
 #include <cello/cells/cell_pairs.h>
 
 #include <algorithm>
@@ -27,17 +28,17 @@ namespace cello
     const unsigned int n = p.n_cells ();
     lower.resize (n);
     upper.resize (n);
-    for (unsigned int c = 0; c < n; ++c)
-      {
-        Vec3 lo = p.positions[p.first_node[c]], hi = lo;
-        for (unsigned int i = p.first_node[c] + 1; i < p.first_node[c + 1]; ++i)
-          {
-            lo = lo.cwiseMin (p.positions[i]);
-            hi = hi.cwiseMax (p.positions[i]);
-          }
-        lower[c] = lo;
-        upper[c] = hi;
-      }
+    // ~0.8 ns a node on one thread: in parallel from some 100,000 cells.
+    parallel_for (n, 0.8 * p.n_nodes (), [&] (const long c) {
+      Vec3 lo = p.positions[p.first_node[c]], hi = lo;
+      for (unsigned int i = p.first_node[c] + 1; i < p.first_node[c + 1]; ++i)
+        {
+          lo = lo.cwiseMin (p.positions[i]);
+          hi = hi.cwiseMax (p.positions[i]);
+        }
+      lower[c] = lo;
+      upper[c] = hi;
+    });
   }
 
 

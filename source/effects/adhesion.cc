@@ -47,13 +47,6 @@ namespace cello
 {
   namespace
   {
-    // What one thread range of a parallel loop over links works with, on a
-    // cache line of its own.
-    struct alignas (64) Scratch
-    {
-      std::vector<Vec3> centroids_a, centroids_b;
-    };
-
     struct Link
     {
       unsigned int a, b;        ///< cells, a < b
@@ -62,6 +55,14 @@ namespace cello
       unsigned int facet_a = 0, facet_b = 0; ///< the linked facets
       double       k    = 0;
       double       born = 0; ///< s
+    };
+
+    // What one thread range of a parallel loop over links works with, on a
+    // cache line of its own.
+    struct alignas (64) Scratch
+    {
+      std::vector<Vec3> centroids_a, centroids_b;
+      std::vector<Link> made; ///< new links of the range
     };
 
     // A link as a cell's record carries it to another rank: cells by id,
@@ -258,7 +259,9 @@ namespace cello
           {
             if (fate[l] < 0)
               {
-                links[kept++] = links[l];
+                if (kept != l)
+                  links[kept] = links[l];
+                ++kept;
                 continue;
               }
             Counts &c = counts[links[l].a];
@@ -266,9 +269,9 @@ namespace cello
             c.lifetimes += now - links[l].born;
           }
         links.resize (kept);
-        // New links between close cells not linked yet: the candidates in
-        // pair order, their closest facets in parallel, the links made in
-        // candidate order.
+        // New links between close cells not linked yet: the pairs in ranges
+        // in parallel, each range's new links into its own list, the lists
+        // joined in range order, so in pair order on any number of threads.
         CellPairList &list = context.pairs ? *context.pairs : own_pairs;
         if (!context.pairs)
           own_pairs.update (p);
@@ -277,47 +280,47 @@ namespace cello
         const unsigned int n_types = unsigned (p.type_names.size ());
         const double       p_bind =
           binding_time > 0 ? -std::expm1 (-context.dt / binding_time) : 1.0;
-        candidates.clear ();
-        for (const auto &[a, b] : pairs)
-          {
-            const double k = table[p.type[a] * n_types + p.type[b]];
-            if (k == 0 || is_linked (a, b))
-              continue;
-            if (p_bind < 1 &&
-                !(draw (binding_stream, p.id[a], p.id[b], context.step) <
-                  p_bind))
-              continue;
-            Link link;
-            link.a = a;
-            link.b = b;
-            link.k = k;
-            candidates.push_back (link);
-          }
-        made_here.assign (candidates.size (), 0);
-        const double cost   = 1000.0 * candidates.size ();
+        // ~5 ns a pair on one thread (10,000 packed cells, 30,000 pairs,
+        // a hundred candidates), ~1 µs a candidate.
+        const double cost   = 5.0 * pairs.size ();
         const int    ranges = n_ranges_for (cost);
         scratch.resize (ranges);
-        parallel_ranges (long (candidates.size ()),
-                         ranges,
-                         cost,
-                         [&] (const int r, const long begin, const long end) {
-                           for (long q = begin; q < end; ++q)
-                             {
-                               Link &link   = candidates[q];
-                               made_here[q] = closest_facets (p,
-                                                              link.a,
-                                                              link.b,
-                                                              link_distance,
-                                                              link,
-                                                              scratch[r]);
-                             }
-                         });
-        for (std::size_t q = 0; q < candidates.size (); ++q)
-          if (made_here[q])
+        parallel_ranges (
+          long (pairs.size ()),
+          ranges,
+          cost,
+          [&] (const int r, const long begin, const long end) {
+            Scratch &s = scratch[r];
+            s.made.clear ();
+            // The candidates first, in a tight loop; their closest facets
+            // after it.
+            for (long q = begin; q < end; ++q)
+              {
+                const auto [a, b] = pairs[q];
+                const double k    = table[p.type[a] * n_types + p.type[b]];
+                if (k == 0 || is_linked (a, b))
+                  continue;
+                if (p_bind < 1 &&
+                    !(draw (binding_stream, p.id[a], p.id[b], context.step) <
+                      p_bind))
+                  continue;
+                Link &link = s.made.emplace_back ();
+                link.a     = a;
+                link.b     = b;
+                link.k     = k;
+                link.born  = now;
+              }
+            std::size_t kept = 0;
+            for (Link &link : s.made)
+              if (closest_facets (p, link.a, link.b, link_distance, link, s))
+                s.made[kept++] = link;
+            s.made.resize (kept);
+          });
+        for (const Scratch &s : scratch)
+          for (const Link &link : s.made)
             {
-              candidates[q].born = now;
-              links.push_back (candidates[q]);
-              ++counts[candidates[q].a].made;
+              links.push_back (link);
+              ++counts[link.a].made;
             }
         update_aggregates (p);
       }
@@ -830,10 +833,8 @@ namespace cello
       /// Per cell, the upper cells of its links (index_partners()).
       std::vector<unsigned int> partner_start, partners, next_partner;
       std::vector<char>         fate; ///< per link this step: break_cause()
-      CellPairList              own_pairs;  ///< outside the time loop
-      std::vector<Link>         candidates; ///< for new links
-      std::vector<char>         made_here;
-      std::vector<Scratch>      scratch; ///< per thread range
+      CellPairList              own_pairs; ///< outside the time loop
+      std::vector<Scratch>      scratch;   ///< per thread range
       std::vector<unsigned int> parent, size;
       std::uint64_t             random_seed = 0;
       /// What happened to the links of which a cell is the lower one.

@@ -73,8 +73,9 @@ namespace cello
     void
     build ();
 
-    CellPairFinder    finder;
-    std::vector<Pair> candidates, answer;
+    CellPairFinder                 finder;
+    std::vector<Pair>              candidates, answer;
+    std::vector<std::vector<Pair>> range_answers; ///< within()'s, per range
     std::vector<Vec3> box_lower, box_upper, built_lower, built_upper;
     double            largest_margin = -1; ///< asked for so far
     double            built_margin   = -1; ///< covered by the candidates
