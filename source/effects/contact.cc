@@ -67,14 +67,15 @@ namespace cello
     {
       std::vector<double> x, y, z, radius;
 
+      /// Room for @p n; the spheres are written as the cells' bounds are
+      /// computed (facet_spheres_of_four_cells(), padding included).
       void
       resize (const std::size_t n)
       {
-        constexpr double far = std::numeric_limits<double>::infinity ();
-        x.assign (n, far);
-        y.assign (n, far);
-        z.assign (n, far);
-        radius.assign (n, 0.0);
+        x.resize (n);
+        y.resize (n);
+        z.resize (n);
+        radius.resize (n);
       }
     };
 
@@ -163,7 +164,8 @@ namespace cello
     // the radius that holds the facet, lane by lane (the square roots of
     // four cells in one instruction). On AVX2 machines the loader picks
     // the clone compiled for it; every cell goes through this kernel, so
-    // its spheres do not depend on its block.
+    // its spheres do not depend on its block. The padding facets after a
+    // cell's own are written too (at infinity, radius 0).
     __attribute__ ((target_clones ("arch=x86-64-v3", "default"))) void
     facet_spheres_of_four_cells (const Vec3 *const        *x,
                                  const std::vector<Facet> &facets,
@@ -194,6 +196,15 @@ namespace cello
               s.radius[start[l] + f] = r[l];
             }
         }
+      constexpr double far = std::numeric_limits<double>::infinity ();
+      for (int l = 0; l < 4; ++l)
+        for (unsigned int f = unsigned (facets.size ());
+             f < padded (facets.size ());
+             ++f)
+          {
+            s.x[start[l] + f] = s.y[start[l] + f] = s.z[start[l] + f] = far;
+            s.radius[start[l] + f]                                    = 0;
+          }
     }
 
 
@@ -313,25 +324,37 @@ namespace cello
         // can cross another cell's repulsion layer unseen: stop, saying so.
         // Squared steps against a slightly lowered square of the cell's
         // largest so far (kept per cell: what it reports wherever it goes);
-        // the norm only for a candidate.
+        // the norm only for a candidate. Each cell on its own in parallel
+        // (~1 ns a node on one thread); the first node beyond δ of the
+        // first such cell then stops the run.
         const double dt2 = context.dt * context.dt;
-        for (unsigned int cell = 0; cell < p.n_cells (); ++cell)
+        too_far.assign (p.n_cells (), 0);
+        parallel_for (p.n_cells (), 1.0 * p.n_nodes (), [&] (const long cell) {
+          double &largest  = largest_step[cell];
+          double  largest2 = largest * largest * (1 - 1e-12);
+          for (unsigned int i = p.first_node[cell]; i < p.first_node[cell + 1];
+               ++i)
+            {
+              const double step2 = p.velocities[i].squaredNorm () * dt2;
+              if (step2 < largest2)
+                continue;
+              const double step = p.velocities[i].norm () * context.dt;
+              largest           = std::max (largest, step);
+              largest2          = largest * largest * (1 - 1e-12);
+              if (step > delta)
+                too_far[cell] = 1;
+            }
+        });
+        const auto first = std::find (too_far.begin (), too_far.end (), 1);
+        if (first == too_far.end ())
+          return;
+        const unsigned int cell = unsigned (first - too_far.begin ());
+        for (unsigned int i = p.first_node[cell]; i < p.first_node[cell + 1];
+             ++i)
           {
-            double &largest  = largest_step[cell];
-            double  largest2 = largest * largest * (1 - 1e-12);
-            for (unsigned int i = p.first_node[cell];
-                 i < p.first_node[cell + 1];
-                 ++i)
-              {
-                const double step2 = p.velocities[i].squaredNorm () * dt2;
-                if (step2 < largest2)
-                  continue;
-                const double step = p.velocities[i].norm () * context.dt;
-                largest           = std::max (largest, step);
-                largest2          = largest * largest * (1 - 1e-12);
-                if (step > delta)
-                  fail_on_step (p, context, cell, i, step);
-              }
+            const double step = p.velocities[i].norm () * context.dt;
+            if (step > delta)
+              fail_on_step (p, context, cell, i, step);
           }
       }
 
@@ -680,9 +703,10 @@ namespace cello
       std::vector<CellPairList::Pair> active; ///< pairs not both pinned
       std::vector<RangeWork>          work;   ///< per thread range
       std::vector<char>               pinned, needed;
-      std::vector<Vec3>               centre;
-      std::vector<double>             radius, slack;
-      FacetSpheres                    spheres;
+      std::vector<char>   too_far; ///< per cell: a node stepped beyond δ
+      std::vector<Vec3>   centre;
+      std::vector<double> radius, slack;
+      FacetSpheres        spheres;
       /// Where the nodes were when their cell's bounds were computed, and
       /// for which cell (first node, shape) they were.
       std::vector<Vec3>                                  reference;

@@ -1,4 +1,5 @@
 // Gravity: a uniform force field m g on every node.
+#include <cello/base/threads.h>
 #include <cello/effects/interface.h>
 
 namespace cello
@@ -33,9 +34,15 @@ namespace cello
       void
       add_forces (Population &population, const StepContext &) override
       {
-        const unsigned int n = population.n_nodes ();
-        for (unsigned int i = 0; i < n; ++i)
-          population.forces[i] += population.masses[i] * g;
+        Vec3 *const         f       = population.forces.data ();
+        const double *const m       = population.masses.data ();
+        const Vec3          gravity = g;
+        parallel_over_nodes (population.n_nodes (),
+                             1.0,
+                             [=] (long begin, long end) {
+                               for (long i = begin; i < end; ++i)
+                                 f[i] += m[i] * gravity;
+                             });
       }
 
     private:

@@ -7,6 +7,7 @@
 // and the cell's id: a run is the same whatever the thread count, the
 // order in which cells are visited or the rank that builds the cell.
 #include <cello/base/replayed_stream.h>
+#include <cello/base/threads.h>
 #include <cello/effects/interface.h>
 #include <cello/effects/per_type.h>
 
@@ -67,13 +68,13 @@ namespace cello
       void
       add_forces (Population &p, const StepContext &) override
       {
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          {
-            const unsigned int n = p.first_node[c + 1] - p.first_node[c];
-            const Vec3         f = force[p.type[c]] / double (n) * direction[c];
-            for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
-              p.forces[i] += f;
-          }
+        // ~1 ns a node on one thread.
+        parallel_for (p.n_cells (), 1.0 * p.n_nodes (), [&] (const long c) {
+          const unsigned int n = p.first_node[c + 1] - p.first_node[c];
+          const Vec3         f = force[p.type[c]] / double (n) * direction[c];
+          for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
+            p.forces[i] += f;
+        });
       }
 
       void
