@@ -4,8 +4,12 @@
 // A node on the plane is held there (normal direction) for the other
 // projections of the step, so the volume constraint slides it along the
 // plane instead of pushing it back in.
+#include <cello/base/threads.h>
 #include <cello/cells/length_scale.h>
 #include <cello/effects/interface.h>
+
+#include <algorithm>
+#include <vector>
 
 namespace cello
 {
@@ -44,21 +48,35 @@ namespace cello
       double
       impose (Population &p, const StepContext &) override
       {
-        double             deepest = 0;
-        const unsigned int n       = p.n_nodes ();
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            Vec3 &x = p.positions[i];
-            if (x[2] <= height)
+        // Over ranges of nodes in parallel where that pays (~1 ns a node on
+        // one thread), each range's deepest violation apart: their maximum
+        // does not depend on the ranges.
+        const long n = p.n_nodes ();
+        deepest_of_chunk.assign (std::size_t ((n + nodes_per_chunk - 1) /
+                                              nodes_per_chunk),
+                                 0.0);
+        Vec3 *const                x     = p.positions.data ();
+        Vec3 *const                held  = p.held_direction.data ();
+        const unsigned char *const owned = p.node_owned.data ();
+        double *const              depth = deepest_of_chunk.data ();
+        const double               h     = height;
+        parallel_over_nodes (n, 1.0, [=] (const long begin, const long end) {
+          double deepest = 0;
+          for (long i = begin; i < end; ++i)
+            if (x[i][2] <= h)
               {
                 // A ghost's violation is its owner's to report.
-                if (p.node_owned[i])
-                  deepest = std::max (deepest, height - x[2]);
-                x[2] = height;
+                if (owned[i])
+                  deepest = std::max (deepest, h - x[i][2]);
+                x[i][2] = h;
                 // Held on the plane for the rest of this step's passes.
-                p.held_direction[i] = Vec3::UnitZ ();
+                held[i] = Vec3::UnitZ ();
               }
-          }
+          depth[begin / nodes_per_chunk] = deepest;
+        });
+        double deepest = 0;
+        for (const double d : deepest_of_chunk)
+          deepest = std::max (deepest, d);
         return deepest / length;
       }
 
@@ -80,8 +98,9 @@ namespace cello
       }
 
     private:
-      const double height;
-      double       length = 1;
+      const double        height;
+      double              length = 1;
+      std::vector<double> deepest_of_chunk; ///< impose()'s, per node range
     };
   } // namespace
 

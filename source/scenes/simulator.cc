@@ -357,9 +357,11 @@ namespace cello
   void
   Simulator::impose_constraints (const StepContext &context)
   {
-    Population &p = scene.population;
-    for (auto &held : p.held_direction)
-      held.setZero ();
+    Population &p    = scene.population;
+    Vec3 *const held = p.held_direction.data ();
+    parallel_over_nodes (p.n_nodes (), 0.5, [=] (long begin, long end) {
+      std::fill (held + begin, held + end, Vec3::Zero ());
+    });
     double        residual  = 0;
     unsigned int  iteration = 0;
     const Effect *worst     = nullptr;
