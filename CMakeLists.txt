@@ -60,14 +60,15 @@ if(CELLO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-execute_process(
-  COMMAND git rev-parse --short HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE CELLO_GIT_REVISION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CELLO_GIT_REVISION)
-  set(CELLO_GIT_REVISION "unknown")
-endif()
+# The commit a binary is built from, taken at every build (the header is
+# rewritten only when it changes): summary.json and the checkpoints name it.
+set(CELLO_REVISION_HEADER ${CMAKE_BINARY_DIR}/generated/cello_git_revision.h)
+add_custom_target(cello_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${CELLO_REVISION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/scripts/write_git_revision.cmake
+  BYPRODUCTS ${CELLO_REVISION_HEADER}
+  VERBATIM)
 
 # --- libcello_core: the cell module, no deal.II --------------------------
 add_library(cello_core SHARED
@@ -132,8 +133,9 @@ find_package(OpenMP REQUIRED)
 target_link_libraries(cello_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                                  PRIVATE CGAL::CGAL ZLIB::ZLIB)
 set_source_files_properties(source/base/version.cc PROPERTIES
-  COMPILE_DEFINITIONS
-  "CELLO_VERSION=\"${PROJECT_VERSION}\";CELLO_GIT_REVISION=\"${CELLO_GIT_REVISION}\"")
+  COMPILE_DEFINITIONS "CELLO_VERSION=\"${PROJECT_VERSION}\""
+  INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(cello_core cello_git_revision)
 
 # --- libcello: parameters through deal.II, scenes, the field -------------
 # The diffusion field, one file per responsibility (source/field/diffusion.h).

@@ -3,9 +3,8 @@
 #ifndef CELLO_VERSION
 #  define CELLO_VERSION "unknown"
 #endif
-#ifndef CELLO_GIT_REVISION
-#  define CELLO_GIT_REVISION "unknown"
-#endif
+// CELLO_GIT_REVISION: written at every build (scripts/write_git_revision.cmake).
+#include "cello_git_revision.h"
 
 namespace cello
 {
