@@ -280,9 +280,13 @@ namespace cello
         const unsigned int n_types = unsigned (p.type_names.size ());
         const double       p_bind =
           binding_time > 0 ? -std::expm1 (-context.dt / binding_time) : 1.0;
-        // ~5 ns a pair on one thread (10,000 packed cells, 30,000 pairs,
-        // a hundred candidates), ~1 µs a candidate.
-        const double cost   = 5.0 * pairs.size ();
+        // ~5 ns a pair on one thread (10,000 packed cells, 30,000 pairs)
+        // and ~1 µs a candidate, of which there are at most p_bind × the
+        // pairs not linked yet (all of them at the start with links made
+        // at once): an upper bound, which the loop's record then corrects.
+        const double unlinked =
+          std::max (0.0, double (pairs.size ()) - double (links.size ()));
+        const double cost   = 5.0 * pairs.size () + 1000.0 * p_bind * unlinked;
         const int    ranges = n_ranges_for (cost);
         scratch.resize (ranges);
         parallel_ranges (
