@@ -3,7 +3,8 @@
 #ifndef CELLO_VERSION
 #  define CELLO_VERSION "unknown"
 #endif
-// CELLO_GIT_REVISION: written at every build (scripts/write_git_revision.cmake).
+// CELLO_GIT_REVISION: written at every build
+// (scripts/write_git_revision.cmake).
 #include "cello_git_revision.h"
 
 namespace cello
