@@ -587,7 +587,7 @@ namespace cello
         const auto        &facets   = p.facets_of (b);
         const unsigned int base     = p.first_node[b];
         const unsigned int start    = facet_start[b];
-        const unsigned int n        = unsigned (facets.size ());
+        const unsigned int n_facets = unsigned (facets.size ());
         const unsigned int n_padded = facet_start[b + 1] - start;
         w.centre_d2.resize (n_padded);
         double *const centre_d2 = w.centre_d2.data ();
@@ -609,7 +609,12 @@ namespace cello
             // closer than the facet with the nearest centroid (their
             // sphere's distance exceeds that facet's distance) are skipped.
             const unsigned int nearest_centre =
-              nearest_facet_centre (x, spheres, start, n, n_padded, centre_d2);
+              nearest_facet_centre (x,
+                                    spheres,
+                                    start,
+                                    n_facets,
+                                    n_padded,
+                                    centre_d2);
             const auto        &u = facets[nearest_centre];
             const ClosestPoint first =
               closest_point_on_triangle (x,
