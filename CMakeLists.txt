@@ -144,6 +144,7 @@ set(CELLO_DIFFUSION_SOURCES
   source/field/diffusion_time_schemes.cc
   source/field/diffusion_assembly.cc
   source/field/diffusion_point_evaluation.cc
+  source/field/diffusion_partition.cc
   source/field/diffusion_secretion.cc
   source/field/diffusion_state.cc
   source/field/diffusion_output.cc

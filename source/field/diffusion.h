@@ -25,7 +25,8 @@
 //
 // The class is split by responsibility over diffusion*.cc (this header is
 // theirs alone): parameters and set-up (diffusion.cc), the time schemes,
-// assembly and solves, point evaluation, secretion, state (save/load),
+// assembly and solves, point evaluation, the partition the distributed
+// cells may follow, secretion, state (save/load),
 // output and report, and the exact references.
 #ifndef CELLO_FIELD_DIFFUSION_H
 #define CELLO_FIELD_DIFFUSION_H
@@ -113,6 +114,15 @@ namespace cello
       set_smoothed_secretion (const std::vector<Vec3>   &points,
                               const std::vector<double> &rates);
 
+      // A source goes to the ranks whose part's box holds it (δ sources),
+      // or to all (smoothed ones, whose discs cross parts).
+      void
+      set_secretion_of_own_points (
+        const std::vector<Vec3>                                  &points,
+        const std::vector<double>                                &rates,
+        const std::vector<std::pair<unsigned int, unsigned int>> &keys)
+        override;
+
       // Every rank evaluates the points in its part of the mesh and all
       // ranks receive every value (share_evaluations()).
       bool
@@ -143,6 +153,22 @@ namespace cello
         const std::vector<Vec3> &points,
         std::vector<double>     &values,
         std::vector<Vec3>       &gradients) override;
+
+      // The cells' owners by the mesh's partition (diffusion_partition.cc).
+      bool
+      partitioned () const override
+      {
+        return Utilities::MPI::n_mpi_processes (communicator) > 1;
+      }
+
+      std::vector<int>
+      owning_ranks (const std::vector<Vec3> &points) override;
+
+      unsigned long
+      points_sent () const override
+      {
+        return points_sent_so_far;
+      }
 
       /// Value, gradient x and y, and 1 into e[0..3] if this rank owns
       /// the cell that holds @p p (else e is left as it is).
@@ -345,6 +371,7 @@ namespace cello
       std::vector<double> send_points, received_points, send_results,
         received_results;
       std::vector<std::pair<int, std::size_t>> sent_to;
+      unsigned long                            points_sent_so_far = 0;
       std::vector<types::global_dof_index>     dofs;
       // The direct lookup on the uniform square (see build_lookup()).
       std::vector<char>                    lookup_owned;

@@ -179,6 +179,7 @@ namespace cello
       std::stable_sort (to.begin (), to.end (), [] (auto &a, auto &b) {
         return a.first < b.first;
       });
+      points_sent_so_far += to.size ();
       send_counts.assign (ranks, 0);
       send_offsets.assign (ranks, 0);
       send_points.clear ();

@@ -2,6 +2,9 @@
 // smoothed over a disc (class in diffusion.h).
 #include "diffusion.h"
 
+#include <algorithm>
+#include <map>
+
 namespace cello
 {
   namespace diffusion_field
@@ -45,6 +48,58 @@ namespace cello
         }
       secretion.compress (VectorOperation::add);
       secretion_rate = Utilities::MPI::sum (released, communicator);
+    }
+
+
+    // Each rank's own sources (distributed cells): a δ source is sent
+    // only to the ranks whose part's box holds it (set_secretion() then
+    // releases it on the one that owns its cell, as locate() decides), a
+    // smoothed one to every rank, since its disc may cross parts and its
+    // weight is summed over all of them. Each rank puts what it received
+    // in the order of the keys, the order one rank lists the sources in,
+    // so that it adds them up as it would with every rank's sources.
+    void
+    Diffusion::set_secretion_of_own_points (
+      const std::vector<Vec3>                                  &points,
+      const std::vector<double>                                &rates,
+      const std::vector<std::pair<unsigned int, unsigned int>> &keys)
+    {
+      const unsigned int ranks = Utilities::MPI::n_mpi_processes (communicator);
+      std::map<unsigned int, std::vector<double>> out;
+      for (std::size_t i = 0; i < points.size (); ++i)
+        {
+          const Point<dim> p (points[i][0] - chemo.centre[0],
+                              points[i][1] - chemo.centre[1]);
+          for (unsigned int r = 0; r < ranks; ++r)
+            if (secretion_smoothing > 0 || rank_boxes[r].point_inside (p))
+              out[r].insert (out[r].end (),
+                             {double (keys[i].first),
+                              double (keys[i].second),
+                              points[i][0],
+                              points[i][1],
+                              points[i][2],
+                              rates[i]});
+        }
+      const std::map<unsigned int, std::vector<double>> in =
+        Utilities::MPI::some_to_some (communicator, out);
+      std::vector<const double *> received;
+      for (const auto &[rank, records] : in)
+        for (std::size_t k = 0; k < records.size (); k += 6)
+          received.push_back (&records[k]);
+      std::sort (received.begin (),
+                 received.end (),
+                 [] (const double *a, const double *b) {
+                   return std::make_pair (a[0], a[1]) <
+                          std::make_pair (b[0], b[1]);
+                 });
+      std::vector<Vec3>   mine_points;
+      std::vector<double> mine_rates;
+      for (const double *r : received)
+        {
+          mine_points.emplace_back (r[2], r[3], r[4]);
+          mine_rates.push_back (r[5]);
+        }
+      set_secretion (mine_points, mine_rates);
     }
 
 

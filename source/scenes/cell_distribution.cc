@@ -276,6 +276,8 @@ namespace cello
       t.ghosts_per_rank = sums[0] / double (distributing_rebuilds) / size;
     if (refreshes > 0)
       t.refresh_bytes = sums[1] / double (refreshes);
+    if (distributing_rebuilds > 0)
+      t.largest_part = largest_parts / double (distributing_rebuilds);
     return t;
   }
 
@@ -429,8 +431,30 @@ namespace cello
                  return all.id (x) < all.id (y);
                });
     std::vector<int> owner (n_all, 0);
-    if (!to_rank_zero)
+    if (!to_rank_zero && partition)
+      {
+        std::vector<Vec3> centres (n_all);
+        for (std::size_t k = 0; k < n_all; ++k)
+          centres[k] = Vec3 (all.centre (k, 0), all.centre (k, 1), 0);
+        owner = partition (centres);
+        if (owner.size () != n_all ||
+            std::any_of (owner.begin (), owner.end (), [&] (const int q) {
+              return q < 0 || q >= size;
+            }))
+          throw std::logic_error ("the partition the cells follow gave no "
+                                  "rank or another number of ranks");
+      }
+    else if (!to_rank_zero)
       bisect (all, order, 0, n_all, 0, size, owner);
+    if (!to_rank_zero && n_all > 0)
+      {
+        std::vector<std::size_t> part (size, 0);
+        for (const int q : owner)
+          ++part[q];
+        largest_parts +=
+          double (*std::max_element (part.begin (), part.end ())) * size /
+          double (n_all);
+      }
     unsigned int n_ids = 0;
     for (std::size_t k = 0; k < n_all; ++k)
       n_ids = std::max (n_ids, all.id (k) + 1);

@@ -310,6 +310,21 @@ namespace cello
                       "µm",
                       "Inner and outer radius of the sampled annulus.");
 
+      SectionSpec &parallel = schema.enter ("Parallel");
+      parallel.declare (
+        "Cell ownership",
+        "balanced",
+        Pattern::selection ({"balanced", "field partition"}),
+        "",
+        "Which MPI rank owns each cell when the cells are distributed over "
+        "ranks (mpirun -np P, P > 1): balanced, a recursive coordinate "
+        "bisection of the cells' centroids into parts of equal cell count; "
+        "field partition, the rank that owns the diffusion field's mesh "
+        "cell under the centroid (its p4est partition), so that a cell's "
+        "field samples are mostly taken on its own rank, with parts as "
+        "uneven as the cells are over the mesh. Without a field split over "
+        "the ranks, balanced. The results are the same either way.");
+
       declare_sorting_parameters (schema.enter ("Sorting"));
       declare_population_parameters (schema.enter ("Cells"));
       declare_fit_parameters (schema.enter ("Fit"));
@@ -550,6 +565,8 @@ namespace cello
         values.fail ("Coupling/Cell steps per field step",
                      "must be even with Splitting = Strang (half the cell "
                      "steps on each side of the field step)");
+      s.cells_follow_field =
+        values.get ("Parallel/Cell ownership") == "field partition";
       s.constraint_tolerance  = values.get_double ("Constraints/Tolerance");
       s.constraint_iterations = static_cast<unsigned int> (
         values.get_integer ("Constraints/Maximum iterations"));

@@ -122,6 +122,10 @@ namespace cello
     , guard (scene.population)
     , sorting (scene.values.section ("Sorting"))
   {
+    if (scene.settings.cells_follow_field && scene.field->partitioned ())
+      distribution.follow ([this] (const std::vector<Vec3> &centres) {
+        return this->scene.field->owning_ranks (centres);
+      });
     restart     = options.restart;
     total_cells = scene.population.n_cells ();
     total_nodes = scene.population.n_nodes ();
@@ -782,6 +786,24 @@ namespace cello
                                 scene.settings.secretion_rate / double (n));
         ids.insert (ids.end (), n, double (p.id[c]));
       }
+    if (distributed () && scene.field->evaluates_own_points ())
+      {
+        // Each rank's own sources, sent by the field where they are
+        // released, keyed by cell id and place, the order one rank lists
+        // them in.
+        std::vector<std::pair<unsigned int, unsigned int>> keys (ids.size ());
+        for (std::size_t k = 0, place = 0; k < ids.size (); ++k, ++place)
+          {
+            if (k > 0 && ids[k] != ids[k - 1])
+              place = 0;
+            keys[k] = {unsigned (ids[k]), unsigned (place)};
+          }
+        ScopedTimer timer (timings, field_part);
+        scene.field->set_secretion_of_own_points (secretion_points,
+                                                  secretion_rates,
+                                                  keys);
+        return;
+      }
     if (distributed ())
       {
         // Every rank's sources, in the order one rank lists them (by cell
@@ -828,6 +850,7 @@ namespace cello
         scene.field->evaluates_own_points ())
       {
         ScopedTimer timer (timings, field_part);
+        ++field_samplings;
         scene.field->values_and_gradients_of_own_points (
           scene.population.positions,
           field_sample.values,
@@ -1352,6 +1375,11 @@ namespace cello
           scene.cells_in_blocks ? "in blocks" : "whole on every rank";
         if (scene.cells_in_blocks)
           cells_over_ranks["cells built per rank"] = built_per_rank;
+        cells_over_ranks["ownership"] =
+          !scene.settings.cells_follow_field ? "balanced"
+          : scene.field->partitioned ()
+            ? "field partition"
+            : "balanced (the field is not split over the ranks)";
         cells_over_ranks["rebuilds"] = distribution.n_rebuilds ();
         cells_over_ranks["cells migrated as they moved"] =
           distribution.migrations ();
@@ -1361,6 +1389,17 @@ namespace cello
         cells_over_ranks["ghost cells per rank"] = traffic.ghosts_per_rank;
         cells_over_ranks["ghost refresh bytes per step"] =
           traffic.refresh_bytes;
+        cells_over_ranks["largest part over the mean part"] =
+          traffic.largest_part;
+        unsigned long sent = scene.field->points_sent ();
+        MPI_Allreduce (MPI_IN_PLACE,
+                       &sent,
+                       1,
+                       MPI_UNSIGNED_LONG,
+                       MPI_SUM,
+                       MPI_COMM_WORLD);
+        cells_over_ranks["field points sent to other ranks per sample"] =
+          field_samplings > 0 ? double (sent) / double (field_samplings) : 0.0;
       }
     summary["cells over ranks"]        = cells_over_ranks;
     nlohmann::ordered_json observables = nlohmann::ordered_json::object ();

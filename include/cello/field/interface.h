@@ -87,6 +87,22 @@ namespace cello
     {}
 
     /**
+     * set_secretion() when each MPI rank passes only its own cells'
+     * sources (collective; cells distributed over the ranks), each with a
+     * key that orders it as one rank lists them (cell id, then its place
+     * in the cell): the same release as set_secretion() of every rank's
+     * sources in the order of their keys. Only if evaluates_own_points().
+     */
+    virtual void
+    set_secretion_of_own_points (
+      const std::vector<Vec3> &,
+      const std::vector<double> &,
+      const std::vector<std::pair<unsigned int, unsigned int>> &)
+    {
+      throw std::logic_error ("this field cannot take per-rank sources");
+    }
+
+    /**
      * Concentration and gradient at each of @p points (resized to match).
      * Batched: implementations cache point locations between calls.
      */
@@ -128,6 +144,39 @@ namespace cello
                                         std::vector<Vec3> &)
     {
       throw std::logic_error ("this field cannot evaluate per-rank points");
+    }
+
+    /**
+     * Whether the field is split over the MPI ranks (a mesh partitioned
+     * over more than one rank), so that distributed cells can follow its
+     * partition (Parallel/Cell ownership = field partition).
+     */
+    virtual bool
+    partitioned () const
+    {
+      return false;
+    }
+
+    /**
+     * For a partitioned field (collective; every rank passes the same
+     * @p points): the rank that owns the part of the field under each
+     * point, the same on every rank. That is the owner of the mesh cell
+     * that holds the point (the cell values_and_gradients() evaluates it
+     * in) or, for a point outside the mesh, the rank whose part's box is
+     * nearest (the lowest such rank on a tie).
+     */
+    virtual std::vector<int>
+    owning_ranks (const std::vector<Vec3> &)
+    {
+      throw std::logic_error ("this field is not split over ranks");
+    }
+
+    /// Points this rank has sent to other ranks to be evaluated there
+    /// (values_and_gradients_of_own_points()), so far.
+    virtual unsigned long
+    points_sent () const
+    {
+      return 0;
     }
 
     /**

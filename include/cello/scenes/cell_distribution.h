@@ -6,7 +6,8 @@
 // every step's constraints (refresh_ghosts()).
 //
 // The parts are a recursive coordinate bisection of the centroids in the
-// substrate plane, balanced by cell count, made again at every rebuild.
+// substrate plane, balanced by cell count, or the partition of a field
+// split over the ranks (follow()), made again at every rebuild.
 // A rebuild moves each cell's record (nodes, field sample, what every
 // effect keeps of it: Effect::pack_cell()) from its owner to its new owner
 // and to the ranks that need it as a ghost. It happens when some cell's
@@ -28,6 +29,7 @@
 #include <cello/effects/interface.h>
 #include <cello/output/tally.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -109,6 +111,22 @@ namespace cello
       return reason;
     }
 
+    /**
+     * The owners by @p partition instead of the bisection, from the next
+     * rebuild on: called collectively with every cell's centroid (z = 0),
+     * the same on every rank, it returns each one's rank, the same on
+     * every rank (Field::owning_ranks()). The ghost layer follows any
+     * partition, so the results do not change, only the balance and what
+     * goes between the ranks.
+     */
+    using Partition =
+      std::function<std::vector<int> (const std::vector<Vec3> &)>;
+    void
+    follow (Partition partition)
+    {
+      this->partition = std::move (partition);
+    }
+
     /// At the start of a step (collective): rebuilds if a cell has moved
     /// beyond what the ghost layer allows or the cells were gathered;
     /// returns whether it did.
@@ -149,13 +167,15 @@ namespace cello
       return refresh_bytes;
     }
 
-    /// The communication the distribution cost (collective): ghosts per
-    /// rank, as the rebuilds that distributed the cells left them (mean
-    /// over those rebuilds and the ranks), and the bytes of one ghost
-    /// refresh over all ranks (mean over the refreshes).
+    /// The communication the distribution cost and the balance
+    /// (collective): ghosts per rank, as the rebuilds that distributed the
+    /// cells left them (mean over those rebuilds and the ranks), the bytes
+    /// of one ghost refresh over all ranks (mean over the refreshes), and
+    /// the largest part's cells over the mean part's (mean over the
+    /// rebuilds).
     struct Traffic
     {
-      double ghosts_per_rank = 0, refresh_bytes = 0;
+      double ghosts_per_rank = 0, refresh_bytes = 0, largest_part = 0;
     };
     Traffic
     traffic () const;
@@ -189,7 +209,9 @@ namespace cello
     unsigned long                          rebuilds = 0;
     unsigned long distributing_rebuilds = 0, refreshes = 0;
     double        ghosts_after_rebuilds = 0; ///< summed over rebuilds
-    unsigned long migrated              = 0; ///< sent
+    double        largest_parts         = 0; ///< summed over rebuilds
+    Partition     partition;                 ///< empty: the bisection
+    unsigned long migrated = 0;              ///< sent
                                              ///< by this rank
     double refresh_bytes = 0;
   };

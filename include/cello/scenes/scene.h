@@ -58,11 +58,14 @@ namespace cello
     bool                     two_way                   = false;
     double                   secretion_rate            = 0; ///< per cell
     double                   footprint_height          = 0;
-    double                   constraint_tolerance      = 0;
-    unsigned int             constraint_iterations     = 0;
-    std::string              output_directory;
-    bool                     write_vtk    = true;
-    VtkEncoding              vtk_encoding = VtkEncoding::compressed;
+    /// Parallel/Cell ownership: distributed cells follow the field's
+    /// partition (when it is split over the ranks), else the bisection.
+    bool         cells_follow_field    = false;
+    double       constraint_tolerance  = 0;
+    unsigned int constraint_iterations = 0;
+    std::string  output_directory;
+    bool         write_vtk    = true;
+    VtkEncoding  vtk_encoding = VtkEncoding::compressed;
     /// Output/Format: the cells' frames as .vtp, and/or in cells.h5.
     bool cells_vtk = true, cells_hdf5 = false;
     /// Steps between checkpoints (0: none by simulated time), minutes of

@@ -254,11 +254,14 @@ namespace cello
     /// Which cells this rank holds (scenes/cell_distribution.h).
     CellDistribution distribution;
     std::size_t      exchange_part = 0, sample_offset = 0;
-    StatisticsTable  statistics;
-    PvdSeries        cells_series;
-    Hdf5Trajectory   trajectory; ///< Output/Format = hdf5, both
-    PvdSeries        field_series;
-    unsigned int     n_outputs = 0;
+    /// Samplings of the field at each rank's own points (distributed
+    /// cells), for the points sent per sampling in summary.json.
+    unsigned long   field_samplings = 0;
+    StatisticsTable statistics;
+    PvdSeries       cells_series;
+    Hdf5Trajectory  trajectory; ///< Output/Format = hdf5, both
+    PvdSeries       field_series;
+    unsigned int    n_outputs = 0;
     /// Passes over the constraints, and steps that had constraints.
     unsigned long constraint_passes = 0, constrained_steps = 0;
     /// Quasi-static: relaxation iterations over all load steps, and the
