@@ -117,6 +117,12 @@ cello_scene_property_test(threads_bit_identical threads_bit_identical.py
 # Every cell in contact with its neighbours (tests/data/packed_lattice.prm).
 cello_scene_property_test(threads_bit_identical_packed threads_bit_identical.py
   ../tests/data/packed_lattice.prm --end-time 20)
+# 4,000 packed cells: enough contacts (about 19,000 pushes a step) for
+# contact's pushes to be added in parallel, by node shares.
+cello_scene_property_test(threads_bit_identical_packed_4000
+  threads_bit_identical.py ../tests/data/packed_lattice.prm --end-time 2
+  --set "Cells/Number of cells=4000" --set "Cells/Scatter radii=20, 700"
+  --set "Scene/Output interval=1")
 
 # --- quick work-precision studies (prms/studies/, postprocess/study.py):
 # the error falls as the cost rises, the observed orders are the expected

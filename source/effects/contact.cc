@@ -301,19 +301,56 @@ namespace cello
                              }
                          });
         touching.assign (p.n_cells (), 0);
+        std::size_t n_pushes = 0;
         for (const RangeWork &w : work)
           {
             for (const unsigned int a : w.touching)
               ++touching[a];
             for (const auto &[c, depth] : w.deepest)
               penetration[c] = std::max (penetration[c], depth);
-            for (const Push &push : w.pushes)
-              {
-                p.forces[push.node] += push.force;
-                for (int v = 0; v < 3; ++v)
-                  p.forces[push.facet[v]] -= push.weights[v] * push.force;
-              }
+            n_pushes += w.pushes.size ();
           }
+        add_pushes (p, n_pushes);
+      }
+
+      // The pushes into the forces, range by range and in each range in
+      // order: on one thread in one pass, or on each thread over all of
+      // them, adding only to the nodes of its own share of the node array
+      // (by index). Either way each node receives its pushes in the same
+      // order, so the forces are the same bits on any number of threads.
+      void
+      add_pushes (Population &p, const std::size_t n_pushes) const
+      {
+        Vec3 *const f = p.forces.data ();
+        const long  n = p.n_nodes ();
+        // ~7 ns a push on one thread (10,000 packed aggregation cells).
+        serial_or_parts (
+          7.0 * double (n_pushes),
+          [&] {
+            for (const RangeWork &w : work)
+              for (const Push &push : w.pushes)
+                {
+                  f[push.node] += push.force;
+                  for (int v = 0; v < 3; ++v)
+                    f[push.facet[v]] -= push.weights[v] * push.force;
+                }
+          },
+          [&] (const int part, const int parts) {
+            const unsigned int lo = unsigned (n * part / parts),
+                               hi = unsigned (n * (part + 1) / parts);
+            const auto mine       = [lo, hi] (const unsigned int i) {
+              return i - lo < hi - lo;
+            };
+            for (const RangeWork &w : work)
+              for (const Push &push : w.pushes)
+                {
+                  if (mine (push.node))
+                    f[push.node] += push.force;
+                  for (int v = 0; v < 3; ++v)
+                    if (mine (push.facet[v]))
+                      f[push.facet[v]] -= push.weights[v] * push.force;
+                }
+          });
       }
 
       void

@@ -8,7 +8,9 @@ adhesion's new and re-anchored links) write into per-range buffers read in
 pair order, and the reductions (largest volume error, penetration) do not
 depend on the order. With --set the scene is changed (a packed lattice,
 where every cell is in contact: the contact forces of many pairs meet at
-the same nodes).
+the same nodes). Two threads run twice: as the loops' records choose, and
+with every loop worth a parallel region forced into one
+(CELLO_PARALLEL_LOOPS=always).
 
 usage: threads_bit_identical.py --cello EXE --prm SCENE --output DIR
            [--end-time S] [--set ENTRY=VALUE ...]
@@ -27,20 +29,31 @@ parser.add_argument("--end-time", default="300")
 parser.add_argument("--set", action="append", default=[])
 args = parser.parse_args()
 changes = [a for entry in args.set for a in ("--set", entry)]
+# Two threads as each loop's record chooses, and with every loop above
+# the worth of a parallel region forced into it (CELLO_PARALLEL_LOOPS),
+# so that the parallel paths run whatever the machine's timings say.
 runs = {}
-for threads in [1, 2]:
-    out = os.path.join(args.output, f"threads-{threads}")
+for label, threads, always in [("1 thread", 1, False), ("2 threads", 2, False),
+                               ("2 threads, every loop in parallel", 2, True)]:
+    out = os.path.join(args.output, f"threads-{threads}" + ("-always" if always else ""))
+    env = dict(os.environ)
+    env.pop("CELLO_PARALLEL_LOOPS", None)
+    if always:
+        env["CELLO_PARALLEL_LOOPS"] = "always"
     subprocess.run([args.cello, args.prm, "--quiet", "--threads", str(threads),
                     "--output", out, "--set", f"Scene/End time={args.end_time}",
-                    "--set", "Output/Postprocess="] + changes, check=True)
-    runs[threads] = out
+                    "--set", "Output/Postprocess="] + changes, check=True, env=env)
+    runs[label] = out
 problems = []
+one = runs["1 thread"]
 files = ["statistics.csv"] + sorted(os.path.join("vtk", f) for f in
-                                    os.listdir(os.path.join(runs[1], "vtk")) if f.endswith(".vtp"))
-for name in files:
-    if not filecmp.cmp(os.path.join(runs[1], name), os.path.join(runs[2], name), shallow=False):
-        problems.append(f"{name} differs between 1 and 2 threads")
-last = open(os.path.join(runs[1], "statistics.csv")).read().splitlines()
+                                    os.listdir(os.path.join(one, "vtk")) if f.endswith(".vtp"))
+for label, out in runs.items():
+    for name in files:
+        if out != one and not filecmp.cmp(os.path.join(one, name), os.path.join(out, name),
+                                          shallow=False):
+            problems.append(f"{name} differs between 1 thread and {label}")
+last = open(os.path.join(one, "statistics.csv")).read().splitlines()
 header, final = last[0].split(","), last[-1].split(",")
 for column in ("contact_pairs", "links"):
     if column in header:

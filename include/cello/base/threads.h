@@ -273,6 +273,29 @@ namespace cello
         body (r, n * r / ranges, n * (r + 1) / ranges);
     });
   }
+
+  /**
+   * serial() on the calling thread, or part(t, T) on each of the T threads
+   * (t = 0, ..., T − 1) at once, as the loop's record says (@p work_ns:
+   * serial()'s cost on one thread). For a pass in which every thread reads
+   * all the input and writes only its own part of the output: run one
+   * after the other, the parts would read the input T times, which the
+   * serial pass reads once.
+   */
+  template <typename Serial, typename Part>
+  void
+  serial_or_parts (const double work_ns, const Serial &serial, const Part &part)
+  {
+    threads_detail::timed<Part> (work_ns, [&] (const bool parallel) {
+      if (!parallel)
+        {
+          serial ();
+          return;
+        }
+#pragma omp parallel
+      part (omp_get_thread_num (), omp_get_num_threads ());
+    });
+  }
 } // namespace cello
 
 #endif
