@@ -247,6 +247,7 @@ namespace cello
         distribution.refresh_ghosts ();
       }
     update_pairs ();
+    pairs_match_positions = true;
     for (std::size_t e = 0; e < scene.effects.size (); ++e)
       {
         ScopedTimer timer (timings, after_parts[e]);
@@ -273,6 +274,7 @@ namespace cello
   {
     const Population &p = scene.population;
     pair_list.invalidate ();
+    pairs_match_positions = false;
     unconstrained_positions.resize (p.n_nodes ());
     migrating_cells.clear ();
     for (unsigned int c = 0; c < p.n_cells (); ++c)
@@ -349,7 +351,12 @@ namespace cello
         std::fill (F + begin, F + end, Vec3::Zero ());
       });
     }
-    update_pairs ();
+    // The pair list was brought up to the positions at the end of the
+    // last step, and nothing has moved them since: its boxes are the ones
+    // update_pairs() would compute again.
+    if (!pairs_match_positions)
+      update_pairs ();
+    pairs_match_positions = false;
     for (std::size_t e = 0; e < scene.effects.size (); ++e)
       {
         ScopedTimer timer (timings, force_parts[e]);

@@ -256,7 +256,11 @@ namespace cello
     std::size_t      exchange_part = 0, sample_offset = 0;
     /// Samplings of the field at each rank's own points (distributed
     /// cells), for the points sent per sampling in summary.json.
-    unsigned long   field_samplings = 0;
+    unsigned long field_samplings = 0;
+    /// True from the pair list's update at the end of a step until the
+    /// next compute_forces() (or a change of the cells): the positions
+    /// have not moved since, so the next step's forces need not update it.
+    bool            pairs_match_positions = false;
     StatisticsTable statistics;
     PvdSeries       cells_series;
     Hdf5Trajectory  trajectory; ///< Output/Format = hdf5, both
