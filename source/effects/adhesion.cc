@@ -406,6 +406,13 @@ namespace cello
         return std::max (link_distance, break_length);
       }
 
+      // The break length is always the larger (checked on loading).
+      std::string
+      interaction_range_entry () const override
+      {
+        return "Adhesion/Break length";
+      }
+
       void
       begin_pack (const Population &p) override
       {

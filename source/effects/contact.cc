@@ -468,6 +468,12 @@ namespace cello
         return delta;
       }
 
+      std::string
+      interaction_range_entry () const override
+      {
+        return "Contact/Distance";
+      }
+
       // The running maxima and the touching pairs of the last step travel
       // with the cell (what it reports).
       void

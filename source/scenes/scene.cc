@@ -682,11 +682,57 @@ namespace cello
       e.cells = double (requested_cells (scene.values.section ("Cells")));
       e.nodes = e.cells * double (shape.vertices.size ());
       e.population_bytes = e.nodes * ResourceEstimate::bytes_per_node;
-      e.field_dofs       = scene.field->estimated_dofs (chemo);
-      e.field_bytes      = e.field_dofs > 0
-                             ? e.field_dofs * ResourceEstimate::bytes_per_field_dof +
+      // The cell pairs that the broad phase keeps: those whose boxes come
+      // within the largest interaction range r plus the pair list's skin
+      // (r / 2), so whose centres are within about s + 1.5 r (s: the
+      // cell's size). The cells spread over the disc of the outer Scatter
+      // radius R and do not overlap, so a cell has at most N (s + 1.5 r)²
+      // / R² such neighbours, nor more than fit around it, ((2 (s + 1.5 r)
+      // + s) / s)², nor more than N − 1. Contact pushes the nodes of a
+      // pair's cells that lie within its δ of the other (about 2 δ / s of
+      // a cell's n nodes): 2 n min(1, 2 δ / s) pushes a pair.
+      double      range = 0, delta = 0;
+      std::string range_entry;
+      for (const auto &effect : scene.effects)
+        {
+          if (effect->interaction_range () > range)
+            {
+              range       = effect->interaction_range ();
+              range_entry = effect->interaction_range_entry ();
+            }
+          if (effect->name == "contact")
+            delta = effect->interaction_range ();
+        }
+      if (range > 0 && e.cells > 1)
+        {
+          Vec3 low = shape.vertices[0], high = low;
+          for (const Vec3 &v : shape.vertices)
+            {
+              low  = low.cwiseMin (v);
+              high = high.cwiseMax (v);
+            }
+          const double size = (high - low).maxCoeff ();
+          const double outer =
+            std::max (scene.values.section ("Cells").get_reals (
+                        "Scatter radii")[1],
+                      size);
+          const double reach = size + 1.5 * range;
+          const double around =
+            ((2 * reach + size) / size) * ((2 * reach + size) / size);
+          const double neighbours = std::min (
+            {e.cells - 1, e.cells * (reach / outer) * (reach / outer), around});
+          e.cell_pairs        = 0.5 * e.cells * neighbours;
+          const double pushes = 2.0 * double (shape.vertices.size ()) *
+                                std::min (1.0, 2 * delta / size);
+          e.pairs_bytes =
+            e.cell_pairs * (ResourceEstimate::bytes_per_pair +
+                            pushes * ResourceEstimate::bytes_per_push);
+        }
+      e.field_dofs  = scene.field->estimated_dofs (chemo);
+      e.field_bytes = e.field_dofs > 0
+                        ? e.field_dofs * ResourceEstimate::bytes_per_field_dof +
                             ResourceEstimate::bytes_per_field_solver
-                             : 0;
+                        : 0;
       // n × 4n points of the annulus at the end (Output/Field samples),
       // written whatever the field (Field/Type = none too).
       const double samples = double (s.field_samples);
@@ -711,13 +757,17 @@ namespace cello
       const double limit = given > 0 ? given * 1e9 : available_memory_bytes ();
       if (limit > 0 && e.peak_bytes () > limit)
         {
-          const double largest =
-            std::max ({e.population_bytes, e.field_bytes, e.samples_bytes});
+          const double      largest = std::max ({e.population_bytes,
+                                                 e.field_bytes,
+                                                 e.samples_bytes,
+                                                 e.pairs_bytes});
           const std::string entry =
             largest < e.baseline_bytes      ? "Scene/Memory limit"
             : largest == e.population_bytes ? "Cells/Number of cells"
             : largest == e.field_bytes      ? "Field/Diffusion/Refinement"
-                                            : "Output/Field samples";
+            : largest == e.samples_bytes    ? "Output/Field samples"
+            : range_entry.empty ()          ? "Cells/Number of cells"
+                                            : range_entry;
           std::string parts =
             "the program " + describe_bytes (e.baseline_bytes);
           if (e.nodes > 0)
@@ -730,6 +780,11 @@ namespace cello
                      " B + " +
                      describe_bytes (ResourceEstimate::bytes_per_field_solver) +
                      " = " + describe_bytes (e.field_bytes);
+          if (e.pairs_bytes > 0)
+            parts += ", about " + short_number (e.cell_pairs) +
+                     " cell pairs within " + short_number (range) +
+                     " µm of each other and their contact pushes = " +
+                     describe_bytes (e.pairs_bytes);
           if (e.samples_bytes > 0)
             parts += ", " +
                      short_number (4.0 * s.field_samples * s.field_samples) +
@@ -824,7 +879,6 @@ namespace cello
     SurfaceMesh           shape = make_cell_shape (cells);
     scene.field = create (FieldRegistry::instance (), field_name.front ());
     const Chemoattractant chemo = read_chemoattractant (scene);
-    scene.estimate              = estimate_resources (scene, shape, chemo);
 
     for (const auto &name : effect_names)
       {
@@ -833,6 +887,7 @@ namespace cello
       }
     scene.integrator =
       create (IntegratorRegistry::instance (), integrator_name.front ());
+    scene.estimate = estimate_resources (scene, shape, chemo);
 
     // On several ranks whose cells will be distributed, each builds one
     // block of them (by id), not the whole population: the first step's

@@ -88,6 +88,7 @@ cello_bad_input(empty_scene
 set(DEMO ${CMAKE_SOURCE_DIR}/prms/demo.prm)
 set(FIXED ${CMAKE_SOURCE_DIR}/prms/aggregation-fixed.prm)
 set(FIELD ${CMAKE_SOURCE_DIR}/prms/field-point-source.prm)
+set(SCALE ${CMAKE_SOURCE_DIR}/prms/population-100k.prm)
 string(REPEAT "1" 100000 CELLO_LONG_NUMBER)
 string(REPEAT "n" 300 CELLO_LONG_NAME)
 # why: outputs come at the end of steps; an interval below one step used to
@@ -120,6 +121,12 @@ cello_bad_input(field_too_large_for_the_memory
 cello_bad_input(population_too_large_for_the_memory
   "entry 'Cells/Number of cells' = '10000000': the scene would need about"
   ${FIXED} --set "Cells/Number of cells=10000000")
+# why: as above, driven by the cell pairs within the interaction range:
+#   every pair of 100,000 cells and their contact pushes (found by the
+#   schema fuzzer: Contact/Distance = 4e299 took 3 GB and more)
+cello_bad_input(cell_pairs_too_many_for_the_memory
+  "entry 'Contact/Distance' = '1e300': the scene would need about"
+  ${SCALE} --set "Contact/Distance=1e300" --set "Scene/Memory limit=2")
 # why: the field samples are written at the end whatever the field (found
 #   by the schema fuzzer: 17 million samples of Field/Type = none took 3 GB)
 cello_bad_input(field_samples_too_many_for_the_memory

@@ -91,6 +91,10 @@ CORPUS = [
                                 "Field/Diffusion/Time scheme=implicit Euler"]),
     ("field-point-source.prm", ["Field/Source rate=1.6e299"]),
     ("aggregation-diffusion.prm", ["Field/Decay rate=5e299"]),
+    ("population-100k.prm", ["Chemotaxis/Sensitivity=1.59767792788182e+299",
+                             "Contact/Distance=4.0564006654813716e+299",
+                             "Field/Diffusion/Initial condition=gaussian"]),
+    ("aggregation-fixed.prm", ["Contact/Distance=1e300"]),
 ]
 
 

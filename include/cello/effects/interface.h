@@ -186,6 +186,14 @@ namespace cello
       return 0;
     }
 
+    /// The entry that sets interaction_range() ("Contact/Distance"), for
+    /// the memory estimate's refusal; empty for effects within one cell.
+    virtual std::string
+    interaction_range_entry () const
+    {
+      return "";
+    }
+
     /// Before a series of pack_cell() calls on the same population.
     virtual void
     begin_pack (const Population &)

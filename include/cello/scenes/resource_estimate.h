@@ -17,10 +17,12 @@ namespace cello
     double population_bytes = 0;
     double field_bytes      = 0;
     double samples_bytes    = 0; ///< Output/Field samples, at the end
-    double cells            = 0;
-    double nodes            = 0;
-    double field_dofs       = 0;
-    double node_steps       = 0; ///< nodes × steps (sub-steps come on top)
+    /// The cell pairs of the broad phase and their pushes (pairs_bytes).
+    double cell_pairs = 0, pairs_bytes = 0;
+    double cells      = 0;
+    double nodes      = 0;
+    double field_dofs = 0;
+    double node_steps = 0; ///< nodes × steps (sub-steps come on top)
     /// node_steps is an upper bound (quasi-static: nodes × steps ×
     /// Static/Maximum iterations), not the expected work.
     bool   node_steps_bound = false;
@@ -41,6 +43,11 @@ namespace cello
     /// finite element's tables, the solver's workspace): 10–12 MB measured
     /// on the 65² and 129² meshes.
     static constexpr double bytes_per_field_solver = 12e6;
+    /// Per cell pair of the broad phase: the candidate and its copies in
+    /// the lists of contact and adhesion (five pairs of 4-byte indices).
+    static constexpr double bytes_per_pair = 40;
+    /// Per push of contact's narrow phase (node, facet, weights, force).
+    static constexpr double bytes_per_push = 64;
     /// Per point of Output/Field samples (the point, its weight, value and
     /// gradient, and its line of field_samples.csv).
     static constexpr double bytes_per_sample = 150;
@@ -48,7 +55,8 @@ namespace cello
     double
     peak_bytes () const
     {
-      return baseline_bytes + population_bytes + field_bytes + samples_bytes;
+      return baseline_bytes + population_bytes + field_bytes + samples_bytes +
+             pairs_bytes;
     }
   };
 
