@@ -1,13 +1,21 @@
 """Writing postprocessing results the way cello writes its own: under a
-temporary name, renamed into place, so that no half file is ever left."""
+temporary name, renamed into place, so that no half file is ever left. The
+temporary name is this process's own, so that two processes writing the
+same result (two tests running one script on one output) never rename
+each other's file."""
 import json
 import os
 
 
+def _temporary(path, suffix=""):
+    return f"{path}.{os.getpid()}.tmp{suffix}"
+
+
 def write_text(path, text):
-    with open(path + ".tmp", "w") as f:
+    temporary = _temporary(path)
+    with open(temporary, "w") as f:
         f.write(text)
-    os.replace(path + ".tmp", path)
+    os.replace(temporary, path)
 
 
 def write_json(path, data):
@@ -16,5 +24,6 @@ def write_json(path, data):
 
 def save_figure(fig, path, dpi=120):
     # matplotlib picks the format from the extension: keep .png last.
-    fig.savefig(path + ".tmp.png", dpi=dpi)
-    os.replace(path + ".tmp.png", path)
+    temporary = _temporary(path, ".png")
+    fig.savefig(temporary, dpi=dpi)
+    os.replace(temporary, path)

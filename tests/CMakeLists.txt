@@ -356,8 +356,10 @@ foreach(png fig5_top_views aggregation_series)
             ${CMAKE_CURRENT_BINARY_DIR}/contract-output/aggregation-diffusion/${png}.png --
             ${PY} ${CMAKE_SOURCE_DIR}/postprocess/aggregation_figures.py
             ${CMAKE_CURRENT_BINARY_DIR}/contract-output/aggregation-diffusion)
+  # Both run the script that writes both figures into one directory.
   set_tests_properties(postprocess.aggregation_figures.${png} PROPERTIES
-    LABELS scene FIXTURES_REQUIRED aggregation_output)
+    LABELS scene FIXTURES_REQUIRED aggregation_output
+    RESOURCE_LOCK aggregation_figures)
 endforeach()
 
 # --- doc/parameters.md is what the program prints ------------------------
