@@ -778,7 +778,9 @@ namespace cello
     const Population &p = scene.population;
     secretion_points.clear ();
     secretion_rates.clear ();
-    std::vector<double> ids; // per point, its cell's, with cells distributed
+    // Per point, its cell's id and its node's place in the cell: the
+    // order one rank lists the sources in.
+    std::vector<std::pair<unsigned int, unsigned int>> keys;
     for (const unsigned int c : migrating_cells)
       {
         if (!p.owned[c])
@@ -786,64 +788,26 @@ namespace cello
         const std::size_t first = secretion_points.size ();
         for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
           if (p.positions[i][2] <= scene.settings.footprint_height)
-            secretion_points.push_back (p.positions[i]);
+            {
+              secretion_points.push_back (p.positions[i]);
+              keys.emplace_back (p.id[c], i - p.first_node[c]);
+            }
         const std::size_t n = secretion_points.size () - first;
         secretion_rates.insert (secretion_rates.end (),
                                 n,
                                 scene.settings.secretion_rate / double (n));
-        ids.insert (ids.end (), n, double (p.id[c]));
-      }
-    if (distributed () && scene.field->evaluates_own_points ())
-      {
-        // Each rank's own sources, sent by the field where they are
-        // released, keyed by cell id and place, the order one rank lists
-        // them in.
-        std::vector<std::pair<unsigned int, unsigned int>> keys (ids.size ());
-        for (std::size_t k = 0, place = 0; k < ids.size (); ++k, ++place)
-          {
-            if (k > 0 && ids[k] != ids[k - 1])
-              place = 0;
-            keys[k] = {unsigned (ids[k]), unsigned (place)};
-          }
-        ScopedTimer timer (timings, field_part);
-        scene.field->set_secretion_of_own_points (secretion_points,
-                                                  secretion_rates,
-                                                  keys);
-        return;
-      }
-    if (distributed ())
-      {
-        // Every rank's sources, in the order one rank lists them (by cell
-        // id), so that the field adds them up in that order.
-        ScopedTimer         timer (timings, exchange_part);
-        std::vector<double> mine;
-        for (std::size_t k = 0; k < ids.size (); ++k)
-          mine.insert (mine.end (),
-                       {ids[k],
-                        double (k),
-                        secretion_points[k][0],
-                        secretion_points[k][1],
-                        secretion_points[k][2],
-                        secretion_rates[k]});
-        const std::vector<double> all = gather_over_ranks (mine);
-        std::vector<std::size_t>  order (all.size () / 6);
-        std::iota (order.begin (), order.end (), 0);
-        std::sort (order.begin (), order.end (), [&] (auto x, auto y) {
-          return std::make_pair (all[6 * x], all[6 * x + 1]) <
-                 std::make_pair (all[6 * y], all[6 * y + 1]);
-        });
-        secretion_points.clear ();
-        secretion_rates.clear ();
-        for (const std::size_t k : order)
-          {
-            secretion_points.emplace_back (all[6 * k + 2],
-                                           all[6 * k + 3],
-                                           all[6 * k + 4]);
-            secretion_rates.push_back (all[6 * k + 5]);
-          }
       }
     ScopedTimer timer (timings, field_part);
-    scene.field->set_secretion (secretion_points, secretion_rates);
+    // Distributed cells: each rank passes its own sources, and the field
+    // sends them where they are released (only a field that supports
+    // secretion is called here, and each such field takes per-rank
+    // sources).
+    if (distributed ())
+      scene.field->set_secretion_of_own_points (secretion_points,
+                                                secretion_rates,
+                                                keys);
+    else
+      scene.field->set_secretion (secretion_points, secretion_rates);
   }
 
 

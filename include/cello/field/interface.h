@@ -91,7 +91,8 @@ namespace cello
      * sources (collective; cells distributed over the ranks), each with a
      * key that orders it as one rank lists them (cell id, then its place
      * in the cell): the same release as set_secretion() of every rank's
-     * sources in the order of their keys. Only if evaluates_own_points().
+     * sources in the order of their keys. Every field that
+     * supports_secretion() implements it.
      */
     virtual void
     set_secretion_of_own_points (
