@@ -422,15 +422,8 @@ namespace cello
     all.data = replicated ? mine.data : gather_over_ranks (mine.data);
 
     // 2. The new owners, and each rank's region: the box of its cells.
-    const std::size_t        n_all = all.size ();
-    std::vector<std::size_t> order (n_all);
-    std::iota (order.begin (), order.end (), 0);
-    std::sort (order.begin (),
-               order.end (),
-               [&] (std::size_t x, std::size_t y) {
-                 return all.id (x) < all.id (y);
-               });
-    std::vector<int> owner (n_all, 0);
+    const std::size_t n_all = all.size ();
+    std::vector<int>  owner (n_all, 0);
     if (!to_rank_zero && partition)
       {
         std::vector<Vec3> centres (n_all);
@@ -445,7 +438,16 @@ namespace cello
                                   "rank or another number of ranks");
       }
     else if (!to_rank_zero)
-      bisect (all, order, 0, n_all, 0, size, owner);
+      {
+        std::vector<std::size_t> order (n_all);
+        std::iota (order.begin (), order.end (), 0);
+        std::sort (order.begin (),
+                   order.end (),
+                   [&] (std::size_t x, std::size_t y) {
+                     return all.id (x) < all.id (y);
+                   });
+        bisect (all, order, 0, n_all, 0, size, owner);
+      }
     if (!to_rank_zero && n_all > 0)
       {
         std::vector<std::size_t> part (size, 0);
