@@ -125,9 +125,9 @@ def deal_ii_values(array, compressed):
     headers: with zlib, blocks, block size, last block size and each
     block's compressed size; without, the byte count)."""
     kind = _TYPES[array.get("type")]
-    text = "".join((array.text or "").split())
     if array.get("format") == "ascii":
-        return [float(v) for v in text.split()]
+        return [float(v) for v in (array.text or "").split()]
+    text = "".join((array.text or "").split())
     if compressed:
         (blocks,) = struct.unpack_from("<I", base64.b64decode(text[:8]))
         header_chars = 4 * -(-4 * (3 + blocks) // 3)
