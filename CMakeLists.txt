@@ -152,6 +152,7 @@ set(CELLO_DIFFUSION_SOURCES
 )
 add_library(cello_lib SHARED
   source/base/parameter_handler.cc
+  source/base/mpi.cc
   ${CELLO_DIFFUSION_SOURCES}
   source/field/substrate_domain.cc
   source/scenes/population_builder.cc
@@ -159,6 +160,11 @@ add_library(cello_lib SHARED
   source/scenes/fit.cc
   source/scenes/scene.cc
   source/scenes/simulator.cc
+  source/scenes/simulator_cell_step.cc
+  source/scenes/simulator_relaxation.cc
+  source/scenes/simulator_field_coupling.cc
+  source/scenes/simulator_output.cc
+  source/scenes/simulator_end_of_run.cc
   source/scenes/step_guard.cc
   source/scenes/interruption.cc
   source/scenes/checkpointing.cc

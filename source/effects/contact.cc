@@ -403,9 +403,8 @@ namespace cello
                     const double       step) const
       {
         std::ostringstream message;
-        message << "step " << context.step << " (t = " << context.time
-                << " s): node " << i - p.first_node[cell] << " of cell "
-                << p.id[cell] << " moved " << step
+        message << located (context) << ": node " << i - p.first_node[cell]
+                << " of cell " << p.id[cell] << " moved " << step
                 << " µm, more than Contact/Distance = " << delta
                 << " µm, so contacts can be missed; shorten Scene/Time step";
         throw RunError (message.str ());

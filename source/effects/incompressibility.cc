@@ -316,9 +316,8 @@ namespace cello
                     const StepContext &context) const
       {
         std::ostringstream message;
-        message << "step " << context.step << " (t = " << context.time
-                << " s): the volume of cell " << p.id[c] << " is off by "
-                << cell_error[c]
+        message << located (context) << ": the volume of cell " << p.id[c]
+                << " is off by " << cell_error[c]
                 << " (relative) and cannot be corrected: all its nodes are "
                    "fixed or held";
         throw RunError (message.str ());

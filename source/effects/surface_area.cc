@@ -216,9 +216,8 @@ namespace cello
         if (!(slope > 0))
           {
             std::ostringstream message;
-            message << "step " << context.step << " (t = " << context.time
-                    << " s): the area of cell " << c << " is off by "
-                    << initial_error
+            message << located (context) << ": the area of cell " << c
+                    << " is off by " << initial_error
                     << " (relative) and cannot be corrected: all its nodes "
                        "are fixed or held";
             throw RunError (message.str ());

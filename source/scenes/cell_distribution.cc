@@ -112,84 +112,13 @@ namespace cello
   } // namespace
 
 
-  std::vector<double>
-  gather_over_ranks (const std::vector<double> &mine, std::size_t *offset)
-  {
-    int size = 1, rank = 0;
-    MPI_Comm_size (MPI_COMM_WORLD, &size);
-    MPI_Comm_rank (MPI_COMM_WORLD, &rank);
-    int              n = int (mine.size ());
-    std::vector<int> counts (size), offsets (size, 0);
-    MPI_Allgather (&n, 1, MPI_INT, counts.data (), 1, MPI_INT, MPI_COMM_WORLD);
-    std::partial_sum (counts.begin (), counts.end () - 1, offsets.begin () + 1);
-    std::vector<double> all (std::size_t (offsets.back ()) +
-                             std::size_t (counts.back ()));
-    MPI_Allgatherv (mine.data (),
-                    n,
-                    MPI_DOUBLE,
-                    all.data (),
-                    counts.data (),
-                    offsets.data (),
-                    MPI_DOUBLE,
-                    MPI_COMM_WORLD);
-    if (offset)
-      *offset = std::size_t (offsets[rank]);
-    return all;
-  }
-
-
-  bool
-  mpi_running ()
-  {
-    int initialised = 0, finalised = 0;
-    MPI_Initialized (&initialised);
-    MPI_Finalized (&finalised);
-    return initialised && !finalised;
-  }
-
-
-  int
-  mpi_rank ()
-  {
-    int rank = 0;
-    if (mpi_running ())
-      MPI_Comm_rank (MPI_COMM_WORLD, &rank);
-    return rank;
-  }
-
-
-  int
-  mpi_ranks ()
-  {
-    int size = 1;
-    if (mpi_running ())
-      MPI_Comm_size (MPI_COMM_WORLD, &size);
-    return size;
-  }
-
-
   void
   reduce_over_ranks (Tally &tally)
   {
     Tally::Parts parts = tally.parts ();
-    MPI_Allreduce (MPI_IN_PLACE,
-                   parts.limbs.data (),
-                   int (parts.limbs.size ()),
-                   MPI_INT64_T,
-                   MPI_SUM,
-                   MPI_COMM_WORLD);
-    MPI_Allreduce (MPI_IN_PLACE,
-                   parts.specials.data (),
-                   int (parts.specials.size ()),
-                   MPI_DOUBLE,
-                   MPI_SUM,
-                   MPI_COMM_WORLD);
-    MPI_Allreduce (MPI_IN_PLACE,
-                   parts.maxima.data (),
-                   int (parts.maxima.size ()),
-                   MPI_DOUBLE,
-                   MPI_MAX,
-                   MPI_COMM_WORLD);
+    reduce_over_ranks (parts.limbs, Reduction::sum);
+    reduce_over_ranks (parts.specials, Reduction::sum);
+    reduce_over_ranks (parts.maxima, Reduction::max);
     parts.edges = gather_over_ranks (parts.edges);
     tally.set_parts (parts);
   }
@@ -235,12 +164,7 @@ namespace cello
       }
     // In blocks, the largest over all the cells.
     if (in_blocks)
-      MPI_Allreduce (MPI_IN_PLACE,
-                     &extent,
-                     1,
-                     MPI_DOUBLE,
-                     MPI_MAX,
-                     MPI_COMM_WORLD);
+      extent = max_over_ranks (extent);
     skin = range > 0 ? 0.5 * range : 0.25 * extent;
   }
 
@@ -250,12 +174,7 @@ namespace cello
   {
     unsigned long total = migrated;
     if (is_active)
-      MPI_Allreduce (MPI_IN_PLACE,
-                     &total,
-                     1,
-                     MPI_UNSIGNED_LONG,
-                     MPI_SUM,
-                     MPI_COMM_WORLD);
+      total = sum_over_ranks (total);
     return total;
   }
 
@@ -265,12 +184,7 @@ namespace cello
   {
     double sums[2] = {ghosts_after_rebuilds, refresh_bytes};
     if (is_active)
-      MPI_Allreduce (MPI_IN_PLACE,
-                     sums,
-                     2,
-                     MPI_DOUBLE,
-                     MPI_SUM,
-                     MPI_COMM_WORLD);
+      reduce_over_ranks (sums, 2, Reduction::sum);
     Traffic t;
     if (distributing_rebuilds > 0)
       t.ghosts_per_rank = sums[0] / double (distributing_rebuilds) / size;
@@ -313,7 +227,7 @@ namespace cello
               ++k;
             }
       }
-    MPI_Allreduce (MPI_IN_PLACE, &moved, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    moved = max_over_ranks (moved);
     if (moved)
       rebuild (false, extras);
     return moved != 0;

@@ -1,12 +1,11 @@
 // Checkpoints of a run and its restart: the state that the scene does not
 // rebuild by itself (scenes/simulator.h), into one HDF5 file per
 // checkpoint (output/checkpoint_file.h), and back.
+#include <cello/base/mpi.h>
 #include <cello/base/parameter_handler.h>
 #include <cello/base/version.h>
 #include <cello/output/checkpoint_file.h>
 #include <cello/scenes/simulator.h>
-
-#include <mpi.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -129,22 +128,19 @@ namespace cello
 
 
   bool
-  Simulator::checkpoint_due (const unsigned long step)
+  Simulator::checkpoint_due (const TimeGrid &grid, const unsigned long step)
   {
     const SceneSettings &s = scene.settings;
     if (!write_files)
       return false;
-    if (s.checkpoint_every > 0 && step % s.checkpoint_every == 0)
+    if (grid.checkpoint_after (step))
       return true;
     if (s.checkpoint_wall_minutes <= 0)
       return false;
     // Wall clocks differ between ranks: rank 0's decides for all.
-    int due = std::chrono::duration<double> (Timings::Clock::now () -
-                                             last_checkpoint_wall)
-                .count () >= 60 * s.checkpoint_wall_minutes;
-    if (mpi_ranks () > 1)
-      MPI_Bcast (&due, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    return due != 0;
+    const int due =
+      seconds_since (last_checkpoint_wall) >= 60 * s.checkpoint_wall_minutes;
+    return broadcast_from_rank_zero (due) != 0;
   }
 
 
@@ -216,7 +212,6 @@ namespace cello
         if (scene.settings.write_vtk && fs::exists (root / "field.pvd"))
           field_series.open (directory + "/field.pvd", time);
       }
-    if (mpi_ranks () > 1)
-      MPI_Barrier (MPI_COMM_WORLD);
+    mpi_barrier ();
   }
 } // namespace cello

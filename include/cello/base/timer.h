@@ -53,6 +53,15 @@ namespace cello
   };
 
 
+  /// The wall-clock seconds since @p start.
+  inline double
+  seconds_since (const Timings::Clock::time_point start)
+  {
+    return std::chrono::duration<double> (Timings::Clock::now () - start)
+      .count ();
+  }
+
+
   /// Times a scope into one part of a Timings.
   class ScopedTimer
   {

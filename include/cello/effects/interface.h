@@ -13,6 +13,7 @@
 #include <cello/cells/population.h>
 #include <cello/output/tally.h>
 
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,6 +47,16 @@ namespace cello
     /// its own).
     CellPairList *pairs = nullptr;
   };
+
+  /// Where in the run a step is, "step N (t = T s)": the start of every
+  /// message that stops the run at a step.
+  inline std::string
+  located (const StepContext &context)
+  {
+    std::ostringstream place;
+    place << "step " << context.step << " (t = " << context.time << " s)";
+    return place.str ();
+  }
 
   /// Named scalar results, in the order they were added.
   using Observables = std::vector<std::pair<std::string, double>>;

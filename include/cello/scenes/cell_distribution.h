@@ -26,6 +26,7 @@
 #ifndef CELLO_SCENES_CELL_DISTRIBUTION_H
 #define CELLO_SCENES_CELL_DISTRIBUTION_H
 
+#include <cello/base/mpi.h>
 #include <cello/effects/interface.h>
 #include <cello/output/tally.h>
 
@@ -36,24 +37,6 @@
 
 namespace cello
 {
-  /// Whether MPI is running (started and not finished).
-  bool
-  mpi_running ();
-
-  /// This process's MPI rank and the number of ranks (0 and 1 when MPI
-  /// does not run).
-  int
-  mpi_rank ();
-  int
-  mpi_ranks ();
-
-  /// Every MPI rank's @p mine, rank after rank (MPI_Allgatherv), on every
-  /// rank (collective); @p offset, if given, receives where this rank's
-  /// part starts.
-  std::vector<double>
-  gather_over_ranks (const std::vector<double> &mine,
-                     std::size_t               *offset = nullptr);
-
   /// Combines every rank's tally of its own cells into the tally of all
   /// cells, the same on every rank (collective): sums limb by limb,
   /// maxima, and the components' edges rank after rank.

@@ -8,14 +8,17 @@
 #define CELLO_SCENES_SIMULATOR_H
 
 #include <cello/analysis/sorting_observer.h>
+#include <cello/base/mpi.h>
 #include <cello/base/timer.h>
 #include <cello/effects/interface.h>
 #include <cello/output/hdf5_trajectory.h>
+#include <cello/output/progress_line.h>
 #include <cello/output/statistics_table.h>
 #include <cello/output/vtk_output.h>
 #include <cello/scenes/cell_distribution.h>
 #include <cello/scenes/scene.h>
 #include <cello/scenes/step_guard.h>
+#include <cello/scenes/time_grid.h>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -24,23 +27,6 @@
 
 namespace cello
 {
-  /// False on MPI ranks other than 0, which compute but write nothing.
-  bool
-  is_output_rank ();
-
-  /**
-   * True for the one process of a run that prints: MPI rank 0, also
-   * before MPI is started (from the launcher's rank variable, so that an
-   * error in the scene file is printed once under mpirun).
-   */
-  bool
-  is_lead_process ();
-
-  /// True for a process that an MPI launcher started as one of several
-  /// ranks (read from its environment, before MPI runs).
-  bool
-  launched_on_several_ranks ();
-
   struct RunOptions
   {
     std::string output_directory; ///< empty: the scene's own
@@ -99,26 +85,86 @@ namespace cello
     observe (Tally *tally = nullptr) const;
 
   private:
+    // The run as named calls (scenes/simulator.cc).
+    /// The time grid of the scene and the run's options.
+    TimeGrid
+    time_grid () const;
+    /// A new run's directory and first frame, or a restart's state and
+    /// directory; sets @p time and returns the last step done.
+    unsigned long
+    start_run (double &time);
+    /// Distributed cells: each rank's cells brought up to where they are
+    /// (the state after @p step at @p time).
     void
-    prepare_output_directory ();
+    exchange_cells (unsigned long step, double time);
+    /// The field's step of the operator splitting before cell @p step,
+    /// when due, and the sample the cells read.
     void
-    write_output (double time, unsigned long step);
+    advance_field_if_due (const TimeGrid &grid,
+                          unsigned long   step,
+                          double          time);
+    StepContext
+    step_context (const TimeGrid &grid, unsigned long step, double time);
+    /// The signal any rank has received (0: none), agreed by all.
+    int
+    signal_on_any_rank ();
+    /// The frame and the checkpoint due after @p step.
     void
-    write_summary (const std::string &status,
-                   const std::string &error,
-                   unsigned long      steps,
-                   double             time,
-                   double             wall_seconds) const;
-    /// What summary.json says before the figures that need every rank.
-    nlohmann::ordered_json
-    summary_header (const std::string &status,
-                    const std::string &error,
-                    unsigned long      steps,
-                    double             time,
-                    double             wall_seconds) const;
+    end_step (const TimeGrid &grid,
+              unsigned long   step,
+              double          time,
+              bool            interrupted);
+    /// A failed run: the failure dump and summary.json, then the RunError
+    /// with where they are (or, distributed, this rank's dump and an abort
+    /// of all ranks).
+    [[noreturn]] void
+    fail (const RunError &error,
+          unsigned long   step,
+          double          time,
+          double          wall_seconds,
+          ProgressLine   &progress);
+    /// summary.json for a run that did not fail, and its status.
+    RunStatus
+    finish (const TimeGrid &grid,
+            unsigned long   step,
+            double          time,
+            int             interrupted,
+            double          wall_seconds);
+    /// Distributed cells: the cells this rank holds are others now (the
+    /// state after @p step at @p time).
+    void
+    cells_changed (unsigned long step, double time);
+    /// Distributed cells: all of them on rank 0, for output.
+    void
+    gather_cells (unsigned long step, double time);
+    bool
+    distributed () const
+    {
+      return distribution.active ();
+    }
+
+    // The cell step (scenes/simulator_cell_step.cc).
     /// One step of Scene/Time step, in sub-steps as Time step control says.
     void
     advance_cells (const StepContext &context);
+    /// The forces of every effect at the current positions.
+    void
+    compute_forces (const StepContext &context);
+    /// Passes over the constraints until all hold (RunError otherwise).
+    void
+    impose_constraints (const StepContext &context);
+    /// The pair list brought up to the nodes' positions now.
+    void
+    update_pairs ();
+    /// Scene::stable_time_step() over the cells of all ranks.
+    double
+    stable_time_step () const;
+    /// The largest of @p value over the MPI ranks when cells are
+    /// distributed (else @p value: every rank holds them all).
+    double
+    largest_over_ranks (double value) const;
+
+    // The quasi-static relaxation (scenes/simulator_relaxation.cc).
     /// A quasi-static integrator's load step: relaxed to equilibrium.
     void
     relax (const StepContext &context);
@@ -130,45 +176,43 @@ namespace cello
     /// max over nodes of Σ over effects of |F_e|, the forces in play.
     double
     force_scale (const StepContext &context);
-    /// The forces of every effect at the current positions.
+
+    // Field coupling (scenes/simulator_field_coupling.cc).
+    /// The field step of the operator splitting, from @p start.
     void
-    compute_forces (const StepContext &context);
-    /// Passes over the constraints until all hold (RunError otherwise).
+    advance_field (double start, double dt);
+    /// Two-way coupling: the footprint nodes' sources, into the field.
     void
-    impose_constraints (const StepContext &context);
+    update_secretion ();
+    /// The field at the current node positions, into field_sample.
+    void
+    sample_field ();
+    void
+    write_field_samples () const;
+
+    // Run output (scenes/simulator_output.cc; observe() is public).
+    void
+    prepare_output_directory ();
+    /// Makes the output directory, writes parameters.prm and removes
+    /// frames from @p first_frame and checkpoints after @p last_step on,
+    /// and the failure dump, summary, field samples and .tmp files of an
+    /// earlier run (output rank only).
+    void
+    clear_output_after (unsigned int first_frame, unsigned long last_step);
+    void
+    write_output (double time, unsigned long step);
+    void
+    write_cell_pieces (const std::string &frame, const Tally &tally);
+    void
+    measure_sorting_over_ranks (double time);
+
+    // The end of a run (scenes/simulator_end_of_run.cc).
     /// Stops the run (RunError) if a force or a field value is not finite.
     void
     guard_forces (const StepContext &context) const;
     /// Stops the run (RunError) if the step left a bad state.
     void
     guard_step (const StepContext &context);
-
-    /// The pair list brought up to the nodes' positions now.
-    void
-    update_pairs ();
-    /// Distributed cells: the cells this rank holds are others now (the
-    /// state after @p step at @p time).
-    void
-    cells_changed (unsigned long step, double time);
-    /// Distributed cells: all of them on rank 0, for output.
-    void
-    gather_cells (unsigned long step, double time);
-    /// The largest of @p value over the MPI ranks when cells are
-    /// distributed (else @p value).
-    double
-    max_over_ranks (double value) const;
-    /// Scene::stable_time_step() over the cells of all ranks.
-    double
-    stable_time_step () const;
-    bool
-    distributed () const
-    {
-      return distribution.active ();
-    }
-    void
-    write_cell_pieces (const std::string &frame, const Tally &tally);
-    void
-    measure_sorting_over_ranks (double time);
     /// Writes DIR/failure/ and returns its path.
     std::string
     write_failure_dump ();
@@ -186,17 +230,19 @@ namespace cello
                         unsigned long      step,
                         double             time,
                         double             wall_seconds);
-    /// The field at the current node positions, into field_sample.
     void
-    sample_field ();
-    void
-    write_field_samples () const;
-    /// Two-way coupling: the footprint nodes' sources, into the field.
-    void
-    update_secretion ();
-    /// The field step of the operator splitting, from @p start.
-    void
-    advance_field (double start, double dt);
+    write_summary (const std::string &status,
+                   const std::string &error,
+                   unsigned long      steps,
+                   double             time,
+                   double             wall_seconds) const;
+    /// What summary.json says before the figures that need every rank.
+    nlohmann::ordered_json
+    summary_header (const std::string &status,
+                    const std::string &error,
+                    unsigned long      steps,
+                    double             time,
+                    double             wall_seconds) const;
 
     // Checkpoints (scenes/checkpointing.cc).
     /// Everything the run needs to go on from the end of @p step
@@ -216,13 +262,7 @@ namespace cello
     /// Whether a checkpoint is due after @p step (by simulated or wall
     /// time, agreed over MPI ranks).
     bool
-    checkpoint_due (unsigned long step);
-    /// Makes the output directory, writes parameters.prm and removes
-    /// frames from @p first_frame and checkpoints after @p last_step on,
-    /// and the failure dump, summary, field samples and .tmp files of an
-    /// earlier run (output rank only).
-    void
-    clear_output_after (unsigned int first_frame, unsigned long last_step);
+    checkpoint_due (const TimeGrid &grid, unsigned long step);
     /// The output directory of a restart: files after the checkpoint's
     /// time cut off, the frames after it removed.
     void
