@@ -80,6 +80,37 @@ namespace cello
     constexpr std::uint64_t binding_stream = 11, breaking_stream = 12;
 
 
+    /// A cell's counts of the links it was the lower cell of.
+    struct LinkCounts
+    {
+      unsigned long made = 0, broken_by[3] = {0, 0, 0}, re_anchored = 0;
+    };
+  } // namespace
+
+  // In a checkpoint, five integers per cell.
+  template <>
+  struct CellValueLayout<LinkCounts>
+  {
+    using Number                        = std::uint64_t;
+    static constexpr unsigned int width = 5;
+    static void
+    write (const LinkCounts &c, Number *out)
+    {
+      out[0] = c.made;
+      out[1] = c.broken_by[0];
+      out[2] = c.broken_by[1];
+      out[3] = c.broken_by[2];
+      out[4] = c.re_anchored;
+    }
+    static LinkCounts
+    read (const Number *in)
+    {
+      return LinkCounts{in[0], {in[1], in[2], in[3]}, in[4]};
+    }
+  };
+
+  namespace
+  {
     class Adhesion : public Effect
     {
     public:
@@ -163,6 +194,14 @@ namespace cello
           section.fail ("Bell length",
                         "must be positive when Bell rate is (it is the "
                         "force scale of breaking)");
+        // A cell's counts and the lifetimes of its broken links: totals
+        // over the cells, which a division leaves unchanged.
+        cell_state.declare (counts,
+                            "counts per cell",
+                            OnDivision::kept_by_mother);
+        cell_state.declare (lifetimes,
+                            "lifetimes per cell",
+                            OnDivision::kept_by_mother);
       }
 
       void
@@ -191,7 +230,8 @@ namespace cello
         parent.resize (p.n_cells ());
         size.resize (p.n_cells ());
         links.clear ();
-        counts.assign (p.n_cells (), Counts{});
+        counts.assign (p.n_cells (), LinkCounts{});
+        lifetimes.assign (p.n_cells (), 0.0);
       }
 
       void
@@ -264,9 +304,8 @@ namespace cello
                 ++kept;
                 continue;
               }
-            Counts &c = counts[links[l].a];
-            ++c.broken_by[int (fate[l])];
-            c.lifetimes += now - links[l].born;
+            ++counts[links[l].a].broken_by[int (fate[l])];
+            lifetimes[links[l].a] += now - links[l].born;
           }
         links.resize (kept);
         // New links between close cells not linked yet: the pairs in ranges
@@ -364,7 +403,7 @@ namespace cello
           if (p.owned[c])
             {
               aggregates.add_cell ();
-              const Counts       &n = counts[c];
+              const LinkCounts   &n = counts[c];
               const unsigned long b =
                 n.broken_by[0] + n.broken_by[1] + n.broken_by[2];
               made.add (double (n.made));
@@ -373,7 +412,7 @@ namespace cello
               by_force.add (double (n.broken_by[1]));
               by_age.add (double (n.broken_by[2]));
               re_anchored.add (double (n.re_anchored));
-              lifetime.add (n.lifetimes, double (b));
+              lifetime.add (lifetimes[c], double (b));
             }
         for (const Link &link : links)
           if (p.owned[link.a])
@@ -439,7 +478,7 @@ namespace cello
                  const unsigned int c,
                  ByteWriter        &out) const override
       {
-        out.put (counts[c]);
+        Effect::pack_cell (p, c, out);
         out.put (link_start[c + 1] - link_start[c]);
         for (unsigned int k = link_start[c]; k < link_start[c + 1]; ++k)
           {
@@ -469,7 +508,7 @@ namespace cello
       void
       begin_cells (Population &p) override
       {
-        counts.assign (p.n_cells (), Counts{});
+        Effect::begin_cells (p);
         parent.resize (p.n_cells ());
         size.resize (p.n_cells ());
         links.clear ();
@@ -477,9 +516,9 @@ namespace cello
       }
 
       void
-      unpack_cell (Population &, const unsigned int c, ByteReader &in) override
+      unpack_cell (Population &p, const unsigned int c, ByteReader &in) override
       {
-        counts[c]            = in.get<Counts> ();
+        Effect::unpack_cell (p, c, in);
         const unsigned int n = in.get<unsigned int> ();
         for (unsigned int k = 0; k < n; ++k)
           incoming.push_back (in.get<PackedLink> ());
@@ -548,20 +587,7 @@ namespace cello
           }
         a.put (prefix + "links/nodes", std::move (nodes));
         a.put (prefix + "links/stiffness and birth", std::move (values));
-        std::vector<std::uint64_t> numbers;
-        std::vector<double>        lifetimes;
-        for (const Counts &c : counts)
-          {
-            numbers.insert (numbers.end (),
-                            {c.made,
-                             c.broken_by[0],
-                             c.broken_by[1],
-                             c.broken_by[2],
-                             c.re_anchored});
-            lifetimes.push_back (c.lifetimes);
-          }
-        a.put (prefix + "counts per cell", std::move (numbers));
-        a.put (prefix + "lifetimes per cell", std::move (lifetimes));
+        Effect::save_state (prefix, a);
         a.put_scalar (prefix + "last time", last_time);
       }
 
@@ -598,18 +624,7 @@ namespace cello
               throw RunError ("checkpoint entry '" + prefix +
                               "links/nodes' names cells this scene has not");
           }
-        const auto &numbers   = a.get_integers (prefix + "counts per cell");
-        const auto &lifetimes = a.get_reals (prefix + "lifetimes per cell");
-        if (numbers.size () != 5 * p.n_cells () ||
-            lifetimes.size () != p.n_cells ())
-          throw RunError ("checkpoint entries of '" + prefix +
-                          "' do not hold the counts of every cell");
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          {
-            const std::uint64_t *row = numbers.data () + 5 * c;
-            counts[c] =
-              Counts{row[0], {row[1], row[2], row[3]}, row[4], lifetimes[c]};
-          }
+        Effect::load_state (prefix, a, p);
         last_time = a.get_scalar (prefix + "last time");
         update_aggregates (p);
       }
@@ -849,14 +864,10 @@ namespace cello
       std::vector<unsigned int> parent, size;
       std::uint64_t             random_seed = 0;
       /// What happened to the links of which a cell is the lower one.
-      struct Counts
-      {
-        unsigned long made = 0, broken_by[3] = {0, 0, 0}, re_anchored = 0;
-        double        lifetimes = 0; ///< of the links broken, s
-      };
-      std::vector<Counts> counts; ///< per cell
-      std::vector<char>   moved;  ///< per link, re-anchored this step
-      double              last_time = 0;
+      std::vector<LinkCounts> counts;    ///< per cell
+      std::vector<double>     lifetimes; ///< per cell, of its broken links, s
+      std::vector<char>       moved;     ///< per link, re-anchored this step
+      double                  last_time = 0;
       /// Distributed cells: per cell, its links (CSR over links, by
       /// begin_pack()), and the links of the records read.
       std::vector<unsigned int> link_start, link_of_cell;

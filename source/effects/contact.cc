@@ -237,6 +237,19 @@ namespace cello
       {
         if (!(delta > 0))
           section.fail ("Distance", "must be positive");
+        // What a cell reports: running maxima (a daughter inherits her
+        // mother's), and its touching pairs of the last step, made again
+        // by the next step.
+        cell_state.declare (penetration,
+                            "max penetration per cell",
+                            OnDivision::copy);
+        cell_state.declare (largest_step,
+                            "largest node step per cell",
+                            OnDivision::copy);
+        cell_state.declare (touching,
+                            "touching pairs",
+                            OnDivision::reset,
+                            Checkpointed::no);
       }
 
       void
@@ -427,31 +440,11 @@ namespace cello
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           if (p.owned[c])
             {
-              pairs.add (c < touching.size () ? double (touching[c]) : 0.0);
+              pairs.add (double (touching[c]));
               deepest.add (penetration[c]);
               largest.add (largest_step[c]);
             }
         t.value ("contact_distance", delta);
-      }
-
-      void
-      save_state (const std::string &prefix, StateArchive &a) const override
-      {
-        a.put (prefix + "max penetration per cell", penetration);
-        a.put (prefix + "largest node step per cell", largest_step);
-      }
-
-      void
-      load_state (const std::string  &prefix,
-                  const StateArchive &a,
-                  Population         &p) override
-      {
-        penetration  = a.get_reals (prefix + "max penetration per cell");
-        largest_step = a.get_reals (prefix + "largest node step per cell");
-        if (penetration.size () != p.n_cells () ||
-            largest_step.size () != p.n_cells ())
-          throw RunError ("checkpoint entries of '" + prefix +
-                          "' do not hold one value per cell");
       }
 
       // Pairs within the margin must be on the rank of either cell.
@@ -474,32 +467,12 @@ namespace cello
       }
 
       // The running maxima and the touching pairs of the last step travel
-      // with the cell (what it reports).
-      void
-      pack_cell (const Population &,
-                 const unsigned int c,
-                 ByteWriter        &out) const override
-      {
-        out.put (penetration[c]);
-        out.put (largest_step[c]);
-        out.put (c < touching.size () ? touching[c] : 0u);
-      }
-
+      // with the cell (cell_state); the bounds' layout follows the cells.
       void
       begin_cells (Population &p) override
       {
-        penetration.resize (p.n_cells ());
-        largest_step.resize (p.n_cells ());
-        touching.resize (p.n_cells ());
-        facet_start.clear (); // the bounds' layout follows the cells
-      }
-
-      void
-      unpack_cell (Population &, const unsigned int c, ByteReader &in) override
-      {
-        penetration[c]  = in.get<double> ();
-        largest_step[c] = in.get<double> ();
-        touching[c]     = in.get<unsigned int> ();
+        Effect::begin_cells (p);
+        facet_start.clear ();
       }
 
     private:

@@ -167,7 +167,14 @@ namespace cello
 
       explicit Incompressibility (const ParameterValues &section)
         : tolerance (section.get_double ("Tolerance"))
-      {}
+      {
+        // The volume a cell keeps travels with it; initialize() makes it
+        // again on a restart, and daughters share it by their volumes.
+        cell_state.declare (rest_volume,
+                            "rest volume",
+                            OnDivision::split,
+                            Checkpointed::no);
+      }
 
       void
       initialize (Population &p) override
@@ -218,7 +225,7 @@ namespace cello
         return worst;
       }
 
-      // The rest volume travels with the cell.
+      // The rest volume travels with the cell (cell_state).
       bool
       distributes () const override
       {
@@ -226,24 +233,10 @@ namespace cello
       }
 
       void
-      pack_cell (const Population &,
-                 const unsigned int c,
-                 ByteWriter        &out) const override
-      {
-        out.put (rest_volume[c]);
-      }
-
-      void
       begin_cells (Population &p) override
       {
-        rest_volume.resize (p.n_cells ());
+        Effect::begin_cells (p);
         cell_error.clear ();
-      }
-
-      void
-      unpack_cell (Population &, const unsigned int c, ByteReader &in) override
-      {
-        rest_volume[c] = in.get<double> ();
       }
 
       std::string

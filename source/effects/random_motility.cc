@@ -46,7 +46,14 @@ namespace cello
       explicit RandomMotility (const ParameterValues &section)
         : section (section)
         , planar (section.get ("Directions") == "planar")
-      {}
+      {
+        // A daughter of a division starts her own stream and count, and
+        // goes on in her mother's direction for the time it has left.
+        cell_state.declare_streams (streams, "numbers drawn", stream_index);
+        cell_state.declare (direction, "direction", OnDivision::copy);
+        cell_state.declare (remaining, "remaining", OnDivision::copy);
+        cell_state.declare (changes, "changes", OnDivision::kept_by_mother);
+      }
 
       void
       initialize (Population &p) override
@@ -59,7 +66,7 @@ namespace cello
         remaining.assign (p.n_cells (), 0.0);
         for (unsigned int c = 0; c < p.n_cells (); ++c)
           {
-            streams.push_back (stream_of (p, c, 0));
+            streams.push_back (stream_of (p, c));
             draw (c, p);
           }
         changes.assign (p.n_cells (), 0);
@@ -104,86 +111,22 @@ namespace cello
             total.add (double (changes[c]));
       }
 
-      // A cell's generator, direction, time left and count travel with it.
+      // A cell's generator, direction, time left and count travel with it
+      // (cell_state).
       bool
       distributes () const override
       {
         return true;
       }
 
-      void
-      pack_cell (const Population &,
-                 const unsigned int c,
-                 ByteWriter        &out) const override
-      {
-        out.put (streams[c].count ());
-        out.put (direction[c]);
-        out.put (remaining[c]);
-        out.put (changes[c]);
-      }
-
-      void
-      begin_cells (Population &p) override
-      {
-        streams.resize (p.n_cells ());
-        direction.resize (p.n_cells ());
-        remaining.resize (p.n_cells ());
-        changes.resize (p.n_cells ());
-      }
-
-      void
-      unpack_cell (Population &p, const unsigned int c, ByteReader &in) override
-      {
-        streams[c]   = stream_of (p, c, in.get<std::uint64_t> ());
-        direction[c] = in.get<Vec3> ();
-        remaining[c] = in.get<double> ();
-        changes[c]   = in.get<unsigned long> ();
-      }
-
-      void
-      save_state (const std::string &prefix, StateArchive &a) const override
-      {
-        // Each cell's stream as the count of numbers it has given.
-        std::vector<std::uint64_t> counts;
-        for (const ReplayedStream &stream : streams)
-          counts.push_back (stream.count ());
-        a.put (prefix + "numbers drawn", counts);
-        a.put (prefix + "direction", direction);
-        a.put (prefix + "remaining", remaining);
-        a.put (prefix + "changes",
-               std::vector<std::uint64_t> (changes.begin (), changes.end ()));
-      }
-
-      void
-      load_state (const std::string  &prefix,
-                  const StateArchive &a,
-                  Population         &p) override
-      {
-        const auto &drawn = a.get_integers (prefix + "numbers drawn");
-        if (drawn.size () != p.n_cells ())
-          throw RunError ("checkpoint entry '" + prefix +
-                          "numbers drawn' does not hold one count per cell");
-        for (unsigned int c = 0; c < p.n_cells (); ++c)
-          streams[c] = stream_of (p, c, drawn[c]);
-        direction          = a.get_vectors (prefix + "direction", p.n_cells ());
-        remaining          = a.get_reals (prefix + "remaining");
-        const auto &counts = a.get_integers (prefix + "changes");
-        if (counts.size () != p.n_cells ())
-          throw RunError ("checkpoint entry '" + prefix +
-                          "changes' does not hold one count per cell");
-        changes.assign (counts.begin (), counts.end ());
-      }
-
     private:
       // Stream 1 of cell c (the placement used the scene's stream), named
-      // by its id: the same on whichever rank holds the cell, after
-      // @p given numbers.
+      // by its id: the same on whichever rank holds the cell.
+      static constexpr std::uint64_t stream_index = 1;
       static ReplayedStream
-      stream_of (const Population   &p,
-                 const unsigned int  c,
-                 const std::uint64_t given)
+      stream_of (const Population &p, const unsigned int c)
       {
-        return ReplayedStream (p.random_seed, 1, p.id[c], given);
+        return ReplayedStream (p.random_seed, stream_index, p.id[c]);
       }
 
       void

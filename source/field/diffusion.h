@@ -26,7 +26,7 @@
 // The class is split by responsibility over diffusion*.cc (this header is
 // theirs alone): parameters and set-up (diffusion.cc), the time schemes,
 // assembly and solves, point evaluation, the partition the distributed
-// cells may follow, secretion, state (save/load),
+// cells may follow, secretion, state (save_state/load_state),
 // output and report, and the exact references.
 #ifndef CELLO_FIELD_DIFFUSION_H
 #define CELLO_FIELD_DIFFUSION_H
@@ -189,12 +189,6 @@ namespace cello
 
       std::string
       meta_text () const;
-
-      void
-      save (const std::string &prefix) const override;
-
-      void
-      load (const std::string &prefix) override;
 
       void
       save_state (StateArchive &archive) const override;

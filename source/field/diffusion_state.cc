@@ -1,4 +1,4 @@
-// The diffusion field's state for restarts: save()/load() and the
+// The diffusion field's state for restarts and failure dumps: its
 // checkpoint entries (class in diffusion.h).
 #include "diffusion.h"
 
@@ -10,11 +10,10 @@ namespace cello
     // The state: time, step count, last dt and, per locally owned cell
     // (by its CellId, which does not depend on the partition), the DoF
     // values of the solution and of the previous one (BDF2), as text
-    // with 17 digits (which reads back to the same doubles). save()
-    // writes one file per rank, PREFIX.field.RANK, and PREFIX.field with
-    // the scalars and the number of rank files; a checkpoint holds the
-    // same texts, gathered on rank 0. Loading reads every rank's part,
-    // so the number of ranks may change between save and load.
+    // with 17 digits (which reads back to the same doubles): one text
+    // per rank, gathered on rank 0 into the archive, beside the scalars
+    // and the number of rank texts. Loading reads every rank's part, so
+    // the number of ranks may change between save and load.
     std::string
     Diffusion::owned_cells_text () const
     {
@@ -52,35 +51,6 @@ namespace cello
            << iterations << ' ' << total_iterations << ' ' << outside << ' '
            << step_start << '\n';
       return meta.str ();
-    }
-
-
-    void
-    Diffusion::save (const std::string &prefix) const
-    {
-      const unsigned int rank = Utilities::MPI::this_mpi_process (communicator);
-      write_file_atomically (prefix + ".field." + std::to_string (rank),
-                             owned_cells_text ());
-      if (rank == 0)
-        write_file_atomically (prefix + ".field", meta_text ());
-    }
-
-
-    void
-    Diffusion::load (const std::string &prefix)
-    {
-      std::ifstream     meta_file (prefix + ".field");
-      std::stringstream meta;
-      meta << meta_file.rdbuf ();
-      load_texts (prefix + ".field", meta.str (), [&] (const unsigned int f) {
-        std::ifstream in (prefix + ".field." + std::to_string (f));
-        if (!in)
-          throw InputError ("cannot read " + prefix + ".field." +
-                            std::to_string (f));
-        std::stringstream text;
-        text << in.rdbuf ();
-        return text.str ();
-      });
     }
 
 

@@ -3,6 +3,7 @@
 #include <cello/base/mpi.h>
 #include <cello/base/version.h>
 #include <cello/output/atomic_file.h>
+#include <cello/output/checkpoint_file.h>
 #include <cello/output/vtk_output.h>
 #include <cello/scenes/simulator.h>
 
@@ -56,7 +57,19 @@ namespace cello
     if (is_output_rank ())
       write_failed_cells (dump);
     mpi_barrier ();
-    scene.field->save (dump + "/field");
+    // The field's state as a checkpoint holds it (collective).
+    StateArchive field_state;
+    scene.field->save_state (field_state);
+    const bool has_state = !field_state.reals.empty () ||
+                           !field_state.integers.empty () ||
+                           !field_state.texts.empty ();
+    if (is_output_rank () && has_state)
+      {
+        CheckpointHeader header;
+        header.version = version_string ();
+        header.scene   = scene.settings.name;
+        write_checkpoint_file (dump + "/field.h5", field_state, header);
+      }
     return dump + "/";
   }
 

@@ -145,9 +145,10 @@ TEST (DiffusionField, GradientsApproachTheExactSteadyGradientUnderRefinement)
     }
 }
 
-// save() then load() into a field built from the same scene continues the
-// run exactly: BDF2 needs the previous solution and the step count too.
-TEST (DiffusionField, SaveAndLoadContinueTheRunExactly)
+// save_state() then load_state() into a field built from the same scene
+// continues the run exactly: BDF2 needs the previous solution and the
+// step count too.
+TEST (DiffusionField, SavedStateContinuesTheRunExactly)
 {
   for (const char *scheme : {"BDF2", "Crank-Nicolson"})
     {
@@ -156,11 +157,10 @@ TEST (DiffusionField, SaveAndLoadContinueTheRunExactly)
       auto           run      = diffusion_field (2, 6, settings);
       for (int s = 0; s < 4; ++s)
         run->advance (s * 2.0, 2.0);
-      const std::string prefix =
-        ::testing::TempDir () + "saved-" + std::string (scheme);
-      run->save (prefix);
+      StateArchive saved;
+      run->save_state (saved);
       auto resumed = diffusion_field (2, 6, settings);
-      resumed->load (prefix);
+      resumed->load_state (saved);
       for (int s = 4; s < 8; ++s)
         {
           run->advance (s * 2.0, 2.0);
@@ -176,14 +176,17 @@ TEST (DiffusionField, SaveAndLoadContinueTheRunExactly)
           EXPECT_EQ (c[i], c_resumed[i]) << i;
           EXPECT_EQ (g[i], g_resumed[i]) << i;
         }
-      // Into another mesh, or from nothing: refused, saying why.
+      // Into another mesh, or from what is not a field's state: refused,
+      // saying why.
       auto finer = diffusion_field (2, 7, settings);
       EXPECT_NE (cello::testing_support::input_error_of ([&] {
-                   finer->load (prefix);
+                   finer->load_state (saved);
                  }).find ("load it into the scene that saved it"),
                  std::string::npos);
+      StateArchive other;
+      other.put ("field/state", std::string ("something else\n"));
       EXPECT_NE (cello::testing_support::input_error_of ([&] {
-                   finer->load (prefix + "-missing");
+                   finer->load_state (other);
                  }).find ("not a saved diffusion field"),
                  std::string::npos);
     }

@@ -10,6 +10,7 @@
 #include <cello/base/plugin_registry.h>
 #include <cello/base/state_archive.h>
 #include <cello/cells/cell_pair_list.h>
+#include <cello/cells/per_cell_state.h>
 #include <cello/cells/population.h>
 #include <cello/output/tally.h>
 
@@ -155,15 +156,22 @@ namespace cello
      * rebuilds from the scene (links and their ages, random streams,
      * directions and timers, running maxima and counts), under @p prefix
      * ("effects/NAME/"), so that a restart from a checkpoint continues
-     * bit for bit. Effects whose state is all rebuilt write nothing.
+     * bit for bit. By default, the checkpointed arrays of cell_state;
+     * an effect with more (adhesion's links) adds it and calls these.
      * load_state() is called after initialize().
      */
     virtual void
-    save_state (const std::string &, StateArchive &) const
-    {}
+    save_state (const std::string &prefix, StateArchive &archive) const
+    {
+      cell_state.save (prefix, archive);
+    }
     virtual void
-    load_state (const std::string &, const StateArchive &, Population &)
-    {}
+    load_state (const std::string  &prefix,
+                const StateArchive &archive,
+                Population         &p)
+    {
+      cell_state.load (prefix, archive, p);
+    }
 
     // Cells distributed over MPI ranks (scenes/cell_distribution.h). A
     // rank holds the cells it owns and ghost copies of those within
@@ -209,22 +217,38 @@ namespace cello
     virtual void
     begin_pack (const Population &)
     {}
+    /// Cell @p c's record; by default its values in cell_state.
     virtual void
-    pack_cell (const Population &, unsigned int, ByteWriter &) const
-    {}
-    /// The population is the new one; per-cell arrays are sized to it.
+    pack_cell (const Population &, const unsigned int c, ByteWriter &out) const
+    {
+      cell_state.pack (c, out);
+    }
+    /// The population is the new one; per-cell arrays are sized to it
+    /// (cell_state's by default).
     virtual void
-    begin_cells (Population &)
-    {}
+    begin_cells (Population &p)
+    {
+      cell_state.resize (p.n_cells ());
+    }
     virtual void
-    unpack_cell (Population &, unsigned int, ByteReader &)
-    {}
+    unpack_cell (Population &p, const unsigned int c, ByteReader &in)
+    {
+      cell_state.unpack (p, c, in);
+    }
     virtual void
     end_cells (Population &)
     {}
 
     /// The name the scene used; set by the factory.
     std::string name;
+
+  protected:
+    /**
+     * The effect's per-cell arrays, each declared once in its constructor
+     * (cells/per_cell_state.h): checkpoints, records for other ranks and
+     * the resizing to a new population follow from the declaration.
+     */
+    PerCellState cell_state;
   };
 
   using EffectRegistry = PluginRegistry<Effect>;

@@ -206,22 +206,12 @@ namespace cello
     }
 
     /**
-     * Writes the field's state (what advance() needs to go on) to files
-     * starting with @p prefix, and reads it back into a field initialised
-     * from the same scene: load() then advance() continues the run exactly.
-     * Fields without state write nothing.
-     */
-    virtual void
-    save (const std::string &) const
-    {}
-    virtual void
-    load (const std::string &)
-    {}
-
-    /**
-     * The same state in a checkpoint: save_state() is collective over the
-     * field's MPI ranks and fills @p archive on rank 0; load_state() is
-     * called on every rank with the whole archive.
+     * The field's state (what advance() needs to go on), for a checkpoint
+     * and a failure dump: save_state() is collective over the field's MPI
+     * ranks and fills @p archive on rank 0; load_state() is called on
+     * every rank with the whole archive, into a field initialised from
+     * the same scene: load_state() then advance() continues the run
+     * exactly. Fields without state write nothing.
      */
     virtual void
     save_state (StateArchive &) const
