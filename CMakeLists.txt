@@ -169,6 +169,7 @@ add_library(cello_lib SHARED
   source/scenes/interruption.cc
   source/scenes/checkpointing.cc
   source/scenes/cell_distribution.cc
+  source/scenes/cell_distribution_rebuild.cc
   source/output/checkpoint_file.cc
   source/output/hdf5_trajectory.cc
   source/app/command_line.cc

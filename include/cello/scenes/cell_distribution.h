@@ -126,6 +126,16 @@ namespace cello
     void
     gather (const Extras &extras);
 
+    /**
+     * On one MPI rank, for the tests of the records: every cell's record
+     * packed, sent to this rank and read back into a new population, as a
+     * rebuild does for the cells that stay on their rank (collective
+     * calls on one rank only). The population, @p extras and every
+     * effect's state must come back as they were.
+     */
+    void
+    rebuild_on_one_rank (const Extras &extras);
+
     /// Rebuilds so far (deterministic cost for summary.json).
     unsigned long
     n_rebuilds () const
@@ -172,8 +182,37 @@ namespace cello
       gathered ///< all on rank 0
     };
 
+    // A rebuild and its phases, in order (cell_distribution_rebuild.cc).
+    struct RebuildPlan;
+    struct Record;
     void
     rebuild (bool to_rank_zero, const Extras &extras);
+    /// 1. Every rank learns every cell's place (one summary per cell).
+    RebuildPlan
+    summarise_cells (bool to_rank_zero);
+    /// 2. The new owners, and each rank's region: the box of its cells.
+    void
+    choose_owners (RebuildPlan &plan);
+    /// 3. The records, packed once per cell, for every rank that will
+    /// hold the cell (then the old nodes go: release_old_nodes()).
+    std::vector<std::vector<char>>
+    pack_records (RebuildPlan &plan, const Extras &extras);
+    void
+    release_old_nodes (const Extras &extras);
+    /// 4. The records to the ranks that hold them; what this rank got.
+    std::vector<std::vector<char>>
+    exchange_records (std::vector<std::vector<char>> &out);
+    /// 5. The records received, in increasing id.
+    static std::vector<Record>
+    records_in_id_order (const std::vector<std::vector<char>> &received);
+    /// 6. The new population, the extras and the effects' per-cell state.
+    void
+    build_population (const RebuildPlan         &plan,
+                      const std::vector<Record> &records,
+                      const Extras              &extras);
+    /// 7. Who refreshes whom, and the boxes update() compares with.
+    void
+    plan_refreshes (const RebuildPlan &plan);
 
     Population                                 &population;
     const std::vector<std::unique_ptr<Effect>> &effects;
