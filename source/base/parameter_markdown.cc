@@ -26,10 +26,13 @@ namespace cello
                    const std::string &path,
                    std::ostream      &out)
     {
+      if (!section.entries ().empty () || !section.description ().empty ())
+        out << "\n## " << (path.empty () ? "(top level)" : path) << "\n\n";
+      if (!section.description ().empty ())
+        out << section.description () << "\n\n";
       if (!section.entries ().empty ())
         {
-          out << "\n## " << (path.empty () ? "(top level)" : path) << "\n\n"
-              << "| Entry | Default | Allowed | Unit | Description |\n"
+          out << "| Entry | Default | Allowed | Unit | Description |\n"
               << "|---|---|---|---|---|\n";
           for (const auto &e : section.entries ())
             out << "| " << cell (e.name) << " | `" << cell (e.default_value)

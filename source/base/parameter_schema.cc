@@ -190,11 +190,20 @@ namespace cello
   void
   SectionSpec::merge (const SectionSpec &other)
   {
+    if (!other.about.empty ())
+      describe (other.about);
     for (const auto &entry : other.entry_list)
       if (find_entry (entry.name) == nullptr)
         entry_list.push_back (entry);
     for (const auto &section : other.section_list)
       enter (section->section_name).merge (*section);
+  }
+
+
+  void
+  SectionSpec::describe (const std::string &text)
+  {
+    about += (about.empty () ? "" : "\n\n") + text;
   }
 
 

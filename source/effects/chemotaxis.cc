@@ -115,6 +115,19 @@ namespace cello
         });
       }
 
+      // A response to the gradient needs a field that has one.
+      void
+      check_scene (const SceneChoices &choices) const override
+      {
+        if (!choices.field_has_gradient && response != Response::centre)
+          section.fail ("Response",
+                        "follows the field's gradient, but Field/Type = " +
+                          choices.field_type +
+                          " has none (the cells would feel no pull); set "
+                          "Field/Type = fixed central or diffusion, or "
+                          "Response = centre");
+      }
+
       // Acts on each node alone: nothing to carry between ranks.
       bool
       distributes () const override

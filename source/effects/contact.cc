@@ -466,6 +466,15 @@ namespace cello
         return "Contact/Distance";
       }
 
+      // A pair pushes the nodes of each cell that lie within δ of the
+      // other: about 2 δ / size of a cell's nodes.
+      double
+      pushes_per_cell_pair (const unsigned int nodes,
+                            const double       size) const override
+      {
+        return 2.0 * double (nodes) * std::min (1.0, 2 * delta / size);
+      }
+
       // The running maxima and the touching pairs of the last step travel
       // with the cell (cell_state); the bounds' layout follows the cells.
       void

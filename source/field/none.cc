@@ -16,6 +16,12 @@ namespace cello
       explicit NoField (const ParameterValues &)
       {}
 
+      bool
+      has_chemoattractant () const override
+      {
+        return false;
+      }
+
       void
       advance (double, double) override
       {}

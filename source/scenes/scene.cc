@@ -350,6 +350,33 @@ namespace cello
           plugin.declare_parameters (schema.enter_path (plugin.section));
     }
 
+    // The reference page's word on each plugin of a family: a list in the
+    // section of the entry that chooses them (@p choice), and a line in
+    // each plugin's own section saying when it is read.
+    template <typename Interface>
+    void
+    describe_plugins (SectionSpec       &schema,
+                      const std::string &chooser,
+                      const std::string &choice)
+    {
+      std::string list = "The " + std::string (Interface::plugin_family) +
+                         "s that " + choice + " chooses from:";
+      for (const auto &[name, plugin] :
+           PluginRegistry<Interface>::instance ().all ())
+        {
+          list +=
+            "\n- `" + name + "`" +
+            (plugin.section.empty () ? std::string ()
+                                     : " (section " + plugin.section + ")") +
+            ": " + plugin.description + ".";
+          if (!plugin.section.empty ())
+            schema.enter_path (plugin.section)
+              .describe ("Read when " + choice + " names `" + name +
+                         "`: " + plugin.description + ".");
+        }
+      schema.enter_path (chooser).describe (list);
+    }
+
     // Why a section of a registered but unnamed plugin may be skipped.
     std::string
     unused_plugin_section (const std::string &path)
@@ -654,7 +681,7 @@ namespace cello
       chemo.source_rate   = field.get_double ("Source rate");
       chemo.diffusion     = field.get_double ("Diffusion coefficient");
       chemo.decay         = field.get_double ("Decay rate");
-      if (scene.settings.field_name != "none")
+      if (scene.field->has_chemoattractant ())
         {
           if (!(chemo.source_radius > 0))
             field.fail ("Source radius", "must be positive");
@@ -691,18 +718,14 @@ namespace cello
       // + s) / s)², nor more than N − 1. Contact pushes the nodes of a
       // pair's cells that lie within its δ of the other (about 2 δ / s of
       // a cell's n nodes): 2 n min(1, 2 δ / s) pushes a pair.
-      double      range = 0, delta = 0;
+      double      range = 0;
       std::string range_entry;
       for (const auto &effect : scene.effects)
-        {
-          if (effect->interaction_range () > range)
-            {
-              range       = effect->interaction_range ();
-              range_entry = effect->interaction_range_entry ();
-            }
-          if (effect->name == "contact")
-            delta = effect->interaction_range ();
-        }
+        if (effect->interaction_range () > range)
+          {
+            range       = effect->interaction_range ();
+            range_entry = effect->interaction_range_entry ();
+          }
       if (range > 0 && e.cells > 1)
         {
           Vec3 low = shape.vertices[0], high = low;
@@ -721,9 +744,12 @@ namespace cello
             ((2 * reach + size) / size) * ((2 * reach + size) / size);
           const double neighbours = std::min (
             {e.cells - 1, e.cells * (reach / outer) * (reach / outer), around});
-          e.cell_pairs        = 0.5 * e.cells * neighbours;
-          const double pushes = 2.0 * double (shape.vertices.size ()) *
-                                std::min (1.0, 2 * delta / size);
+          e.cell_pairs  = 0.5 * e.cells * neighbours;
+          double pushes = 0;
+          for (const auto &effect : scene.effects)
+            pushes += effect->pushes_per_cell_pair (
+              (unsigned int)shape.vertices.size (),
+              size);
           e.pairs_bytes =
             e.cell_pairs * (ResourceEstimate::bytes_per_pair +
                             pushes * ResourceEstimate::bytes_per_push);
@@ -741,10 +767,9 @@ namespace cello
       e.node_steps = e.nodes * double (s.n_steps);
       // A quasi-static step is a relaxation of up to Maximum iterations,
       // each a node-step of every node: its bound, not a guess.
-      if (s.integrator_name == "static")
+      if (scene.integrator->is_quasi_static ())
         {
-          e.node_steps *=
-            double (scene.values.get_integer ("Static/Maximum iterations"));
+          e.node_steps *= double (scene.integrator->maximum_iterations ());
           e.node_steps_bound = true;
         }
       const double field_steps =
@@ -814,6 +839,9 @@ namespace cello
     declare_all_plugins<Effect> (schema);
     declare_all_plugins<Integrator> (schema);
     declare_all_plugins<Field> (schema);
+    describe_plugins<Effect> (schema, "Scene", "Scene/Effects");
+    describe_plugins<Integrator> (schema, "Scene", "Scene/Integrator");
+    describe_plugins<Field> (schema, "Field", "Field/Type");
     return schema;
   }
 
@@ -916,16 +944,12 @@ namespace cello
     for (auto &effect : scene.effects)
       effect->initialize (scene.population);
     scene.field->initialize (scene.population, chemo);
-    // A chemotactic response to the gradient needs a field that has one.
-    if (std::find (effect_names.begin (), effect_names.end (), "chemotaxis") !=
-          effect_names.end () &&
-        scene.settings.field_name == "none" &&
-        scene.values.get ("Chemotaxis/Response") != "centre")
-      scene.values.section ("Chemotaxis")
-        .fail ("Response",
-               "follows the field's gradient, but Field/Type = none has "
-               "none (the cells would feel no pull); set Field/Type = fixed "
-               "central or diffusion, or Response = centre");
+    // Each effect answers for what it needs of the others.
+    SceneChoices choices;
+    choices.field_type         = scene.settings.field_name;
+    choices.field_has_gradient = scene.field->has_chemoattractant ();
+    for (const auto &effect : scene.effects)
+      effect->check_scene (choices);
     if (scene.settings.two_way && !scene.field->supports_secretion ())
       scene.values.fail ("Coupling/Type",
                          "two-way coupling needs a field the cells can "

@@ -99,6 +99,17 @@ namespace cello
              const std::string &unit,
              const std::string &documentation);
 
+    /// A paragraph on the section as a whole (what it is, which plugins
+    /// it chooses between), for the reference page; appended to what is
+    /// there.
+    void
+    describe (const std::string &text);
+    const std::string &
+    description () const
+    {
+      return about;
+    }
+
     /// Adds every entry and subsection of @p other (merging same names).
     void
     merge (const SectionSpec &other);
@@ -131,6 +142,7 @@ namespace cello
 
   private:
     std::string                               section_name;
+    std::string                               about;
     std::vector<EntrySpec>                    entry_list;
     std::vector<std::unique_ptr<SectionSpec>> section_list;
   };

@@ -59,6 +59,14 @@ namespace cello
     return place.str ();
   }
 
+  /// What an effect may need to know of the scene's other choices
+  /// (Effect::check_scene()).
+  struct SceneChoices
+  {
+    std::string field_type;                 ///< Field/Type
+    bool        field_has_gradient = false; ///< a field that pulls
+  };
+
   /// Named scalar results, in the order they were added.
   using Observables = std::vector<std::pair<std::string, double>>;
 
@@ -121,6 +129,28 @@ namespace cello
     worst_place () const
     {
       return "";
+    }
+
+    /**
+     * Once the scene is built: whether the effect can work with the
+     * scene's other choices (a chemotactic response to the gradient needs
+     * a field that has one); an InputError naming the entry to change
+     * otherwise.
+     */
+    virtual void
+    check_scene (const SceneChoices &) const
+    {}
+
+    /**
+     * The effect's share of the memory estimate, per pair of cells in
+     * interaction range: how many node pushes the pair costs it (contact's
+     * nodes within its distance of the other cell), for cells of @p nodes
+     * nodes and size @p size (µm, the largest box side); 0 for most.
+     */
+    virtual double
+    pushes_per_cell_pair (unsigned int /*nodes*/, double /*size*/) const
+    {
+      return 0;
     }
 
     /// After the step is complete (links, aggregates, random directions).

@@ -54,6 +54,14 @@ namespace cello
     initialize (const Population &, const Chemoattractant &)
     {}
 
+    /// Whether the field has a chemoattractant (a source, a gradient to
+    /// follow); false for Field/Type = none.
+    virtual bool
+    has_chemoattractant () const
+    {
+      return true;
+    }
+
     /**
      * The number of degrees of freedom initialize() will make, from the
      * parameters alone (before any mesh exists), for the memory estimate;
