@@ -159,6 +159,10 @@ add_library(cello_lib SHARED
   source/scenes/resource_estimate.cc
   source/scenes/fit.cc
   source/scenes/scene.cc
+  source/scenes/scene_settings.cc
+  source/scenes/time_settings.cc
+  source/scenes/coupling_settings.cc
+  source/scenes/output_settings.cc
   source/scenes/simulator.cc
   source/scenes/simulator_cell_step.cc
   source/scenes/simulator_relaxation.cc

@@ -136,7 +136,7 @@ namespace
     const double     heap_bytes =
       double (mallinfo2 ().uordblks) - double (heap_before);
     cello::StepContext context;
-    context.dt = scene.settings.time_step;
+    context.dt = scene.settings.time.time_step;
     // Warm up into a steady state: cells resting on the substrate.
     for (int s = 0; s < 100; ++s)
       simulator.step_cells (context);

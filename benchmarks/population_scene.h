@@ -89,7 +89,7 @@ namespace cello_benchmarks
       : scene (load (n_cells, layout, overrides))
       , simulator (scene, options ())
     {
-      context.dt = scene.settings.time_step;
+      context.dt = scene.settings.time.time_step;
       for (int s = 0; s < 20; ++s)
         simulator.step_cells (context);
     }

@@ -102,10 +102,10 @@ namespace cello
           const ParameterValues o     = scene.values.section ("Output");
           const std::string     entry = o.get ("Directory").empty ()
                                           ? "Scene/Name (the output directory " +
-                                          scene.settings.output_directory + ")"
+                                          scene.settings.output.directory + ")"
                                           : o.origin ("Directory").describe () +
                                           ": entry 'Output/Directory'";
-          check_output_directory (scene.settings.output_directory, entry);
+          check_output_directory (scene.settings.output.directory, entry);
         }
     }
 
@@ -334,7 +334,7 @@ namespace cello
       for (const auto &note : notes)
         err << "cello: note: " << note << "\n";
       const std::string directory =
-        o.output.empty () ? scene.settings.output_directory + "-fit" : o.output;
+        o.output.empty () ? scene.settings.output.directory + "-fit" : o.output;
       check_output_directory (directory,
                               o.output.empty () ? "the fit's output directory"
                                                 : "--output");
@@ -449,7 +449,7 @@ namespace cello
           err << "cello: note: " << note << "\n";
       if (o.print_directory)
         {
-          out << (o.output.empty () ? scene.settings.output_directory
+          out << (o.output.empty () ? scene.settings.output.directory
                                     : o.output)
               << "\n";
           return exit_success;
@@ -461,8 +461,8 @@ namespace cello
             out << "cello: " << o.prm_file << ": scene '" << scene.settings.name
                 << "' is valid (" << scene.population.n_cells () << " cells, "
                 << scene.population.n_nodes () << " nodes, "
-                << scene.settings.n_steps << " steps; " << estimate_line (scene)
-                << ")\n";
+                << scene.settings.time.n_steps << " steps; "
+                << estimate_line (scene) << ")\n";
           return exit_success;
         }
 
@@ -485,17 +485,20 @@ namespace cello
           if (is_output_rank ())
             err << "cello: scene '" << settings.name << "' interrupted by "
                 << signal_name (status.signal) << " at t = " << status.time
-                << " s (step " << status.steps << " of " << settings.n_steps
-                << "); output in " << simulator.output_directory () << "/\n";
+                << " s (step " << status.steps << " of "
+                << settings.time.n_steps << "); output in "
+                << simulator.output_directory () << "/\n";
           return exit_interrupted;
         }
-      const bool limited = o.max_steps > 0 && o.max_steps < settings.n_steps;
+      const bool limited =
+        o.max_steps > 0 && o.max_steps < settings.time.n_steps;
       if (!o.quiet && is_output_rank ())
         out << "cello: scene '" << settings.name << "' "
             << (limited ? "stopped at --max-steps " +
                             std::to_string (o.max_steps) + ": "
                         : std::string ("done: "))
-            << (limited ? o.max_steps * settings.time_step : settings.end_time)
+            << (limited ? o.max_steps * settings.time.time_step
+                        : settings.time.end_time)
             << " s simulated in " << std::fixed << std::setprecision (2)
             << std::chrono::duration<double> (
                  std::chrono::steady_clock::now () - start)

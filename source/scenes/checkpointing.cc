@@ -135,11 +135,11 @@ namespace cello
       return false;
     if (grid.checkpoint_after (step))
       return true;
-    if (s.checkpoint_wall_minutes <= 0)
+    if (s.output.checkpoint_wall_minutes <= 0)
       return false;
     // Wall clocks differ between ranks: rank 0's decides for all.
-    const int due =
-      seconds_since (last_checkpoint_wall) >= 60 * s.checkpoint_wall_minutes;
+    const int due = seconds_since (last_checkpoint_wall) >=
+                    60 * s.output.checkpoint_wall_minutes;
     return broadcast_from_rank_zero (due) != 0;
   }
 
@@ -179,7 +179,7 @@ namespace cello
       }
     std::sort (written.begin (), written.end ());
     for (std::size_t k = 0;
-         k + scene.settings.checkpoints_kept < written.size ();
+         k + scene.settings.output.checkpoints_kept < written.size ();
          ++k)
       fs::remove (written[k], error);
   }
@@ -200,16 +200,16 @@ namespace cello
                           "/statistics.csv': it is missing (restart into the "
                           "directory the run wrote, or give --output)");
         statistics.open (directory + "/statistics.csv", time);
-        if (scene.settings.write_vtk && scene.settings.cells_hdf5)
+        if (scene.settings.output.write_vtk && scene.settings.output.cells_hdf5)
           trajectory.open (directory, scene.population, long (n_outputs));
-        if (scene.settings.write_vtk && scene.settings.cells_vtk)
+        if (scene.settings.output.write_vtk && scene.settings.output.cells_vtk)
           {
             if (fs::exists (root / "cells.pvd"))
               cells_series.open (directory + "/cells.pvd", time);
             else
               cells_series.open (directory + "/cells.pvd");
           }
-        if (scene.settings.write_vtk && fs::exists (root / "field.pvd"))
+        if (scene.settings.output.write_vtk && fs::exists (root / "field.pvd"))
           field_series.open (directory + "/field.pvd", time);
       }
     mpi_barrier ();

@@ -32,7 +32,7 @@ namespace cello
   Simulator::Simulator (Scene &scene, const RunOptions &options)
     : scene (scene)
     , directory (options.output_directory.empty ()
-                   ? scene.settings.output_directory
+                   ? scene.settings.output.directory
                    : options.output_directory)
     , show_progress (options.show_progress)
     , write_files (options.write_files)
@@ -49,7 +49,8 @@ namespace cello
     , guard (scene.population)
     , sorting (scene.values.section ("Sorting"))
   {
-    if (scene.settings.cells_follow_field && scene.field->partitioned ())
+    if (scene.settings.parallel.cells_follow_field &&
+        scene.field->partitioned ())
       distribution.follow ([this] (const std::vector<Vec3> &centres) {
         return this->scene.field->owning_ranks (centres);
       });
@@ -75,8 +76,8 @@ namespace cello
       exchange_part = timings.part ("cell exchange");
     if (scene.integrator->is_quasi_static ())
       static_part = timings.part ("static solver");
-    if (scene.settings.time_step_control == TimeStepControl::substep ||
-        scene.settings.time_step_control == TimeStepControl::adaptive)
+    if (scene.settings.time.time_step_control == TimeStepControl::substep ||
+        scene.settings.time.time_step_control == TimeStepControl::adaptive)
       stability_part = timings.part ("stability limit");
     if (sorting.enabled ())
       sorting_part = timings.part ("sorting");
@@ -136,14 +137,14 @@ namespace cello
   {
     const SceneSettings &s = scene.settings;
     TimeGrid::Settings   g;
-    g.time_step                 = s.time_step;
-    g.end_time                  = s.end_time;
-    g.n_steps                   = s.n_steps;
-    g.cell_steps_per_field_step = s.cell_steps_per_field_step;
-    g.splitting =
-      s.strang ? TimeGrid::Splitting::strang : TimeGrid::Splitting::lie;
-    g.output_every     = s.output_every;
-    g.checkpoint_every = s.checkpoint_every;
+    g.time_step                 = s.time.time_step;
+    g.end_time                  = s.time.end_time;
+    g.n_steps                   = s.time.n_steps;
+    g.cell_steps_per_field_step = s.coupling.cell_steps_per_field_step;
+    g.splitting        = s.coupling.strang ? TimeGrid::Splitting::strang
+                                           : TimeGrid::Splitting::lie;
+    g.output_every     = s.time.output_every;
+    g.checkpoint_every = s.output.checkpoint_every;
     g.max_steps        = max_steps;
     return TimeGrid (g);
   }
@@ -157,7 +158,7 @@ namespace cello
     double         time  = 0;
     unsigned long  step  = start_run (time);
 
-    ProgressLine progress (show_progress, scene.settings.end_time);
+    ProgressLine progress (show_progress, scene.settings.time.end_time);
     const InterruptionHandlers handlers;
     int                        interrupted = 0;
     try
@@ -247,7 +248,7 @@ namespace cello
     const TimeGrid::FieldStep f = grid.field_step_before (step, time);
     if (f.due)
       advance_field (f.start, f.length);
-    if (f.due || scene.settings.sample_every_cell_step)
+    if (f.due || scene.settings.coupling.sample_every_cell_step)
       sample_field ();
   }
 
@@ -376,7 +377,7 @@ namespace cello
                        wall_seconds);
         return RunStatus{RunStatus::step_limit, limit, time, 0};
       }
-    if (scene.settings.field_samples > 0)
+    if (scene.settings.output.field_samples > 0)
       write_field_samples ();
     write_summary ("completed", "", grid.n_steps (), time, wall_seconds);
     return RunStatus{RunStatus::completed, grid.n_steps (), time, 0};

@@ -23,7 +23,7 @@ namespace cello
     compute_forces (context);
     // The forces are checked before anything moves by them, so that a
     // non-finite force is reported as such, not as its consequences.
-    if (scene.settings.step_guards)
+    if (scene.settings.time.step_guards)
       {
         ScopedTimer timer (timings, guard_part);
         guard_forces (context);
@@ -74,7 +74,7 @@ namespace cello
         ScopedTimer timer (timings, after_parts[e]);
         scene.effects[e]->after_step (p, context);
       }
-    if (scene.settings.step_guards)
+    if (scene.settings.time.step_guards)
       {
         ScopedTimer timer (timings, guard_part);
         guard_step (context);
@@ -141,11 +141,11 @@ namespace cello
         // Every rank makes as many passes as one rank would.
         residual = largest_over_ranks (residual);
         ++iteration;
-    } while (residual > scene.settings.constraint_tolerance &&
-             iteration < scene.settings.constraint_iterations);
+    } while (residual > scene.settings.constraints.tolerance &&
+             iteration < scene.settings.constraints.iterations);
     constraint_passes += iteration;
     ++constrained_steps;
-    if (residual > scene.settings.constraint_tolerance)
+    if (residual > scene.settings.constraints.tolerance)
       {
         std::ostringstream message;
         message << located (context) << ": the constraints did not converge in "
@@ -154,7 +154,7 @@ namespace cello
                 << (worst->worst_place ().empty ()
                       ? std::string ()
                       : " at " + worst->worst_place ())
-                << ", tolerance " << scene.settings.constraint_tolerance
+                << ", tolerance " << scene.settings.constraints.tolerance
                 << "); shorten Scene/Time step or raise "
                    "Constraints/Maximum iterations";
         throw RunError (message.str ());
@@ -178,19 +178,19 @@ namespace cello
       }
     const SceneSettings &s = scene.settings;
     unsigned long        m = 1;
-    if (s.time_step_control == TimeStepControl::substep ||
-        s.time_step_control == TimeStepControl::adaptive)
+    if (s.time.time_step_control == TimeStepControl::substep ||
+        s.time.time_step_control == TimeStepControl::adaptive)
       {
-        if (s.time_step_control == TimeStepControl::adaptive ||
+        if (s.time.time_step_control == TimeStepControl::adaptive ||
             stability_limit == 0)
           {
             ScopedTimer timer (timings, stability_part);
             stability_limit = stable_time_step ();
           }
         m = static_cast<unsigned long> (std::ceil (
-          context.dt / (s.stability_fraction * stability_limit) - 1e-12));
-        if (s.time_step_control == TimeStepControl::adaptive &&
-            s.maximum_node_displacement > 0)
+          context.dt / (s.time.stability_fraction * stability_limit) - 1e-12));
+        if (s.time.time_step_control == TimeStepControl::adaptive &&
+            s.time.maximum_node_displacement > 0)
           {
             double fastest = 0;
             for (const Vec3 &v : scene.population.velocities)
@@ -199,7 +199,7 @@ namespace cello
             m       = std::max<unsigned long> (m,
                                          static_cast<unsigned long> (std::ceil (
                                            std::sqrt (fastest) * context.dt /
-                                             s.maximum_node_displacement -
+                                             s.time.maximum_node_displacement -
                                            1e-12)));
           }
         m = std::max<unsigned long> (m, 1);

@@ -171,12 +171,12 @@ namespace cello
     summary["parameter file"]    = scene.prm_file;
     summary["effects"]           = s.effect_names;
     summary["integrator"]        = s.integrator_name;
-    summary["field"]             = s.field_name;
-    summary["postprocess"]       = s.postprocess;
+    summary["field"]             = s.field.type;
+    summary["postprocess"]       = s.output.postprocess;
     summary["cells"]             = total_cells;
     summary["nodes"]             = total_nodes;
     summary["steps"]             = steps;
-    summary["time step"]         = s.time_step;
+    summary["time step"]         = s.time.time_step;
     summary["simulated time"]    = time;
     summary["wall time"]         = wall_seconds;
     nlohmann::ordered_json parts = nlohmann::ordered_json::object ();
@@ -247,7 +247,7 @@ namespace cello
         if (scene.cells_in_blocks)
           cells_over_ranks["cells built per rank"] = built_per_rank;
         cells_over_ranks["ownership"] =
-          !scene.settings.cells_follow_field ? "balanced"
+          !scene.settings.parallel.cells_follow_field ? "balanced"
           : scene.field->partitioned ()
             ? "field partition"
             : "balanced (the field is not split over the ranks)";

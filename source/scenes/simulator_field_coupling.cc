@@ -14,7 +14,7 @@ namespace cello
   void
   Simulator::advance_field (const double start, const double dt)
   {
-    if (scene.settings.two_way)
+    if (scene.settings.coupling.two_way)
       update_secretion ();
     ScopedTimer timer (timings, field_part);
     scene.field->advance (start, dt);
@@ -37,7 +37,7 @@ namespace cello
           continue; // the owner's to release
         const std::size_t first = secretion_points.size ();
         for (unsigned int i = p.first_node[c]; i < p.first_node[c + 1]; ++i)
-          if (p.positions[i][2] <= scene.settings.footprint_height)
+          if (p.positions[i][2] <= scene.settings.coupling.footprint_height)
             {
               secretion_points.push_back (p.positions[i]);
               keys.emplace_back (p.id[c], i - p.first_node[c]);
@@ -45,7 +45,8 @@ namespace cello
         const std::size_t n = secretion_points.size () - first;
         secretion_rates.insert (secretion_rates.end (),
                                 n,
-                                scene.settings.secretion_rate / double (n));
+                                scene.settings.coupling.secretion_rate /
+                                  double (n));
       }
     ScopedTimer timer (timings, field_part);
     // Distributed cells: each rank passes its own sources, and the field
@@ -119,9 +120,9 @@ namespace cello
   {
     if (!write_files)
       return;
-    const unsigned int  n      = scene.settings.field_samples;
-    const double        r0     = scene.settings.field_sample_annulus[0];
-    const double        r1     = scene.settings.field_sample_annulus[1];
+    const unsigned int  n      = scene.settings.output.field_samples;
+    const double        r0     = scene.settings.output.field_sample_annulus[0];
+    const double        r1     = scene.settings.output.field_sample_annulus[1];
     const double        dr     = (r1 - r0) / n;
     const double        dtheta = 2 * M_PI / (4 * n);
     std::vector<Vec3>   points;

@@ -80,8 +80,8 @@ namespace cello
       if (p.owned[c])
         apical.add (p.positions[apical_node[c]][2], 1);
     // The time loop's counts are the same on every rank.
-    if (scene.settings.time_step_control == TimeStepControl::substep ||
-        scene.settings.time_step_control == TimeStepControl::adaptive)
+    if (scene.settings.time.time_step_control == TimeStepControl::substep ||
+        scene.settings.time.time_step_control == TimeStepControl::adaptive)
       {
         t.value ("substeps_per_step",
                  n_cell_steps > 0
@@ -135,9 +135,9 @@ namespace cello
          {"cells.pvd", "cells.h5", "cells.xdmf", "field.pvd", "statistics.csv"})
       fs::remove (fs::path (directory) / stale, error);
     statistics.open (directory + "/statistics.csv");
-    if (scene.settings.write_vtk && scene.settings.cells_vtk)
+    if (scene.settings.output.write_vtk && scene.settings.output.cells_vtk)
       cells_series.open (directory + "/cells.pvd");
-    if (scene.settings.write_vtk && scene.settings.cells_hdf5)
+    if (scene.settings.output.write_vtk && scene.settings.output.cells_hdf5)
       trajectory.open (directory, scene.population);
     mpi_barrier ();
   }
@@ -205,7 +205,7 @@ namespace cello
     // rank finds, and each rank writes its piece of a frame. Only the HDF5
     // trajectory, which has no per-rank form yet, takes them all onto
     // rank 0 first.
-    if (scene.settings.write_vtk && scene.settings.cells_hdf5)
+    if (scene.settings.output.write_vtk && scene.settings.output.cells_hdf5)
       gather_cells (step, time);
     const bool pieces = distribution.spread ();
     if (sorting.enabled ())
@@ -225,25 +225,25 @@ namespace cello
     for (const auto &item : observe (&tally))
       row.push_back (item);
 
-    if (scene.settings.write_vtk)
+    if (scene.settings.output.write_vtk)
       {
         std::ostringstream frame;
         frame << "vtk/cells_" << std::setw (5) << std::setfill ('0')
               << n_outputs;
-        if (scene.settings.cells_vtk && !pieces)
+        if (scene.settings.output.cells_vtk && !pieces)
           {
             if (lead)
               write_cells_vtp (scene.population,
                                directory + "/" + frame.str () + ".vtp",
-                               scene.settings.vtk_encoding);
+                               scene.settings.output.vtk_encoding);
             cells_series.add (time, frame.str () + ".vtp");
           }
-        if (scene.settings.cells_vtk && pieces)
+        if (scene.settings.output.cells_vtk && pieces)
           {
             write_cell_pieces (frame.str (), tally);
             cells_series.add (time, frame.str () + ".pvtp");
           }
-        if (scene.settings.cells_hdf5 && lead)
+        if (scene.settings.output.cells_hdf5 && lead)
           trajectory.write_frame (scene.population, time, n_outputs);
 
         const std::string field_file =
@@ -327,7 +327,7 @@ namespace cello
     };
     write_cells_vtp (p,
                      directory + "/" + piece (rank),
-                     scene.settings.vtk_encoding);
+                     scene.settings.output.vtk_encoding);
     mpi_barrier ();
     if (rank != 0)
       return;

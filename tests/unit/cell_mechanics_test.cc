@@ -295,7 +295,7 @@ TEST (CellObject, VolumeStaysExactUnderLoadOver10000Steps)
   const double z0    = scene.population.centroid (0)[2];
   double       worst = 0;
   StepContext  context;
-  context.dt = scene.settings.time_step;
+  context.dt = scene.settings.time.time_step;
   for (context.step = 1; context.step <= 10000; ++context.step)
     {
       simulator.step_cells (context);
@@ -345,7 +345,7 @@ TEST (CellObject, AFreeCellReturnsToItsRestShapeWithoutDrifting)
     initial = std::max (initial, (p.positions[i] - rest[i]).norm ());
   ASSERT_GT (initial, 1.0);
   StepContext context;
-  context.dt = scene.settings.time_step;
+  context.dt = scene.settings.time.time_step;
   for (context.step = 1; context.step <= 20000; ++context.step)
     simulator.step_cells (context);
   double error = 0;

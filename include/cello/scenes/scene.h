@@ -13,6 +13,7 @@
 #include <cello/integrators/interface.h>
 #include <cello/output/vtk_output.h>
 #include <cello/scenes/resource_estimate.h>
+#include <cello/scenes/scene_settings.h>
 
 #include <memory>
 #include <string>
@@ -20,69 +21,6 @@
 
 namespace cello
 {
-  /// Scene/Time step control.
-  enum class TimeStepControl
-  {
-    refuse,
-    substep,
-    adaptive,
-    unchecked
-  };
-
-  /// The plain settings of the Scene, Medium, Constraints and Output
-  /// sections.
-  struct SceneSettings
-  {
-    std::string name;
-    std::string description;
-    double      end_time        = 0;
-    double      time_step       = 0;
-    double      output_interval = 0;
-    /// Steps of Time step to End time (the last one may be short), and
-    /// between two outputs (0: only the first and the last state); both
-    /// checked on loading, so the time loop counts in integers.
-    unsigned long            n_steps            = 0;
-    unsigned long            output_every       = 0;
-    TimeStepControl          time_step_control  = TimeStepControl::refuse;
-    double                   stability_fraction = 0.9;
-    double                   maximum_node_displacement = 0;
-    bool                     step_guards               = true;
-    unsigned long            random_seed               = 0;
-    std::vector<std::string> effect_names;
-    std::string              integrator_name;
-    std::string              field_name;
-    double                   drag                      = 0;
-    bool                     strang                    = false;
-    unsigned int             cell_steps_per_field_step = 1;
-    bool                     sample_every_cell_step    = false;
-    bool                     two_way                   = false;
-    double                   secretion_rate            = 0; ///< per cell
-    double                   footprint_height          = 0;
-    /// Parallel/Cell ownership: distributed cells follow the field's
-    /// partition (when it is split over the ranks), else the bisection.
-    bool         cells_follow_field    = false;
-    double       constraint_tolerance  = 0;
-    unsigned int constraint_iterations = 0;
-    std::string  output_directory;
-    bool         write_vtk    = true;
-    VtkEncoding  vtk_encoding = VtkEncoding::compressed;
-    /// Output/Format: the cells' frames as .vtp, and/or in cells.h5.
-    bool cells_vtk = true, cells_hdf5 = false;
-    /// Steps between checkpoints (0: none by simulated time), minutes of
-    /// wall time between them (0: none), and how many are kept.
-    unsigned long            checkpoint_every        = 0;
-    double                   checkpoint_wall_minutes = 0;
-    unsigned int             checkpoints_kept        = 2;
-    unsigned int             field_samples           = 0;
-    std::vector<double>      field_sample_annulus{50, 400};
-    std::vector<std::string> postprocess;
-
-    /// The largest number of steps of a run: 2^53, up to which the step
-    /// counter and step × Time step are exact in double precision.
-    static constexpr unsigned long maximum_steps = 1UL << 53;
-  };
-
-
   class Scene
   {
   public:
