@@ -370,6 +370,79 @@ namespace cello
       return exit_success;
     }
 
+    // What a run starts from: the scene file and the --set list, and for
+    // a restart the checkpoint, whose scene, --set list (then the new
+    // one, which may change what can change mid-run only) and output
+    // directory these are.
+    struct RunInputs
+    {
+      std::string              prm_file;
+      std::vector<std::string> overrides;
+      StateArchive             checkpoint;
+      std::string              restart_directory;
+    };
+
+    RunInputs
+    run_inputs (const Options &o)
+    {
+      RunInputs in{o.prm_file, o.overrides, {}, {}};
+      if (o.restart.empty ())
+        return in;
+      CheckpointHeader header;
+      in.checkpoint = read_checkpoint_file (o.restart, header);
+      if (header.version != version_string ())
+        throw InputError (o.restart + ": written by cello " + header.version +
+                          "; this is cello " + version_string () +
+                          " (continue it with the version that wrote it)");
+      in.prm_file = in.checkpoint.get_text ("scene/parameter file");
+      in.overrides.clear ();
+      std::istringstream saved (in.checkpoint.get_text ("scene/overrides"));
+      for (std::string line; std::getline (saved, line);)
+        if (!line.empty ())
+          in.overrides.push_back (line);
+      in.overrides.insert (in.overrides.end (),
+                           o.overrides.begin (),
+                           o.overrides.end ());
+      in.restart_directory = in.checkpoint.get_text ("scene/output directory");
+      return in;
+    }
+
+    // The line that says how a run ended, and its exit status.
+    int
+    report_end (const Options   &o,
+                const Scene     &scene,
+                const Simulator &simulator,
+                const RunStatus &status,
+                const double     wall_seconds,
+                std::ostream    &out,
+                std::ostream    &err)
+    {
+      const SceneSettings &settings = scene.settings;
+      if (status.kind == RunStatus::interrupted)
+        {
+          if (is_output_rank ())
+            err << "cello: scene '" << settings.name << "' interrupted by "
+                << signal_name (status.signal) << " at t = " << status.time
+                << " s (step " << status.steps << " of "
+                << settings.time.n_steps << "); output in "
+                << simulator.output_directory () << "/\n";
+          return exit_interrupted;
+        }
+      const bool limited =
+        o.max_steps > 0 && o.max_steps < settings.time.n_steps;
+      if (!o.quiet && is_output_rank ())
+        out << "cello: scene '" << settings.name << "' "
+            << (limited ? "stopped at --max-steps " +
+                            std::to_string (o.max_steps) + ": "
+                        : std::string ("done: "))
+            << (limited ? o.max_steps * settings.time.time_step
+                        : settings.time.end_time)
+            << " s simulated in " << std::fixed << std::setprecision (2)
+            << wall_seconds << " s; output in " << simulator.output_directory ()
+            << "/\n";
+      return exit_success;
+    }
+
     int
     run (const Options &o, std::ostream &out, std::ostream &err)
     {
@@ -401,34 +474,8 @@ namespace cello
       if (o.fit)
         return run_fit (o, out, err);
 
-      // A restart: the scene the checkpoint was written by, its --set
-      // list and then the new one, which may change what can change
-      // mid-run only.
       std::vector<std::string> notes;
-      StateArchive             checkpoint;
-      std::string              restart_directory;
-      std::string              prm_file  = o.prm_file;
-      std::vector<std::string> overrides = o.overrides;
-      if (!o.restart.empty ())
-        {
-          CheckpointHeader header;
-          checkpoint = read_checkpoint_file (o.restart, header);
-          if (header.version != version_string ())
-            throw InputError (o.restart + ": written by cello " +
-                              header.version + "; this is cello " +
-                              version_string () +
-                              " (continue it with the version that wrote it)");
-          prm_file = checkpoint.get_text ("scene/parameter file");
-          overrides.clear ();
-          std::istringstream saved (checkpoint.get_text ("scene/overrides"));
-          for (std::string line; std::getline (saved, line);)
-            if (!line.empty ())
-              overrides.push_back (line);
-          overrides.insert (overrides.end (),
-                            o.overrides.begin (),
-                            o.overrides.end ());
-          restart_directory = checkpoint.get_text ("scene/output directory");
-        }
+      RunInputs                in = run_inputs (o);
       // One of several ranks: MPI from the start, for the cells (which may
       // be distributed) as for the field.
       if (launched_on_several_ranks ())
@@ -437,12 +484,12 @@ namespace cello
       // every rank) builds only its block of cells where they will be
       // distributed.
       Scene scene =
-        Scene::load (prm_file,
-                     overrides,
+        Scene::load (in.prm_file,
+                     in.overrides,
                      notes,
                      o.restart.empty () && !o.check && !o.print_directory);
       if (!o.restart.empty ())
-        check_restart_parameters (o.restart, checkpoint, scene);
+        check_restart_parameters (o.restart, in.checkpoint, scene);
       // Under mpirun every rank reads the same scene: one prints.
       for (const auto &note : notes)
         if (is_lead_process ())
@@ -468,43 +515,24 @@ namespace cello
 
       RunOptions run_options;
       run_options.output_directory =
-        o.output.empty () ? restart_directory : o.output;
-      run_options.restart   = o.restart.empty () ? nullptr : &checkpoint;
+        o.output.empty () ? in.restart_directory : o.output;
+      run_options.restart   = o.restart.empty () ? nullptr : &in.checkpoint;
       run_options.max_steps = o.max_steps;
       run_options.show_progress =
         !o.quiet && isatty (STDOUT_FILENO) && is_output_rank ();
       if (!o.quiet && is_lead_process ())
         out << "cello: scene '" << scene.settings.name
             << "': " << estimate_line (scene) << "\n";
-      Simulator            simulator (scene, run_options);
-      const auto           start    = std::chrono::steady_clock::now ();
-      const RunStatus      status   = simulator.run ();
-      const SceneSettings &settings = scene.settings;
-      if (status.kind == RunStatus::interrupted)
-        {
-          if (is_output_rank ())
-            err << "cello: scene '" << settings.name << "' interrupted by "
-                << signal_name (status.signal) << " at t = " << status.time
-                << " s (step " << status.steps << " of "
-                << settings.time.n_steps << "); output in "
-                << simulator.output_directory () << "/\n";
-          return exit_interrupted;
-        }
-      const bool limited =
-        o.max_steps > 0 && o.max_steps < settings.time.n_steps;
-      if (!o.quiet && is_output_rank ())
-        out << "cello: scene '" << settings.name << "' "
-            << (limited ? "stopped at --max-steps " +
-                            std::to_string (o.max_steps) + ": "
-                        : std::string ("done: "))
-            << (limited ? o.max_steps * settings.time.time_step
-                        : settings.time.end_time)
-            << " s simulated in " << std::fixed << std::setprecision (2)
-            << std::chrono::duration<double> (
-                 std::chrono::steady_clock::now () - start)
-                 .count ()
-            << " s; output in " << simulator.output_directory () << "/\n";
-      return exit_success;
+      Simulator       simulator (scene, run_options);
+      const auto      start  = Timings::Clock::now ();
+      const RunStatus status = simulator.run ();
+      return report_end (o,
+                         scene,
+                         simulator,
+                         status,
+                         seconds_since (start),
+                         out,
+                         err);
     }
   } // namespace
 

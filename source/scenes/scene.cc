@@ -199,6 +199,70 @@ namespace cello
       return chemo;
     }
 
+    // The largest interaction range of the scene's effects, and the entry
+    // that sets it.
+    struct InteractionRange
+    {
+      double      distance = 0;
+      std::string entry;
+    };
+
+    InteractionRange
+    largest_interaction_range (const Scene &scene)
+    {
+      InteractionRange r;
+      for (const auto &effect : scene.effects)
+        if (effect->interaction_range () > r.distance)
+          {
+            r.distance = effect->interaction_range ();
+            r.entry    = effect->interaction_range_entry ();
+          }
+      return r;
+    }
+
+    void
+    estimate_cell_pairs (const Scene       &scene,
+                         const SurfaceMesh &shape,
+                         const double       range,
+                         ResourceEstimate  &e)
+    {
+      // The cell pairs that the broad phase keeps: those whose boxes come
+      // within the largest interaction range r plus the pair list's skin
+      // (r / 2), so whose centres are within about s + 1.5 r (s: the
+      // cell's size). The cells spread over the disc of the outer Scatter
+      // radius R and do not overlap, so a cell has at most N (s + 1.5 r)²
+      // / R² such neighbours, nor more than fit around it, ((2 (s + 1.5 r)
+      // + s) / s)², nor more than N − 1. Contact pushes the nodes of a
+      // pair's cells that lie within its δ of the other (about 2 δ / s of
+      // a cell's n nodes): 2 n min(1, 2 δ / s) pushes a pair.
+      if (!(range > 0 && e.cells > 1))
+        return;
+      Vec3 low = shape.vertices[0], high = low;
+      for (const Vec3 &v : shape.vertices)
+        {
+          low  = low.cwiseMin (v);
+          high = high.cwiseMax (v);
+        }
+      const double size = (high - low).maxCoeff ();
+      const double outer =
+        std::max (scene.values.section ("Cells").get_reals ("Scatter radii")[1],
+                  size);
+      const double reach = size + 1.5 * range;
+      const double around =
+        ((2 * reach + size) / size) * ((2 * reach + size) / size);
+      const double neighbours = std::min (
+        {e.cells - 1, e.cells * (reach / outer) * (reach / outer), around});
+      e.cell_pairs  = 0.5 * e.cells * neighbours;
+      double pushes = 0;
+      for (const auto &effect : scene.effects)
+        pushes +=
+          effect->pushes_per_cell_pair ((unsigned int)shape.vertices.size (),
+                                        size);
+      e.pairs_bytes =
+        e.cell_pairs * (ResourceEstimate::bytes_per_pair +
+                        pushes * ResourceEstimate::bytes_per_push);
+    }
+
     // The estimate, and the refusal of a scene that would not fit: the
     // message names the estimate, what it is made of and the entry of the
     // largest part.
@@ -212,52 +276,9 @@ namespace cello
       e.baseline_bytes = current_rss_bytes ();
       e.cells = double (requested_cells (scene.values.section ("Cells")));
       e.nodes = e.cells * double (shape.vertices.size ());
-      e.population_bytes = e.nodes * ResourceEstimate::bytes_per_node;
-      // The cell pairs that the broad phase keeps: those whose boxes come
-      // within the largest interaction range r plus the pair list's skin
-      // (r / 2), so whose centres are within about s + 1.5 r (s: the
-      // cell's size). The cells spread over the disc of the outer Scatter
-      // radius R and do not overlap, so a cell has at most N (s + 1.5 r)²
-      // / R² such neighbours, nor more than fit around it, ((2 (s + 1.5 r)
-      // + s) / s)², nor more than N − 1. Contact pushes the nodes of a
-      // pair's cells that lie within its δ of the other (about 2 δ / s of
-      // a cell's n nodes): 2 n min(1, 2 δ / s) pushes a pair.
-      double      range = 0;
-      std::string range_entry;
-      for (const auto &effect : scene.effects)
-        if (effect->interaction_range () > range)
-          {
-            range       = effect->interaction_range ();
-            range_entry = effect->interaction_range_entry ();
-          }
-      if (range > 0 && e.cells > 1)
-        {
-          Vec3 low = shape.vertices[0], high = low;
-          for (const Vec3 &v : shape.vertices)
-            {
-              low  = low.cwiseMin (v);
-              high = high.cwiseMax (v);
-            }
-          const double size = (high - low).maxCoeff ();
-          const double outer =
-            std::max (scene.values.section ("Cells").get_reals (
-                        "Scatter radii")[1],
-                      size);
-          const double reach = size + 1.5 * range;
-          const double around =
-            ((2 * reach + size) / size) * ((2 * reach + size) / size);
-          const double neighbours = std::min (
-            {e.cells - 1, e.cells * (reach / outer) * (reach / outer), around});
-          e.cell_pairs  = 0.5 * e.cells * neighbours;
-          double pushes = 0;
-          for (const auto &effect : scene.effects)
-            pushes += effect->pushes_per_cell_pair (
-              (unsigned int)shape.vertices.size (),
-              size);
-          e.pairs_bytes =
-            e.cell_pairs * (ResourceEstimate::bytes_per_pair +
-                            pushes * ResourceEstimate::bytes_per_push);
-        }
+      e.population_bytes           = e.nodes * ResourceEstimate::bytes_per_node;
+      const InteractionRange range = largest_interaction_range (scene);
+      estimate_cell_pairs (scene, shape, range.distance, e);
       e.field_dofs  = scene.field->estimated_dofs (chemo);
       e.field_bytes = e.field_dofs > 0
                         ? e.field_dofs * ResourceEstimate::bytes_per_field_dof +
@@ -295,8 +316,8 @@ namespace cello
             : largest == e.population_bytes ? "Cells/Number of cells"
             : largest == e.field_bytes      ? "Field/Diffusion/Refinement"
             : largest == e.samples_bytes    ? "Output/Field samples"
-            : range_entry.empty ()          ? "Cells/Number of cells"
-                                            : range_entry;
+            : range.entry.empty ()          ? "Cells/Number of cells"
+                                            : range.entry;
           std::string parts =
             "the program " + describe_bytes (e.baseline_bytes);
           if (e.nodes > 0)
@@ -311,7 +332,7 @@ namespace cello
                      " = " + describe_bytes (e.field_bytes);
           if (e.pairs_bytes > 0)
             parts += ", about " + short_number (e.cell_pairs) +
-                     " cell pairs within " + short_number (range) +
+                     " cell pairs within " + short_number (range.distance) +
                      " µm of each other and their contact pushes = " +
                      describe_bytes (e.pairs_bytes);
           if (e.samples_bytes > 0)
@@ -332,6 +353,42 @@ namespace cello
                  : "; lower this entry, or raise Scene/Memory limit"));
         }
       return e;
+    }
+
+    // What the scene's choices need of each other, once everything is
+    // built: each effect answers for what it needs of the rest, two-way
+    // coupling a field to secrete into, Time step the stability limit.
+    void
+    check_combinations (const Scene &scene)
+    {
+      // Each effect answers for what it needs of the others.
+      SceneChoices choices;
+      choices.field_type         = scene.settings.field.type;
+      choices.field_has_gradient = scene.field->has_chemoattractant ();
+      for (const auto &effect : scene.effects)
+        effect->check_scene (choices);
+      if (scene.settings.coupling.two_way &&
+          !scene.field->supports_secretion ())
+        scene.values.fail ("Coupling/Type",
+                           "two-way coupling needs a field the cells can "
+                           "secrete into (Field/Type = diffusion), not '" +
+                             scene.settings.field.type + "'");
+
+      const double limit = scene.stable_time_step ();
+      if (scene.settings.time.time_step > limit &&
+          scene.settings.time.time_step_control == TimeStepControl::refuse)
+        {
+          std::ostringstream allowed;
+          allowed.precision (3);
+          allowed << limit;
+          scene.values.fail ("Scene/Time step",
+                             "is above the explicit stability limit " +
+                               allowed.str () +
+                               " s of the named effects with this integrator; "
+                               "set Scene/Time step <= " +
+                               allowed.str () +
+                               ", or Scene/Time step control = substep");
+        }
     }
   } // namespace
 
@@ -449,33 +506,7 @@ namespace cello
     for (auto &effect : scene.effects)
       effect->initialize (scene.population);
     scene.field->initialize (scene.population, chemo);
-    // Each effect answers for what it needs of the others.
-    SceneChoices choices;
-    choices.field_type         = scene.settings.field.type;
-    choices.field_has_gradient = scene.field->has_chemoattractant ();
-    for (const auto &effect : scene.effects)
-      effect->check_scene (choices);
-    if (scene.settings.coupling.two_way && !scene.field->supports_secretion ())
-      scene.values.fail ("Coupling/Type",
-                         "two-way coupling needs a field the cells can "
-                         "secrete into (Field/Type = diffusion), not '" +
-                           scene.settings.field.type + "'");
-
-    const double limit = scene.stable_time_step ();
-    if (scene.settings.time.time_step > limit &&
-        scene.settings.time.time_step_control == TimeStepControl::refuse)
-      {
-        std::ostringstream allowed;
-        allowed.precision (3);
-        allowed << limit;
-        scene.values.fail ("Scene/Time step",
-                           "is above the explicit stability limit " +
-                             allowed.str () +
-                             " s of the named effects with this integrator; "
-                             "set Scene/Time step <= " +
-                             allowed.str () +
-                             ", or Scene/Time step control = substep");
-      }
+    check_combinations (scene);
     return scene;
   }
 
