@@ -37,16 +37,17 @@ namespace cello
     , show_progress (options.show_progress)
     , write_files (options.write_files)
     , max_steps (options.max_steps)
+    , restart (options.restart)
     , field_part (timings.part ("field"))
     , integration_part (timings.part ("integration"))
     , constraints_part (timings.part ("constraints"))
     , output_part (timings.part ("output"))
+    , guard (scene.population)
     , distribution (scene.population,
                     scene.effects,
                     scene.why_cells_replicated (),
                     sorting_range (scene),
                     scene.cells_in_blocks)
-    , guard (scene.population)
     , sorting (scene.values.section ("Sorting"))
   {
     if (scene.settings.parallel.cells_follow_field &&
@@ -54,7 +55,6 @@ namespace cello
       distribution.follow ([this] (const std::vector<Vec3> &centres) {
         return this->scene.field->owning_ranks (centres);
       });
-    restart     = options.restart;
     total_cells = scene.population.n_cells ();
     total_nodes = scene.population.n_nodes ();
     if (scene.cells_in_blocks)

@@ -268,44 +268,34 @@ namespace cello
     void
     prepare_restart_directory (double time, unsigned long step);
 
-    Scene                &scene;
-    std::string           directory;
-    bool                  show_progress;
-    bool                  write_files;
-    unsigned long         max_steps;
-    std::vector<Effect *> constraints;
-    /// Per cell, its node that was highest at the start (the apical node).
-    std::vector<unsigned int> apical_node;
-    std::vector<Vec3>         unconstrained_positions;
-    FieldSample               field_sample;
-    std::vector<Vec3>         secretion_points;
-    std::vector<double>       secretion_rates;
-    /// Cells outside the clump, for the distance-to-clump statistics.
-    std::vector<unsigned int> migrating_cells;
-    Timings                   timings;
+    // What the run is (simulator.cc).
+    Scene              &scene;
+    std::string         directory;
+    bool                show_progress;
+    bool                write_files;
+    unsigned long       max_steps;
+    const StateArchive *restart = nullptr;
+    Timings             timings;
     // Timing parts, registered once (timing a step allocates nothing).
     std::size_t              field_part, integration_part, constraints_part;
     std::size_t              output_part, sorting_part = 0;
     std::vector<std::size_t> force_parts, after_parts;
     std::size_t guard_part = 0, static_part = 0, stability_part = 0;
-    std::size_t pair_part = 0;
+    std::size_t pair_part = 0, exchange_part = 0;
+
+    // The cell step and the relaxation (simulator_cell_step.cc,
+    // simulator_relaxation.cc).
+    std::vector<Effect *> constraints;
+    std::vector<Vec3>     unconstrained_positions;
     /// The cell pairs in range, shared by the effects (StepContext::pairs).
     CellPairList pair_list;
-    /// Which cells this rank holds (scenes/cell_distribution.h).
-    CellDistribution distribution;
-    std::size_t      exchange_part = 0, sample_offset = 0;
-    /// Samplings of the field at each rank's own points (distributed
-    /// cells), for the points sent per sampling in summary.json.
-    unsigned long field_samplings = 0;
     /// True from the pair list's update at the end of a step until the
     /// next compute_forces() (or a change of the cells): the positions
     /// have not moved since, so the next step's forces need not update it.
-    bool            pairs_match_positions = false;
-    StatisticsTable statistics;
-    PvdSeries       cells_series;
-    Hdf5Trajectory  trajectory; ///< Output/Format = hdf5, both
-    PvdSeries       field_series;
-    unsigned int    n_outputs = 0;
+    bool          pairs_match_positions = false;
+    StepGuard     guard;
+    double        stability_limit = 0; ///< s; 0 until first computed
+    unsigned long substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
     /// Passes over the constraints, and steps that had constraints.
     unsigned long constraint_passes = 0, constrained_steps = 0;
     /// Quasi-static: relaxation iterations over all load steps, and the
@@ -313,20 +303,40 @@ namespace cello
     unsigned long       relax_iterations = 0, relax_iterations_largest = 0;
     std::vector<Vec3>   saved_positions, projected_forces;
     std::vector<double> force_norms;
-    StepGuard           guard;
-    /// Sorting/Statistics: measured at every output time.
-    SortingObserver sorting;
-    double          stability_limit = 0; ///< s; 0 until first computed
-    unsigned long   substeps_total = 0, substeps_largest = 0, n_cell_steps = 0;
+    static constexpr unsigned long maximum_substeps_allowed = 1000000;
+
+    // Cells over MPI ranks (simulator.cc; scenes/cell_distribution.h).
+    /// Which cells this rank holds.
+    CellDistribution distribution;
     /// The whole population's size, which a rank holding part of it
     /// reports (summary.json).
     unsigned int total_cells = 0, total_nodes = 0;
     /// With cells built in blocks, how many each rank built.
-    std::vector<unsigned int>      built_per_rank;
-    unsigned long                  field_steps = 0; ///< field.advance() calls
-    const StateArchive            *restart     = nullptr;
-    Timings::Clock::time_point     last_checkpoint_wall;
-    static constexpr unsigned long maximum_substeps_allowed = 1000000;
+    std::vector<unsigned int> built_per_rank;
+
+    // Field coupling (simulator_field_coupling.cc).
+    FieldSample         field_sample;
+    std::vector<Vec3>   secretion_points;
+    std::vector<double> secretion_rates;
+    unsigned long       field_steps = 0; ///< field.advance() calls
+    /// Samplings of the field at each rank's own points (distributed
+    /// cells), for the points sent per sampling in summary.json.
+    unsigned long field_samplings = 0;
+    std::size_t   sample_offset   = 0;
+
+    // Run output and checkpoints (simulator_output.cc, checkpointing.cc).
+    /// Per cell, its node that was highest at the start (the apical node).
+    std::vector<unsigned int> apical_node;
+    /// Cells outside the clump, for the distance-to-clump statistics.
+    std::vector<unsigned int> migrating_cells;
+    StatisticsTable           statistics;
+    PvdSeries                 cells_series;
+    Hdf5Trajectory            trajectory; ///< Output/Format = hdf5, both
+    PvdSeries                 field_series;
+    unsigned int              n_outputs = 0;
+    /// Sorting/Statistics: measured at every output time.
+    SortingObserver            sorting;
+    Timings::Clock::time_point last_checkpoint_wall;
   };
 } // namespace cello
 
