@@ -1,5 +1,7 @@
 #include <cello/base/exceptions.h>
 
+#include <sstream>
+
 namespace cello
 {
   std::string
@@ -10,6 +12,16 @@ namespace cello
     if (line == 0)
       return file + ": ";
     return file + ":" + std::to_string (line) + ": ";
+  }
+
+
+  std::string
+  short_number (const double x)
+  {
+    std::ostringstream text;
+    text.precision (6);
+    text << x;
+    return text.str ();
   }
 
 

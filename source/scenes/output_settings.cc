@@ -1,5 +1,6 @@
 // Section Output (scenes/scene_settings.h): what a run writes, where, and
 // its checkpoints.
+#include <cello/base/exceptions.h>
 #include <cello/scenes/scene_settings.h>
 
 #include <algorithm>
@@ -8,19 +9,6 @@
 
 namespace cello
 {
-  namespace
-  {
-    std::string
-    short_number (const double x)
-    {
-      std::ostringstream text;
-      text.precision (6);
-      text << x;
-      return text.str ();
-    }
-  } // namespace
-
-
   void
   OutputSettings::declare (SectionSpec &output)
   {

@@ -21,13 +21,6 @@ namespace cello
 {
   namespace
   {
-    template <typename Interface>
-    std::vector<std::string>
-    plugin_names ()
-    {
-      return PluginRegistry<Interface>::instance ().names ();
-    }
-
     // Every section cello declares itself: the core sections, Sorting,
     // Cells and Fit (each plugin declares its own).
     void
@@ -159,15 +152,6 @@ namespace cello
                               std::to_string (it->second) +
                               "); set each entry once");
         }
-    }
-
-    std::string
-    short_number (const double x)
-    {
-      std::ostringstream text;
-      text.precision (6);
-      text << x;
-      return text.str ();
     }
 
   } // namespace

@@ -1,6 +1,7 @@
 // Section Scene's time grid (scenes/scene_settings.h): End time, Time
 // step, its control against the stability limit, the step guards and the
 // output interval, counted in integers.
+#include <cello/base/exceptions.h>
 #include <cello/scenes/scene_settings.h>
 
 #include <algorithm>
@@ -9,19 +10,6 @@
 
 namespace cello
 {
-  namespace
-  {
-    std::string
-    short_number (const double x)
-    {
-      std::ostringstream text;
-      text.precision (6);
-      text << x;
-      return text.str ();
-    }
-  } // namespace
-
-
   void
   TimeSettings::declare (SectionSpec &scene)
   {

@@ -1,4 +1,16 @@
 #!/usr/bin/python3
+# labels: scene
+# ctest: output_contract.demo --cello @CELLO@ --prm @SOURCE@/prms/demo.prm
+#   --output @BINARY@/contract-output/demo
+# fixtures setup: demo_output
+# ctest: output_contract.field-point-source --cello @CELLO@
+#   --prm @SOURCE@/prms/field-point-source.prm
+#   --output @BINARY@/contract-output/field-point-source
+# The default scene of scripts/run (its figures: check_png.py).
+# ctest: output_contract.aggregation-diffusion --cello @CELLO@
+#   --prm @SOURCE@/prms/aggregation-diffusion.prm
+#   --output @BINARY@/contract-output/aggregation-diffusion
+# fixtures setup: aggregation_output
 """Runs a scene and checks the output contract: parameters.prm (readable
 again by cello --check), statistics.csv (header and one row per output
 time, all finite), summary.json (the required keys), cells.pvd (and
@@ -7,9 +19,7 @@ parsing as VTK XML with consistent sizes, and no temporary file left.
 
 usage: check_output_contract.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
 import csv
-import json
 import math
 import os
 import shutil
@@ -17,28 +27,16 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                "..", "..", "postprocess"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
 from vtk_surface import VtkXml  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+args = testing.arguments("cello", "prm", "output")
 
-problems = []
-def check(condition, message):
-    if not condition:
-        problems.append(message)
-    return condition
+problems, check = testing.problems, testing.check
 
 shutil.rmtree(args.output, ignore_errors=True)
-run = subprocess.run([args.cello, args.prm, "--output", args.output, "--quiet"],
-                     capture_output=True, text=True)
-if run.returncode != 0:
-    print(run.stdout, run.stderr)
-    sys.exit(f"cello exited with {run.returncode}")
+testing.run([args.cello, args.prm, "--output", args.output, "--quiet"])
 
 def path(name):
     return os.path.join(args.output, name)
@@ -52,7 +50,7 @@ recheck = subprocess.run([args.cello, "--check", "--quiet", path("parameters.prm
                          capture_output=True, text=True)
 check(recheck.returncode == 0, f"parameters.prm does not pass --check: {recheck.stderr}")
 
-summary = json.load(open(path("summary.json")))
+summary = testing.read_summary(args.output)
 for key in ["scene", "status", "effects", "field", "integrator", "steps",
             "simulated time", "wall time", "timings", "observables"]:
     check(key in summary, f"summary.json lacks '{key}'")
@@ -102,7 +100,4 @@ check_series("cells.pvd")
 if os.path.isfile(path("field.pvd")):
     check_series("field.pvd")
 
-if problems:
-    print("FAILED:\n  " + "\n  ".join(problems))
-    sys.exit(1)
-print(f"ok: {len(data)} output times in {args.output}")
+testing.finish(ok=f"ok: {len(data)} output times in {args.output}")

@@ -1,4 +1,8 @@
 #!/usr/bin/python3
+# ctest: output_contract.disk_full --cello @CELLO@ --prm @SOURCE@/prms/demo.prm
+#   --output @BINARY@/contract-output/disk-full
+# labels: scene
+# skip return code: 77
 """A full disk: the run stops (exit 2) with a message that names the first
 file that could not be written, and every frame written before it is whole
 (cells.pvd lists only whole frames, statistics.csv only whole rows).
@@ -8,21 +12,15 @@ only); where mounting is not allowed the test is skipped (exit 77).
 
 usage: disk_full.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
-import csv
 import os
 import subprocess
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "postprocess"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
 from vtk_surface import read_pvd, read_vtp  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+args = testing.arguments("cello", "prm", "output")
 
 mount = os.path.join(args.output, "tiny")
 os.makedirs(mount, exist_ok=True)
@@ -31,7 +29,7 @@ if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", mount],
                   capture_output=True).returncode != 0:
     print("disk_full: cannot mount a tmpfs here (not root, or no CAP_SYS_ADMIN): skipped")
     sys.exit(77)
-problems = []
+problems = testing.problems
 try:
     directory = os.path.join(mount, "run")
     result = subprocess.run([args.cello, args.prm, "--quiet", "--output", directory,
@@ -51,7 +49,7 @@ try:
             read_vtp(f)
         except Exception as e:
             problems.append(f"{f} (listed in cells.pvd) is not whole: {e}")
-    rows = list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))
+    rows = testing.read_statistics(directory)
     if any(None in r.values() or len(r) != len(rows[0]) for r in rows):
         problems.append("statistics.csv has a cut row")
     if not (len(series) - 1 <= len(rows) <= len(series)):
@@ -64,6 +62,4 @@ try:
           f"the first file that could not be written: {first}")
 finally:
     subprocess.run(["umount", mount], capture_output=True)
-if problems:
-    sys.exit("disk_full:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish("disk_full")

@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: output_contract.hdf5_trajectory --cello @CELLO@ --prm @SOURCE@/prms/demo.prm
+#   --output @BINARY@/contract-output/hdf5-trajectory
+# labels: scene
 """Output/Format = both: cells.h5 holds every frame the .vtp files hold,
 the same numbers (positions, velocity, force, aggregate, volume; topology,
 cell ids and types once), and cells.xdmf indexes it: one grid per frame at
@@ -8,7 +11,6 @@ keeps the frames before it and writes the same ones after it.
 
 usage: hdf5_trajectory.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
 import os
 import shutil
 import subprocess
@@ -18,22 +20,12 @@ import xml.etree.ElementTree as ET
 import h5py
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "postprocess"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
 from vtk_surface import VtkXml, read_pvd  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
-problems = []
-
-
-def check(condition, message):
-    if not condition:
-        problems.append(message)
-    return condition
+args = testing.arguments("cello", "prm", "output")
+problems, check = testing.problems, testing.check
 
 
 def compare(directory, label):
@@ -89,6 +81,4 @@ with h5py.File(os.path.join(a, "cells.h5"), "r") as x, h5py.File(os.path.join(b,
     for name in x["frames"]:
         check(np.array_equal(x["frames"][name]["positions"][:], y["frames"][name]["positions"][:]),
               f"restart: frame {name} differs from the uninterrupted run's")
-if problems:
-    sys.exit("hdf5_trajectory:\n  " + "\n  ".join(problems))
-print(f"ok: {n} frames")
+testing.finish("hdf5_trajectory", ok=f"ok: {n} frames")

@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: output_contract.interruptions --cello @CELLO@ --prm @SOURCE@/prms/demo.prm
+#   --output @BINARY@/contract-output/interruptions
+# labels: scene
 """Interrupted runs say so and leave whole files (issue: long runs).
 
 1. SIGINT and SIGTERM: the run stops at the next step boundary, writes
@@ -15,9 +18,6 @@
 
 usage: interruptions.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
-import csv
-import json
 import os
 import shutil
 import signal
@@ -25,26 +25,16 @@ import subprocess
 import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "postprocess"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
 from vtk_surface import read_pvd, read_vtp  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+args = testing.arguments("cello", "prm", "output")
 
 # Long enough never to end by itself within the test; an output every
 # 100 steps.
 LONG = ["--set", "Scene/End time=100", "--set", "Scene/Output interval=1e-4"]
-problems = []
-
-
-def check(condition, message):
-    if not condition:
-        problems.append(message)
-    return condition
+problems, check = testing.problems, testing.check
 
 
 def temporaries(directory):
@@ -69,7 +59,7 @@ def wait_for_frames(directory, process, n=5, limit=60):
 
 
 def frames_whole(directory, label):
-    rows = list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))
+    rows = testing.read_statistics(directory)
     series = read_pvd(os.path.join(directory, "cells.pvd"))
     for t, f in series:
         try:
@@ -89,7 +79,7 @@ for name, number in (("SIGINT", signal.SIGINT), ("SIGTERM", signal.SIGTERM)):
     out, err = process.communicate(timeout=60)
     check(process.returncode == 4, f"{name}: exit status {process.returncode}, not 4 ({err.strip()})")
     check(f"interrupted by {name}" in err, f"{name}: the closing line does not say so: {err.strip()}")
-    summary = json.load(open(os.path.join(directory, "summary.json")))
+    summary = testing.read_summary(directory)
     check(summary["status"] == "interrupted", f"{name}: status '{summary['status']}'")
     check(name in summary.get("error", ""), f"{name}: summary does not name the signal")
     rows, series = frames_whole(directory, name)
@@ -112,7 +102,7 @@ for name, number in (("SIGINT", signal.SIGINT), ("SIGTERM", signal.SIGTERM)):
                                  os.path.join(directory, "checkpoints", saved[0]),
                                  "--set", f"Scene/End time={end!r}"],
                                 capture_output=True, text=True)
-        after = json.load(open(os.path.join(directory, "summary.json")))
+        after = testing.read_summary(directory)
         check(result.returncode == 0 and after["status"] == "completed" and
               after["steps"] == summary["steps"] + 100,
               f"{name}: the restart from {saved[0]} ended with {result.returncode}, "
@@ -159,6 +149,4 @@ saved = sorted(os.listdir(os.path.join(directory, "checkpoints")))
 check(1 <= len(saved) <= 2, f"wall-time checkpoints: {saved} (at most 2 kept)")
 print(f"wall-time checkpoints kept: {saved}")
 
-if problems:
-    sys.exit("interruptions: " + "\n  ".join(problems))
-print("ok")
+testing.finish("interruptions")

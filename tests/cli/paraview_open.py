@@ -1,4 +1,9 @@
 #!/usr/bin/python3
+# ctest: output_contract.paraview_open --cello @CELLO@
+#   --prm @SOURCE@/prms/aggregation-diffusion.prm
+#   --output @BINARY@/contract-output/paraview-open
+# labels: scene
+# skip return code: 77
 """ParaView opens what cello writes: postprocess/paraview_open.py --check,
 run by ParaView's pvbatch, reads the compressed binary .vtp frames with
 their type names and the field's .pvtu (its array c), and the HDF5
@@ -7,18 +12,16 @@ installed (it is not a dependency: Debian's paraview and python3-paraview).
 
 usage: paraview_open.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
 import os
 import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+args = testing.arguments("cello", "prm", "output")
 pvbatch = shutil.which("pvbatch")
 if pvbatch is None:
     print("paraview_open: no pvbatch (Debian's paraview, python3-paraview): skipped")
@@ -32,7 +35,7 @@ hdf5_only = os.path.join(args.output, "hdf5-only")
 os.makedirs(hdf5_only)
 for name in ("cells.h5", "cells.xdmf"):
     shutil.copy(os.path.join(run, name), hdf5_only)
-problems = []
+problems = testing.problems
 for directory, expected in ((run, ["3 frames", "'type'", "'A'", "'B'", "field: point arrays ['c']"]),
                             (hdf5_only, ["3 frames", "'type'", "'aggregate'"])):
     result = subprocess.run([pvbatch, script, directory, "--check"], capture_output=True, text=True)
@@ -42,6 +45,4 @@ for directory, expected in ((run, ["3 frames", "'type'", "'A'", "'B'", "field: p
     if result.returncode != 0 or missing:
         problems.append(f"{directory}: exit {result.returncode}, missing {missing}: "
                         f"{result.stderr.strip()[-400:]}")
-if problems:
-    sys.exit("paraview_open:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish("paraview_open")

@@ -1,15 +1,27 @@
 #!/usr/bin/python3
+# ctest: doc.refused_values --cases @BAD@ --check @SOURCE@/doc/stability.md
+# labels: unit
 """The table "Values that are refused, and why" of doc/stability.md, made
-from the cases that test it (tests/cli/bad_input_cases.cmake, from the
-comment "Values the patterns allow that would do harm" to the end; each
-case has a '# why:' comment above it). So the table cannot go stale:
---check fails when the doc's table is not the one the cases give.
+from the bad-input cases that test it: the cases of CASES_DIR (tests/cli/bad:
+its scene files and its cases/*.case; the format is described in
+tests/tests_from_files.cmake) with a '# table row:' and a '# why:' line, in
+the order of their rows. So the table cannot go stale: --check fails when
+the doc's table is not the one the cases give.
 
-usage: refused_values.py --cases CMAKE_FILE (--check DOC | --write DOC)
+These are the values the patterns allow that would do harm, each refused at
+its cause (issue: every value cello accepts runs safely).
+
+usage: refused_values.py --cases CASES_DIR (--check DOC | --write DOC)
 """
 import argparse
+import glob
+import os
 import re
+import shlex
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
 
 BEGIN = "<!-- refused values: made by tests/cli/refused_values.py --write; do not edit -->"
 END = "<!-- end of refused values -->"
@@ -22,43 +34,42 @@ group.add_argument("--write")
 args = parser.parse_args()
 
 
-def tokens(text):
-    """CMake arguments: quoted strings (with \\" escapes) and bare words."""
-    return [m.group(1).replace('\\"', '"') if m.group(1) is not None else m.group(2)
-            for m in re.finditer(r'"((?:[^"\\]|\\.)*)"|([^\s"]+)', text)]
+def expand(word):
+    """A placeholder as the doc shows it: paths from the top of the source
+    tree, a repeated character as its first three and its length."""
+    word = word.replace("@SOURCE@", ".").replace("@BAD@", "tests/cli/bad")
+    word = re.sub(r"@REPEAT:(.):(\d+)@",
+                  lambda m: f"{m.group(1) * 3}… ({m.group(2)} characters)", word)
+    return word.replace("./", "", 1) if word.startswith("./") else word
 
 
-def cases(path):
-    text = open(path, encoding="utf-8").read()
-    start = text.index("# Values the patterns allow that would do harm")
-    text = text[start:]
-    variables = {"CMAKE_SOURCE_DIR": ".", "BAD": "tests/cli/bad"}
-    for name, value in re.findall(r"^set\((\w+) (\S+)\)", text, re.M):
-        variables[name] = value
-    for char, count, name in re.findall(r'^string\(REPEAT "(.)" (\d+) (\w+)\)', text, re.M):
-        variables[name] = f"{char * 3}… ({count} characters)"
-    out = []
-    pattern = re.compile(r"((?:^# why:.*\n)(?:^#  .*\n)*)^cello_bad_(input|output)\((\w+)\n"
-                         r'((?:[^()"]|"(?:[^"\\]|\\.)*")*)\)', re.M)
-    found = pattern.findall(text)
-    calls = re.findall(r"^cello_bad_(?:input|output)\((\w+)", text, re.M)
-    missing = sorted(set(calls) - {f[2] for f in found})
-    if missing:
-        sys.exit(f"{path}: no '# why:' comment above: {', '.join(missing)}")
-    for why, _, name, body in found:
-        why = " ".join(line.lstrip("#").strip() for line in why.splitlines())
-        why = why[len("why:"):].strip()
-        words = tokens(body)
-        fragment, command = words[0], words[1:]
-
-        def expand(word):
-            for _ in range(3):
-                word = re.sub(r"\$\{(\w+)\}", lambda m: variables.get(m.group(1), m.group(0)), word)
-            return word.replace("./", "", 1) if word.startswith("./") else word
-        command = [expand(w) for w in command]
-        shown = " ".join(f'"{w}"' if " " in w else w for w in command)
-        out.append((name.replace("_", " "), shown, expand(fragment), why))
-    return out
+def cases(directory):
+    files = sorted(glob.glob(os.path.join(directory, "*.prm"))) + \
+        sorted(glob.glob(os.path.join(directory, "cases", "*.case")))
+    rows, problems = [], []
+    for path in files:
+        for case in testing.metadata(path, "case"):
+            name = case["case"]
+            if ("table row" in case) != ("why" in case):
+                problems.append(f"{path}: {name} needs both a '# table row:' and a '# why:' line")
+                continue
+            if "why" not in case:
+                continue
+            arguments = case.get("arguments")
+            if arguments is None:
+                arguments = "@BAD@/" + os.path.basename(path)
+            command = [expand(w) for w in shlex.split(arguments)]
+            shown = " ".join(f'"{w}"' if " " in w else w for w in command)
+            short = name.split(".", 1)[1] if "." in name else name
+            rows.append((float(case["table row"]), path, short.replace("_", " "), shown,
+                         expand(case["error"]), case["why"]))
+    numbers = [r[0] for r in rows]
+    twice = sorted({n for n in numbers if numbers.count(n) > 1})
+    if twice:
+        problems.append(f"table rows given twice: {', '.join(f'{n:g}' for n in twice)}")
+    if problems:
+        sys.exit("\n".join(problems))
+    return [r[2:] for r in sorted(rows)]
 
 
 def table(rows):

@@ -1,4 +1,9 @@
 #!/usr/bin/python3
+# The long mode is the same script with --scenes 5000 (doc/stability.md).
+# ctest: fuzz.scenes --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/fuzz-work/scenes --scenes 200 --seed 1
+# labels: fuzz
+# run serial
 """A property test of the parameter schema: every value cello accepts runs
 safely. Scenes are drawn (seeded, reproducible) from the declarations
 themselves (`cello --print-parameters json`: every entry's pattern and
@@ -32,7 +37,6 @@ usage: scene_fuzzer.py --cello EXE --prms DIR --output DIR [--scenes N]
 --report writes a JSON summary (scenes tried, outcomes, the longest run,
 the largest peak RSS) for doc/stability.md.
 """
-import argparse
 import concurrent.futures
 import glob
 import json
@@ -45,10 +49,10 @@ import subprocess
 import sys
 import time
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prms", required=True)
-parser.add_argument("--output", required=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+parser = testing.parser("cello", "prms", "output")
 parser.add_argument("--scenes", type=int, default=250)
 parser.add_argument("--seed", type=int, default=1)
 parser.add_argument("--steps", type=int, default=20)

@@ -1,4 +1,12 @@
 #!/usr/bin/python3
+# labels: scene
+# The shipped aggregation scenes sort (seeds 1-3 of the fixed field, 1-2 of
+# the diffusion field; doc/validation.md has seeds 1-10 of both).
+# ctest: scene.aggregation_properties --cello @CELLO@ --prm @SOURCE@/prms/aggregation-fixed.prm
+#   --output @BINARY@/scene-output/aggregation_properties --seeds 1 2 3 --weak --repeat
+# ctest: scene.aggregation_diffusion_properties --cello @CELLO@
+#   --prm @SOURCE@/prms/aggregation-diffusion.prm
+#   --output @BINARY@/scene-output/aggregation_diffusion_properties --seeds 1 2
 """An aggregation scene against what §4.2 of the paper describes, over a few
 seeds (placements, random motility and the links' random binding and
 breaking all change with Scene/Random seed), at the scene's own end time:
@@ -22,18 +30,16 @@ breaking all change with Scene/Random seed), at the scene's own end time:
 usage: aggregation_properties.py --cello EXE --prm SCENE --output DIR
                                  [--seeds 1 2 3] [--weak] [--repeat]
 """
-import argparse
 import filecmp
-import json
 import os
 import statistics
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+parser = testing.parser("cello", "prm", "output")
 parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
 parser.add_argument("--weak", action="store_true")
 parser.add_argument("--repeat", action="store_true")
@@ -43,14 +49,13 @@ args = parser.parse_args()
 def run(name, settings):
     out = os.path.join(args.output, name)
     command = [args.cello, args.prm, "--quiet", "--output", out,
-               "--set", "Output/VTK=false", "--set", "Output/Postprocess="]
-    for s in settings:
-        command += ["--set", s]
+               "--set", "Output/VTK=false", "--set", "Output/Postprocess=",
+               *testing.sets(settings)]
     subprocess.run(command, check=True)
-    return out, json.load(open(os.path.join(out, "summary.json")))
+    return out, testing.read_summary(out)
 
 
-problems = []
+problems = testing.problems
 z = []
 for seed in args.seeds:
     out, summary = run(f"seed-{seed}", [f"Scene/Random seed={seed}"])
@@ -98,6 +103,4 @@ if args.repeat:
                        os.path.join(out_b, "statistics.csv"), shallow=False):
         problems.append("the same seed gave different statistics.csv")
 
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

@@ -8,26 +8,21 @@ comes from an analytic solution or a property, written in "why".
 
 usage: check_scene.py --cello EXE --prm SCENE --expected JSON --output DIR
 """
-import argparse
 import json
+import os
 import shutil
-import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+parser = testing.parser("cello", "prm", "output")
 parser.add_argument("--expected", required=True)
-parser.add_argument("--output", required=True)
 args = parser.parse_args()
 
 shutil.rmtree(args.output, ignore_errors=True)
-run = subprocess.run([args.cello, args.prm, "--output", args.output, "--quiet"],
-                     capture_output=True, text=True)
-if run.returncode != 0:
-    print(run.stdout, run.stderr)
-    sys.exit(f"cello exited with {run.returncode}")
-summary = json.load(open(f"{args.output}/summary.json"))
+testing.run([args.cello, args.prm, "--output", args.output, "--quiet"])
+summary = testing.read_summary(args.output)
 expected = json.load(open(args.expected))
 
 failures = []

@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: scene.compression_properties --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/scene-output/compression
+# labels: scene
 """The compression scenes of cell0, cell1 and cell2 against the properties
 the model implies (not against earlier output):
 
@@ -11,27 +14,21 @@ the model implies (not against earlier output):
 
 usage: compression_properties.py --cello EXE --prms DIR --output DIR
 """
-import argparse
-import csv
 import os
-import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prms", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "prms", "output")
 
 loaded, final, rest = {}, {}, {}
-problems = []
+problems = testing.problems
 for cell in ["cell0", "cell1", "cell2"]:
     out = os.path.join(args.output, cell)
-    run = subprocess.run([args.cello, os.path.join(args.prms, f"compression-{cell}.prm"),
-                          "--output", out, "--quiet"], capture_output=True, text=True)
-    if run.returncode != 0:
-        sys.exit(f"{cell}: cello failed: {run.stderr}")
-    rows = list(csv.DictReader(open(os.path.join(out, "statistics.csv"))))
+    testing.run([args.cello, os.path.join(args.prms, f"compression-{cell}.prm"),
+                 "--output", out, "--quiet"])
+    rows = testing.read_statistics(out)
     release = None
     for line in open(os.path.join(out, "parameters.prm")):
         if line.strip().startswith("set Release time"):
@@ -51,6 +48,4 @@ for cell in ["cell0", "cell1", "cell2"]:
         problems.append(f"{cell}: the load did not lower the apical node")
 if not loaded["cell0"] < loaded["cell1"] < loaded["cell2"]:
     problems.append(f"stiffness order broken: {loaded}")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

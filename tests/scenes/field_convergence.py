@@ -1,4 +1,10 @@
 #!/usr/bin/python3
+# labels: scene
+# ctest: scene.field_convergence --cello @CELLO@ --prm @SOURCE@/prms/field-point-source.prm
+#   --output @BINARY@/scene-output/field_convergence
+# ctest: scene.field_convergence_disc --cello @CELLO@
+#   --prm @SOURCE@/prms/field-point-source.prm
+#   --output @BINARY@/scene-output/field_convergence_disc --domain disc
 """The diffusion field against the exact steady state of its source, on
 the annulus 50 < r < 400 µm, under refinement: in the zero-flux square
 (A K0(r/ℓ) summed over the source and its wall images), or with --domain
@@ -15,17 +21,15 @@ same on all of them.
 
 usage: field_convergence.py --cello EXE --prm SCENE --output DIR [--domain disc]
 """
-import argparse
-import json
 import math
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+parser = testing.parser("cello", "prm", "output")
 parser.add_argument("--domain", default="square", choices=["square", "disc"])
 args = parser.parse_args()
 # The disc's cells at level N are as large as the square's at N + 2.
@@ -44,10 +48,10 @@ def run(degree, refinement):
                     "--set", f"Field/Diffusion/Domain={args.domain}",
                     "--set", "Scene/End time=200", "--set", "Scene/Time step=2",
                     "--set", "Output/VTK=false"], check=True)
-    return json.load(open(os.path.join(out, "summary.json")))["observables"]
+    return testing.read_summary(out)["observables"]
 
 
-problems = []
+problems = testing.problems
 for degree, refinements, required in levels:
     results = [run(degree, r) for r in refinements]
     errors = [o["field_l2_error_vs_steady"] for o in results]
@@ -60,6 +64,4 @@ for degree, refinements, required in levels:
         if balance > 1e-6:
             problems.append(f"Q{degree}: total amount {o['field_total_amount']} is not Q/λ = 10 "
                             f"(relative {balance:.1e})")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

@@ -1,4 +1,8 @@
 #!/usr/bin/python3
+# ctest: scene.field_domains --cello @CELLO@ --prm @SOURCE@/prms/field-point-source.prm
+#   --output @BINARY@/scene-output/field_domains
+#   --mesh @SOURCE@/meshes/substrate-square.msh
+# labels: scene
 """The diffusion field's domains beyond the generated square:
 
 - a gmsh mesh read with GridIn (meshes/substrate-square.msh, the square
@@ -17,33 +21,27 @@
 
 usage: field_domains.py --cello EXE --prm SCENE --mesh MSH --output DIR
 """
-import argparse
-import json
 import math
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--mesh", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "prm", "mesh", "output")
 
 
 def run(name, settings):
     out = os.path.join(args.output, name)
     command = [args.cello, args.prm, "--quiet", "--output", out,
                "--set", "Field/Source radius=40", "--set", "Output/VTK=false",
-               "--set", "Field/Diffusion/Error annulus=80,400"]
-    for s in settings:
-        command += ["--set", s]
+               "--set", "Field/Diffusion/Error annulus=80,400", *testing.sets(settings)]
     subprocess.run(command, check=True)
-    return json.load(open(os.path.join(out, "summary.json")))["observables"]
+    return testing.read_summary(out)["observables"]
 
 
-problems = []
+problems = testing.problems
 mesh = [f"Field/Diffusion/Domain=mesh file", f"Field/Diffusion/Mesh file={args.mesh}",
         "Field/Diffusion/Refinement=5"]
 square = run("square", ["Field/Diffusion/Refinement=6"])
@@ -79,6 +77,4 @@ for level in [0, 1, 2]:
                         f"by {balance:.1e} (relative)")
 if any(b >= a for a, b in zip(errors, errors[1:])):
     problems.append(f"local refinement does not reduce the error: {errors}")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

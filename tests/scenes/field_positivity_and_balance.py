@@ -1,4 +1,8 @@
 #!/usr/bin/python3
+# ctest: scene.field_positivity_and_balance --cello @CELLO@
+#   --prm @SOURCE@/prms/field-point-source.prm
+#   --output @BINARY@/scene-output/field_positivity_and_balance
+# labels: scene
 """Two discrete properties of the diffusion field:
 
 - zero-flux mass balance, every step: with m = ∫ c (through the mass
@@ -13,27 +17,23 @@
 
 usage: field_positivity_and_balance.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
-import csv
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
-problems = []
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "prm", "output")
+problems = testing.problems
 
 
 def run(name, settings):
     out = os.path.join(args.output, name)
-    command = [args.cello, args.prm, "--quiet", "--output", out, "--set", "Output/VTK=false"]
-    for s in settings:
-        command += ["--set", s]
+    command = [args.cello, args.prm, "--quiet", "--output", out, "--set", "Output/VTK=false",
+               *testing.sets(settings)]
     subprocess.run(command, check=True)
-    return list(csv.DictReader(open(os.path.join(out, "statistics.csv"))))
+    return testing.read_statistics(out)
 
 
 Q, decay, dt = 1.0, 0.1, 0.5
@@ -73,6 +73,4 @@ for lumped in ["true", "false"]:
     if lumped == "false" and not lowest < -1e-3:
         problems.append("the consistent mass did not undershoot: the positivity check "
                         "could not tell lumping apart")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: scene.field_samples --cello @CELLO@ --prm @SOURCE@/prms/field-point-source.prm
+#   --output @BINARY@/scene-output/field_samples
+# labels: scene
 """Output/Field samples, which the accuracy studies compare fields by: the
 points lie on the polar midpoint grid of the annulus, their weights add up
 to its area to round-off, and there is one per grid point. (The values are
@@ -6,19 +9,16 @@ the field's own point evaluation, tested in DiffusionField's unit tests.)
 
 usage: field_samples.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
 import csv
-import json
 import math
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "prm", "output")
 n, r0, r1 = 60, 60.0, 380.0
 subprocess.run([args.cello, args.prm, "--quiet", "--output", args.output,
                 "--set", "Output/VTK=false", "--set", f"Output/Field samples={n}",

@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: scene.field_time_order --cello @CELLO@ --prm @SOURCE@/prms/field-point-source.prm
+#   --output @BINARY@/scene-output/field_time_order
+# labels: scene
 """Time order of the diffusion field's schemes against the exact heat
 kernel with decay (a Gaussian of width 50 µm spreading for 4 s, no source,
 far from the walls; Q2 on a mesh fine enough that the spatial error stays
@@ -7,20 +10,17 @@ and >= 1.8 for Crank-Nicolson and BDF2, with dt halved twice.
 
 usage: field_time_order.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
-import json
 import math
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
 
-problems = []
+args = testing.arguments("cello", "prm", "output")
+
+problems = testing.problems
 for scheme, required in [("implicit Euler", 0.9), ("Crank-Nicolson", 1.8), ("BDF2", 1.8)]:
     errors = []
     for steps in [10, 20, 40]:
@@ -34,12 +34,9 @@ for scheme, required in [("implicit Euler", 0.9), ("Crank-Nicolson", 1.8), ("BDF
                         "--set", "Scene/End time=4", "--set", f"Scene/Time step={4 / steps!r}",
                         "--set", "Scene/Output interval=0", "--set", "Output/VTK=false"],
                        check=True)
-        errors.append(json.load(open(os.path.join(out, "summary.json")))
-                      ["observables"]["field_l2_error_vs_gaussian"])
+        errors.append(testing.read_summary(out)["observables"]["field_l2_error_vs_gaussian"])
     orders = [math.log2(a / b) for a, b in zip(errors, errors[1:])]
     print(f"{scheme}: errors {['%.3e' % e for e in errors]}, orders {['%.2f' % p for p in orders]}")
     if min(orders) < required:
         problems.append(f"{scheme}: order {min(orders):.2f} < {required}")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

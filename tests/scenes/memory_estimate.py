@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: scene.memory_estimate --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/scene-output/memory-estimate
+# labels: scene
 """The memory estimate made before anything is allocated (summary.json
 "estimate") against the peak resident set size the run reached
 ("peak memory bytes"), for every shipped scene and for two large ones
@@ -17,17 +20,15 @@ run: statistics, links, field samples), for doc/stability.md.
 
 --table writes the Markdown table of doc/stability.md.
 """
-import argparse
 import glob
-import json
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prms", required=True)
-parser.add_argument("--output", required=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+parser = testing.parser("cello", "prms", "output")
 parser.add_argument("--table")
 parser.add_argument("--full", action="store_true",
                     help="run the shipped scenes to their End time (about 1 min)")
@@ -45,15 +46,13 @@ cases += [("aggregation-fixed.prm, 10,000 cells, 10 steps",
            os.path.join(args.prms, "field-point-source.prm"),
            ["Field/Diffusion/Refinement=9", "Scene/End time=2"])]
 
-problems, rows = [], []
+problems, rows = testing.problems, []
 for i, (name, prm, sets) in enumerate(cases):
     out = os.path.join(args.output, f"case-{i:02d}")
     command = [args.cello, prm, "--quiet", "--output", out, "--set", "Output/VTK=false",
-               "--set", "Output/Postprocess="]
-    for s in sets:
-        command += ["--set", s]
+               "--set", "Output/Postprocess=", *testing.sets(sets)]
     subprocess.run(command, check=True)
-    summary = json.load(open(os.path.join(out, "summary.json")))
+    summary = testing.read_summary(out)
     estimate = summary["estimate"]["peak memory bytes"]
     measured = summary["peak memory bytes"]
     ratio = measured / estimate
@@ -84,6 +83,4 @@ if args.table:
     with open(args.table + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")
     os.replace(args.table + ".tmp", args.table)
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

@@ -1,4 +1,9 @@
 #!/usr/bin/python3
+# ctest: mpi.distributed_cells_as_one_rank --cello @CELLO@ --mpirun @MPIRUN@
+#   --prms @SOURCE@/prms --output @BINARY@/scene-output/mpi-distributed
+# labels: mpi scene
+# processors: 2
+# run serial
 """Cells distributed over MPI ranks (scenes/cell_distribution.h) give the
 run one rank gives.
 
@@ -38,11 +43,8 @@ run one rank gives.
 
 usage: mpi_distributed_cells.py --cello EXE --mpirun MPIRUN --prms DIR --output DIR
 """
-import argparse
 import base64
-import csv
 import filecmp
-import json
 import math
 import os
 import shutil
@@ -52,37 +54,25 @@ import sys
 import xml.etree.ElementTree as ET
 import zlib
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                                "postprocess"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
 from vtk_surface import _TYPES, frame_files, pieces, read_cells  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--mpirun", required=True)
-parser.add_argument("--prms", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1")
+args = testing.arguments("cello", "mpirun", "prms", "output")
+env = testing.mpi_environment()
 env.pop("CELLO_CELLS_OVER_RANKS", None)
-problems = []
-
-
-def check(condition, message):
-    if not condition:
-        problems.append(message)
-    return condition
+problems, check = testing.problems, testing.check
 
 
 def run(scene, directory, ranks, settings, extra_env=None):
     shutil.rmtree(directory, ignore_errors=True)
-    sets = [x for s in settings + ["Output/Postprocess="] for x in ("--set", s)]
+    sets = testing.sets(settings + ["Output/Postprocess="])
     command = [args.cello, scene, "--quiet", "--output", directory, *sets]
     if ranks > 1:
         command = [args.mpirun, "-np", str(ranks), *command]
     subprocess.run(command, check=True, env=dict(env, **(extra_env or {})),
                    stdout=subprocess.DEVNULL)
-    return json.load(open(os.path.join(directory, "summary.json")))
+    return testing.read_summary(directory)
 
 
 def same_files(a, b, label, ranks_b=1):
@@ -210,7 +200,7 @@ def owners_follow_field(directory, ranks, label):
 
 
 def last_row(directory):
-    return list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))[-1]
+    return testing.read_statistics(directory)[-1]
 
 
 # 1. The shipped aggregation scene, fixed field.
@@ -254,7 +244,7 @@ scene = os.path.join(args.prms, "aggregation-diffusion.prm")
 settings = ["Scene/End time=100", "Scene/Output interval=20"]
 base = os.path.join(args.output, "aggregation-diffusion")
 run(scene, os.path.join(base, "np1"), 1, settings)
-rows1 = list(csv.DictReader(open(os.path.join(base, "np1", "statistics.csv"))))
+rows1 = testing.read_statistics(os.path.join(base, "np1"))
 # Round-off residuals (sums that are zero but for rounding) have no scale
 # to compare against; the solver's iteration counts are the partition's.
 skip = {"elastic_net_force", "elastic_net_torque", "max_relative_volume_error",
@@ -262,7 +252,7 @@ skip = {"elastic_net_force", "elastic_net_torque", "max_relative_volume_error",
 
 
 def against_one_rank(directory, label):
-    rows = list(csv.DictReader(open(os.path.join(directory, "statistics.csv"))))
+    rows = testing.read_statistics(directory)
     worst, where = 0.0, ""
     check(len(rows1) == len(rows), f"{label}: {len(rows)} rows, {len(rows1)} on 1 rank")
     for name in rows1[0]:
@@ -322,7 +312,7 @@ for ranks in (2, 4):
     print(f"{label}: the cells follow the field's partition ({checked} cells checked, "
           f"{outside} outside the mesh); largest part "
           f"{over['largest part over the mean part']:.2f} of the mean against "
-          f"{json.load(open(os.path.join(mine, 'summary.json')))['cells over ranks']['largest part over the mean part']:.2f}, "
+          f"{testing.read_summary(mine)['cells over ranks']['largest part over the mean part']:.2f}, "
           f"{over['field points sent to other ranks per sample']:.0f} field points sent a "
           "sampling")
     if ranks == 2:
@@ -331,6 +321,4 @@ for ranks in (2, 4):
               "bisection's")
     against_one_rank(follow, f"{label}, field partition")
 
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

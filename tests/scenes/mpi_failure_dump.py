@@ -1,4 +1,8 @@
 #!/usr/bin/python3
+# ctest: mpi.failure_dump_of_the_failing_rank --cello @CELLO@ --mpirun @MPIRUN@
+#   --prms @SOURCE@/prms --output @BINARY@/scene-output/mpi-failure
+# labels: mpi stability
+# processors: 2
 """A run with distributed cells that fails on one MPI rank stops every rank
 with a non-zero exit, and the failing rank leaves what one rank would:
 its cells as they failed and at the last good step, and a summary.json
@@ -14,30 +18,20 @@ dump. The same scene on one rank fails with the same message.
 
 usage: mpi_failure_dump.py --cello EXE --mpirun MPIRUN --prms DIR --output DIR
 """
-import argparse
 import csv
-import json
 import os
 import re
 import shutil
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--mpirun", required=True)
-parser.add_argument("--prms", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "mpirun", "prms", "output")
+env = testing.mpi_environment(oversubscribe=False)
 env.pop("CELLO_CELLS_OVER_RANKS", None)
-problems = []
-
-
-def check(condition, message):
-    if not condition:
-        problems.append(message)
-    return condition
+problems, check = testing.problems, testing.check
 
 
 CELL, STEP = 23, 20
@@ -51,7 +45,7 @@ settings = [f"Scene/Effects={effects}", f"Fault injection/Cell={CELL}",
 def run(directory, ranks):
     shutil.rmtree(directory, ignore_errors=True)
     command = [args.cello, os.path.join(args.prms, "aggregation-fixed.prm"), "--quiet",
-               "--output", directory, *[x for s in settings for x in ("--set", s)]]
+               "--output", directory, *testing.sets(settings)]
     if ranks > 1:
         command = [args.mpirun, "-np", str(ranks), *command]
     result = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
@@ -96,7 +90,7 @@ if said:
           "two ranks: the last good state holds a NaN")
     summary_path = os.path.join(directory, "summary.json")
     if check(os.path.isfile(summary_path), "two ranks: no summary.json"):
-        summary = json.load(open(summary_path))
+        summary = testing.read_summary(directory)
         check(summary.get("status") == "failed", f"two ranks: status {summary.get('status')}")
         check(summary.get("error") == message,
               f"two ranks: summary error {summary.get('error')!r} against {message!r}")
@@ -105,7 +99,4 @@ if said:
               f"two ranks: 'cells over ranks' {over}")
     print(f"rank {rank} failed at step {STEP} and wrote {len(ids)} cells to {dump}/")
 
-if problems:
-    print("FAILED:\n  " + "\n  ".join(problems))
-    sys.exit(1)
-print("OK")
+testing.finish(ok="OK")

@@ -1,4 +1,8 @@
 #!/usr/bin/python3
+# ctest: mpi.same_coupled_run_on_two_ranks --cello @CELLO@ --mpirun @MPIRUN@
+#   --prm @SOURCE@/prms/aggregation-diffusion.prm --output @BINARY@/scene-output/mpi-coupled
+# labels: mpi
+# processors: 2
 """`mpirun -np 2 cello` runs the coupled aggregation scene as one rank does.
 With two-way coupling on, over the first 60 s:
 - the field's amount and secretion agree to 1e-8 (relative) at every
@@ -17,20 +21,15 @@ compared up to the first event.
 
 usage: mpi_same_coupled_run.py --cello EXE --mpirun MPIRUN --prm SCENE --output DIR
 """
-import argparse
-import csv
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--mpirun", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "mpirun", "prm", "output")
+env = testing.mpi_environment()
 settings = ["--set", "Scene/End time=60", "--set", "Scene/Output interval=2",
             "--set", "Coupling/Type=two-way", "--set", "Output/VTK=false",
             "--set", "Output/Postprocess="]
@@ -38,9 +37,9 @@ one, two = os.path.join(args.output, "np1"), os.path.join(args.output, "np2")
 subprocess.run([args.cello, args.prm, "--quiet", "--output", one, *settings], check=True, env=env)
 subprocess.run([args.mpirun, "-np", "2", args.cello, args.prm, "--quiet", "--output", two,
                 *settings], check=True, env=env)
-rows1 = list(csv.DictReader(open(os.path.join(one, "statistics.csv"))))
-rows2 = list(csv.DictReader(open(os.path.join(two, "statistics.csv"))))
-problems = []
+rows1 = testing.read_statistics(one)
+rows2 = testing.read_statistics(two)
+problems = testing.problems
 if len(rows1) != len(rows2):
     problems.append(f"{len(rows1)} rows with one rank, {len(rows2)} with two")
 field_names = ["field_total_amount", "field_secretion_rate"]
@@ -67,6 +66,4 @@ if float(rows1[-1]["field_secretion_rate"]) <= 0:
     problems.append("no cell secreted: the two-way path was not exercised")
 print(f"{len(rows1)} output times compared (the cells at {cells_compared} after the start, "
       f"before the first event), largest relative difference {worst:.1e}")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

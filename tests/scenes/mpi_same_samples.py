@@ -1,4 +1,8 @@
 #!/usr/bin/python3
+# ctest: mpi.same_samples_on_two_ranks --cello @CELLO@ --mpirun @MPIRUN@
+#   --prm @SOURCE@/prms/field-point-source.prm --mesh @SOURCE@/meshes/substrate-square.msh
+#   --output @BINARY@/scene-output/mpi-samples
+# labels: mpi
 """Point evaluation of the diffusion field on two ranks equals one rank on
 every domain type: Output/Field samples (value and gradient at 6,400
 points of a polar grid over 80-400 µm) after two steps, for the uniform square (points
@@ -15,21 +19,16 @@ solver's tolerance (1e-12 residual), so values and gradients must agree to
 usage: mpi_same_samples.py --cello EXE --mpirun MPIRUN --prm SCENE
                            --mesh MSH --output DIR
 """
-import argparse
 import csv
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--mpirun", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--mesh", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "mpirun", "prm", "mesh", "output")
+env = testing.mpi_environment()
 D = "Field/Diffusion/"
 domains = {
     "square": [D + "Refinement=6"],
@@ -41,9 +40,9 @@ domains = {
 common = ["Output/VTK=false", "Output/Field samples=40", "Field/Source radius=40",
           "Output/Field sample annulus=80, 400", D + "Error annulus=80, 400",
           "Scene/End time=2", "Scene/Time step=1"]
-problems = []
+problems = testing.problems
 for name, settings in domains.items():
-    sets = [a for s in common + settings for a in ("--set", s)]
+    sets = testing.sets(common + settings)
     runs = {}
     for ranks in (1, 2):
         out = os.path.join(args.output, name.replace(" ", "-"), f"np{ranks}")
@@ -70,6 +69,4 @@ for name, settings in domains.items():
     for k in worst:
         if worst[k] > 1e-8:
             problems.append(f"{name}: {k} differs by {worst[k]:.2e} of its largest value")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

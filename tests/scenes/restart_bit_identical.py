@@ -1,4 +1,9 @@
 #!/usr/bin/python3
+# ctest: mpi.restart_bit_identical --cello @CELLO@ --mpirun @MPIRUN@
+#   --prms @SOURCE@/prms --output @BINARY@/scene-output/restart
+# labels: mpi scene
+# processors: 2
+# run serial
 """Checkpoints and restart (cello --restart): a run restarted from any of
 its checkpoints writes the same statistics.csv, cells.pvd and cell .vtp
 files, byte for byte, as the run that was not interrupted.
@@ -20,8 +25,6 @@ mid-run, a checkpoint of another version, a scene file next to --restart.
 
 usage: restart_bit_identical.py --cello EXE --mpirun MPIRUN --prms DIR --output DIR
 """
-import argparse
-import csv
 import filecmp
 import glob
 import os
@@ -32,25 +35,13 @@ import subprocess
 import sys
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                                "postprocess"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
 from vtk_surface import frame_files, read_cells, read_pvd  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--mpirun", required=True)
-parser.add_argument("--prms", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1")
-problems = []
-
-
-def check(condition, message):
-    if not condition:
-        problems.append(message)
-    return condition
+args = testing.arguments("cello", "mpirun", "prms", "output")
+env = testing.mpi_environment()
+problems, check = testing.problems, testing.check
 
 
 def cello(arguments, ranks=0, threads=1, check_status=True):
@@ -150,8 +141,8 @@ for name, scene, settings, ranks, restarts in CASES:
                 # (its Solver tolerance is a relative residual of 1e-12;
                 # the bound is 1e-10), and the cells in contact amplify it
                 # (reported, not bounded: contact events are thresholds).
-                rows_a = list(csv.DictReader(open(os.path.join(a, "statistics.csv"))))
-                rows_b = list(csv.DictReader(open(os.path.join(b, "statistics.csv"))))
+                rows_a = testing.read_statistics(a)
+                rows_b = testing.read_statistics(b)
                 check(len(rows_a) == len(rows_b), f"{label}: {len(rows_b)} rows for {len(rows_a)}")
                 worst, cells = 0.0, 0.0
                 for x, y in zip(rows_a, rows_b):
@@ -229,6 +220,4 @@ for label, arguments, expected in [
           f"refusal of {label}: exit {result.returncode}, {result.stderr.strip()!r}")
     print(f"refused {label}: {lines[0] if lines else '(nothing)'}")
 
-if problems:
-    sys.exit("restart_bit_identical:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish("restart_bit_identical")

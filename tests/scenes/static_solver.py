@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: scene.static_solver --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/scene-output/static-solver
+# labels: scene
 """The quasi-static solver (Scene/Integrator = static) against the
 overdamped relaxation of the same scene: the red cell of
 prms/rbc-stretching.prm (the icosphere of level 2, so that it is quick)
@@ -16,18 +19,14 @@ exists.
 
 usage: static_solver.py --cello EXE --prms DIR --output DIR
 """
-import argparse
-import csv
-import json
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prms", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "prms", "output")
 prm = os.path.join(args.prms, "rbc-stretching.prm")
 common = ["Cells/Mesh=red cell 2", "Load/Force=50, 0, 0", "Output/VTK=false",
           "Output/Postprocess=", "Membrane shear/Shear modulus=2.91"]
@@ -35,16 +34,14 @@ common = ["Cells/Mesh=red cell 2", "Load/Force=50, 0, 0", "Output/VTK=false",
 
 def run(name, sets):
     out = os.path.join(args.output, name)
-    command = [args.cello, prm, "--quiet", "--output", out]
-    for s in common + sets:
-        command += ["--set", s]
+    command = [args.cello, prm, "--quiet", "--output", out, *testing.sets(common + sets)]
     subprocess.run(command, check=True)
-    rows = list(csv.DictReader(open(os.path.join(out, "statistics.csv"))))
-    summary = json.load(open(os.path.join(out, "summary.json")))
+    rows = testing.read_statistics(out)
+    summary = testing.read_summary(out)
     return rows, summary
 
 
-problems = []
+problems = testing.problems
 rows, overdamped = run("overdamped", [])
 end = rows[-1]
 before = [r for r in rows if float(r["time"]) <= float(end["time"]) - 1 + 1e-9][-1]
@@ -81,6 +78,4 @@ for steps in (1, 4):
     if not work < overdamped["work"]["node-steps"]:
         problems.append(f"static ({steps} steps) cost {work:.3g} node-steps, not fewer than "
                         f"the overdamped run's {overdamped['work']['node-steps']:.3g}")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

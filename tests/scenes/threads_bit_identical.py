@@ -1,4 +1,18 @@
 #!/usr/bin/python3
+# labels: scene
+# ctest: scene.threads_bit_identical --cello @CELLO@ --prm @SOURCE@/prms/aggregation-fixed.prm
+#   --output @BINARY@/scene-output/threads_bit_identical
+# Every cell in contact with its neighbours (tests/data/packed_lattice.prm).
+# ctest: scene.threads_bit_identical_packed --cello @CELLO@
+#   --prm @TESTS@/data/packed_lattice.prm
+#   --output @BINARY@/scene-output/threads_bit_identical_packed --end-time 20
+# 4,000 packed cells: enough contacts (about 19,000 pushes a step) for
+# contact's pushes to be added in parallel, by node shares.
+# ctest: scene.threads_bit_identical_packed_4000 --cello @CELLO@
+#   --prm @TESTS@/data/packed_lattice.prm
+#   --output @BINARY@/scene-output/threads_bit_identical_packed_4000 --end-time 2
+#   --set "Cells/Number of cells=4000" --set "Cells/Scatter radii=20, 700"
+#   --set "Scene/Output interval=1"
 """`cello --threads 2` gives the same run as `--threads 1`, bit for bit:
 the aggregation scene for 300 s (cells meet and link by then), its
 statistics.csv and every cell .vtp byte-identical. Each parallel loop
@@ -15,20 +29,19 @@ with every loop worth a parallel region forced into one
 usage: threads_bit_identical.py --cello EXE --prm SCENE --output DIR
            [--end-time S] [--set ENTRY=VALUE ...]
 """
-import argparse
 import filecmp
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+parser = testing.parser("cello", "prm", "output")
 parser.add_argument("--end-time", default="300")
 parser.add_argument("--set", action="append", default=[])
 args = parser.parse_args()
-changes = [a for entry in args.set for a in ("--set", entry)]
+changes = testing.sets(args.set)
 # Two threads as each loop's record chooses, and with every loop above
 # the worth of a parallel region forced into it (CELLO_PARALLEL_LOOPS),
 # so that the parallel paths run whatever the machine's timings say.
@@ -44,7 +57,7 @@ for label, threads, always in [("1 thread", 1, False), ("2 threads", 2, False),
                     "--output", out, "--set", f"Scene/End time={args.end_time}",
                     "--set", "Output/Postprocess="] + changes, check=True, env=env)
     runs[label] = out
-problems = []
+problems = testing.problems
 one = runs["1 thread"]
 files = ["statistics.csv"] + sorted(os.path.join("vtk", f) for f in
                                     os.listdir(os.path.join(one, "vtk")) if f.endswith(".vtp"))
@@ -59,6 +72,4 @@ for column in ("contact_pairs", "links"):
     if column in header:
         print(f"{column} at the end: {final[header.index(column)]}")
 print(f"{len(files)} files compared")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

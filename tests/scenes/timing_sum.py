@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: scene.timing_sum --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/scene-output/timing-sum
+# labels: scene
 """Every part of a step is timed: the timings of summary.json (forces and
 after-step work per effect, integration, constraints, guards, field,
 sorting, output, the static solver and the stability limit where they
@@ -8,23 +11,20 @@ speed: both sides are the same run's.
 
 usage: timing_sum.py --cello EXE --prms DIR --output DIR
 """
-import argparse
-import json
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prms", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
-problems = []
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "prms", "output")
+problems = testing.problems
 for scene in ("aggregation-fixed.prm", "aggregation-diffusion.prm"):
     out = os.path.join(args.output, scene[:-4])
     subprocess.run([args.cello, os.path.join(args.prms, scene), "--quiet", "--output", out,
                     "--set", "Scene/End time=750", "--set", "Output/Postprocess="], check=True)
-    summary = json.load(open(os.path.join(out, "summary.json")))
+    summary = testing.read_summary(out)
     wall, parts = summary["wall time"], summary["timings"]
     gap = (wall - sum(parts.values())) / wall
     print(f"{scene}: wall {wall:.3f} s, parts {sum(parts.values()):.3f} s, "
@@ -32,6 +32,4 @@ for scene in ("aggregation-fixed.prm", "aggregation-diffusion.prm"):
     if not abs(gap) <= 0.02:
         problems.append(f"{scene}: the parts leave {100 * gap:.2f} % of the loop's wall time "
                         f"unaccounted: {parts}")
-if problems:
-    sys.exit("timing_sum:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish("timing_sum")

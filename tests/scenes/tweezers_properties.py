@@ -1,4 +1,8 @@
 #!/usr/bin/python3
+# ctest: scene.tweezers_properties_and_fit --cello @CELLO@
+#   --prm @SOURCE@/prms/optical-tweezers.prm
+#   --output @BINARY@/scene-output/tweezers_properties_and_fit
+# labels: scene
 """The optical tweezers scene against properties, and `cello fit` against
 a known answer (on a coarser sphere, to stay fast):
 
@@ -14,17 +18,15 @@ a known answer (on a coarser sphere, to stay fast):
 
 usage: tweezers_properties.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
 import json
 import os
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "prm", "output")
 coarse = ["--set", "Cells/Mesh=icosphere 2", "--set", "Output/VTK=false",
           "--set", "Output/Postprocess=", "--set", "Scene/End time=0.6"]
 
@@ -36,11 +38,11 @@ def diameter(force, stiffness=None):
     if stiffness is not None:
         command += ["--set", f"Shape memory/Stiffness={stiffness}"]
     subprocess.run(command, check=True)
-    o = json.load(open(os.path.join(out, "summary.json")))["observables"]
+    o = testing.read_summary(out)["observables"]
     return o["transverse_diameter"], o["pulled_length"]
 
 
-problems = []
+problems = testing.problems
 forces = [0, 2.5, 5, 7.5, 10, 20, 40]
 points = [diameter(f) for f in forces]
 D = [p[0] for p in points]
@@ -86,6 +88,4 @@ se = fit["standard error"]
 print(f"standard error {se:.3g}")
 if not (0 < se < 0.05 * 7) or abs(fit["fitted value"] - 7) > 3 * se:
     problems.append(f"standard error {se} does not cover |{fit['fitted value']} - 7|")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# ctest: scene.two_way_coupling --cello @CELLO@ --prm @SOURCE@/prms/field-point-source.prm
+#   --output @BINARY@/scene-output/two_way_coupling
+# labels: scene
 """Two-way coupling: cells secrete into the diffusion field through their
 footprint. Four icosahedral cells rest still (no effects) with their two
 lowest nodes 0.05 µm above the substrate, in the zero-flux square with the
@@ -18,17 +21,13 @@ m⁺ = (m + dt S)/(1 + λ dt) whatever the mesh, so:
 
 usage: two_way_coupling.py --cello EXE --prm SCENE --output DIR
 """
-import argparse
-import json
 import os
-import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prm", required=True)
-parser.add_argument("--output", required=True)
-args = parser.parse_args()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+args = testing.arguments("cello", "prm", "output")
 Q, q, decay, dt, steps = 1.0, 0.03, 0.1, 1.0, 100
 base = ["Cells/Number of cells=4", "Scene/Effects=", "Scene/Integrator=overdamped",
         "Medium/Drag coefficient=1", "Field/Diffusion/Time scheme=implicit Euler",
@@ -37,15 +36,12 @@ base = ["Cells/Number of cells=4", "Scene/Effects=", "Scene/Integrator=overdampe
 
 
 def run(name, settings, check=True):
-    command = [args.cello, args.prm, "--quiet", "--output", os.path.join(args.output, name)]
-    for s in base + settings:
-        command += ["--set", s]
-    result = subprocess.run(command, capture_output=True, text=True)
-    if check and result.returncode != 0:
-        sys.exit(result.stderr)
+    command = [args.cello, args.prm, "--quiet", "--output", os.path.join(args.output, name),
+               *testing.sets(base + settings)]
+    result = testing.run(command, check=check)
     if not check:
         return result
-    return json.load(open(os.path.join(args.output, name, "summary.json")))["observables"]
+    return testing.read_summary(os.path.join(args.output, name))["observables"]
 
 
 def recurrence(source):
@@ -55,7 +51,7 @@ def recurrence(source):
     return m
 
 
-problems = []
+problems = testing.problems
 one = run("one-way", ["Cells/Height=4.3"])
 two = run("two-way", ["Cells/Height=4.3", "Coupling/Type=two-way"])
 lifted = run("lifted", ["Cells/Height=10", "Coupling/Type=two-way"])
@@ -82,6 +78,4 @@ refused = run("refused", ["Cells/Height=4.3", "Coupling/Type=two-way",
 if refused.returncode != 1 or "Coupling/Type" not in refused.stderr:
     problems.append(f"two-way with a fixed central field was not refused: "
                     f"{refused.returncode} {refused.stderr}")
-if problems:
-    sys.exit("FAILED:\n  " + "\n  ".join(problems))
-print("ok")
+testing.finish()

@@ -1,4 +1,21 @@
 #!/usr/bin/python3
+# labels: stability
+# ctest: stability.time_step_limit --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/stability-output time_step_limit
+# ctest: stability.stiff --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/stability-output stiff
+# ctest: stability.volume --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/stability-output volume
+# ctest: stability.energy --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/stability-output energy
+# ctest: stability.contact --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/stability-output contact
+# ctest: stability.field --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/stability-output field
+# ctest: stability.nan_injection --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/stability-output nan_injection
+# ctest: stability.long_aggregation --cello @CELLO@ --prms @SOURCE@/prms
+#   --output @BINARY@/stability-output long_aggregation
 """The stability suite (ctest label 'stability'): hard cases with their
 thresholds, each also run in a deliberately broken variant (its guard or
 its remedy turned off) that the same check must reject, so that no case
@@ -6,9 +23,6 @@ passes by construction. doc/stability.md lists the cases.
 
 usage: stability_cases.py --cello EXE --prms DIR --output DIR CASE
 """
-import argparse
-import csv
-import json
 import math
 import os
 import re
@@ -16,10 +30,10 @@ import shutil
 import subprocess
 import sys
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--cello", required=True)
-parser.add_argument("--prms", required=True, help="the shipped prms/ folder")
-parser.add_argument("--output", required=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import testing  # noqa: E402
+
+parser = testing.parser("cello", "prms", "output")
 parser.add_argument("case")
 args = parser.parse_args()
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -30,15 +44,13 @@ def run(name, prm, settings, expect_status=0):
     """Runs cello; returns (status, stderr, summary or None, statistics rows)."""
     out = os.path.join(args.output, args.case, name)
     shutil.rmtree(out, ignore_errors=True)
-    command = [args.cello, prm, "--quiet", "--output", out]
-    for s in settings:
-        command += ["--set", s]
+    command = [args.cello, prm, "--quiet", "--output", out, *testing.sets(settings)]
     result = subprocess.run(command, capture_output=True, text=True)
     summary, rows = None, []
     if os.path.exists(os.path.join(out, "summary.json")):
-        summary = json.load(open(os.path.join(out, "summary.json")))
+        summary = testing.read_summary(out)
     if os.path.exists(os.path.join(out, "statistics.csv")):
-        rows = list(csv.DictReader(open(os.path.join(out, "statistics.csv"))))
+        rows = testing.read_statistics(out)
     if expect_status is not None and result.returncode != expect_status:
         sys.exit(f"{name}: exit status {result.returncode}, expected {expect_status}\n"
                  f"command: {' '.join(command)}\n{result.stderr}")

@@ -41,6 +41,10 @@ namespace cello
    */
   std::string
   abbreviated (const std::string &text, std::size_t at_most = 80);
+
+  /// @p x with six significant digits, as messages quote a number.
+  std::string
+  short_number (double x);
 } // namespace cello
 
 #endif
