@@ -36,9 +36,14 @@ namespace cello
           return i + 1 < argc ? std::atoi (argv[i + 1]) : 1;
         if (std::strncmp (argv[i], "--threads=", 10) == 0)
           return std::atoi (argv[i] + 10);
+        // (An option given last without its value has none to skip: the
+        // command line says so after this.)
         for (const char *option : with_value)
           if (std::strcmp (argv[i], option) == 0)
-            ++i;
+            {
+              ++i;
+              break;
+            }
       }
     return 1;
   }
