@@ -198,8 +198,13 @@ namespace cello
         if (s.name.empty ())
           s.name = "scene";
       }
-    if (s.name.empty () || s.name.find ('/') != std::string::npos)
-      scene.fail ("Name", "must be a non-empty name without '/'");
+    // It names the folder output/<Name>: a name that is a path ('/',
+    // '.', '..') would put the run somewhere else.
+    if (s.name.empty () || s.name.find ('/') != std::string::npos ||
+        s.name == "." || s.name == "..")
+      scene.fail ("Name",
+                  "must be a non-empty name without '/', and not '.' or "
+                  "'..' (it names the folder output/<Name>)");
     // It names the output directory (output/<Name>), and a file name
     // holds at most 255 bytes.
     if (s.name.size () > 200)
