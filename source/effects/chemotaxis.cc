@@ -119,7 +119,7 @@ namespace cello
       void
       check_scene (const SceneChoices &choices) const override
       {
-        if (!choices.field_has_gradient && response != Response::centre)
+        if (!choices.field_has_chemoattractant && response != Response::centre)
           section.fail ("Response",
                         "follows the field's gradient, but Field/Type = " +
                           choices.field_type +

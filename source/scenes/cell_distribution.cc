@@ -9,10 +9,6 @@
 #include <mpi.h>
 
 #include <algorithm>
-#include <cstdint>
-#include <cstring>
-#include <limits>
-#include <numeric>
 #include <stdexcept>
 
 namespace cello

@@ -12,8 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <limits>
 #include <map>
 #include <sstream>
 
@@ -239,9 +237,9 @@ namespace cello
       e.cell_pairs  = 0.5 * e.cells * neighbours;
       double pushes = 0;
       for (const auto &effect : scene.effects)
-        pushes +=
-          effect->pushes_per_cell_pair ((unsigned int)shape.vertices.size (),
-                                        size);
+        pushes += effect->pushes_per_cell_pair (static_cast<unsigned int> (
+                                                  shape.vertices.size ()),
+                                                size);
       e.pairs_bytes =
         e.cell_pairs * (ResourceEstimate::bytes_per_pair +
                         pushes * ResourceEstimate::bytes_per_push);
@@ -347,8 +345,8 @@ namespace cello
     {
       // Each effect answers for what it needs of the others.
       SceneChoices choices;
-      choices.field_type         = scene.settings.field.type;
-      choices.field_has_gradient = scene.field->has_chemoattractant ();
+      choices.field_type                = scene.settings.field.type;
+      choices.field_has_chemoattractant = scene.field->has_chemoattractant ();
       for (const auto &effect : scene.effects)
         effect->check_scene (choices);
       if (scene.settings.coupling.two_way &&

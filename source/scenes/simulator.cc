@@ -178,10 +178,10 @@ namespace cello
       }
     catch (const RunError &e)
       {
-        fail (e, step, time, seconds_since (start), progress);
+        fail (e, step, time, start, progress);
       }
     progress.finish ();
-    return finish (grid, step, time, interrupted, seconds_since (start));
+    return finish (grid, step, time, interrupted, start);
   }
 
 
@@ -302,11 +302,11 @@ namespace cello
   // says why. The first failure is the message; when the disk is full the
   // dump and the summary may fail too, and say so after it.
   void
-  Simulator::fail (const RunError     &error,
-                   const unsigned long step,
-                   const double        time,
-                   const double        wall_seconds,
-                   ProgressLine       &progress)
+  Simulator::fail (const RunError                  &error,
+                   const unsigned long              step,
+                   const double                     time,
+                   const Timings::Clock::time_point start,
+                   ProgressLine                    &progress)
   {
     // With cells distributed, the rank that failed may be alone in it
     // while the others wait in a collective: it writes what it holds,
@@ -314,7 +314,7 @@ namespace cello
     if (distributed ())
       {
         const std::string message =
-          write_rank_failure (error.what (), step, time, wall_seconds);
+          write_rank_failure (error.what (), step, time, seconds_since (start));
         std::cerr << "error (MPI rank " << mpi_rank () << "): " << message
                   << std::endl;
         abort_all_ranks (1);
@@ -337,7 +337,7 @@ namespace cello
     progress.finish ();
     try
       {
-        write_summary ("failed", message, step, time, wall_seconds);
+        write_summary ("failed", message, step, time, seconds_since (start));
       }
     catch (const RunError &summary_error)
       {
@@ -351,11 +351,11 @@ namespace cello
   // How the run ended: interrupted, stopped by --max-steps, or completed
   // (then with the field samples), each in summary.json.
   RunStatus
-  Simulator::finish (const TimeGrid     &grid,
-                     const unsigned long step,
-                     const double        time,
-                     const int           interrupted,
-                     const double        wall_seconds)
+  Simulator::finish (const TimeGrid                  &grid,
+                     const unsigned long              step,
+                     const double                     time,
+                     const int                        interrupted,
+                     const Timings::Clock::time_point start)
   {
     if (interrupted != 0)
       {
@@ -363,7 +363,11 @@ namespace cello
         message << "interrupted by " << signal_name (interrupted)
                 << " after step " << step << " of " << grid.n_steps ()
                 << " (t = " << time << " s)";
-        write_summary ("interrupted", message.str (), step, time, wall_seconds);
+        write_summary ("interrupted",
+                       message.str (),
+                       step,
+                       time,
+                       seconds_since (start));
         return RunStatus{RunStatus::interrupted, step, time, interrupted};
       }
     if (grid.stops_early ())
@@ -374,12 +378,16 @@ namespace cello
                          " of " + std::to_string (grid.n_steps ()) + " steps",
                        limit,
                        time,
-                       wall_seconds);
+                       seconds_since (start));
         return RunStatus{RunStatus::step_limit, limit, time, 0};
       }
     if (scene.settings.output.field_samples > 0)
       write_field_samples ();
-    write_summary ("completed", "", grid.n_steps (), time, wall_seconds);
+    write_summary ("completed",
+                   "",
+                   grid.n_steps (),
+                   time,
+                   seconds_since (start));
     return RunStatus{RunStatus::completed, grid.n_steps (), time, 0};
   }
 } // namespace cello

@@ -110,6 +110,19 @@ namespace cello
   };
 
 
+  /// The value a new cell starts with unless a declaration names one:
+  /// zero (Eigen's vectors are not zeroed by their default constructor).
+  template <typename T>
+  T
+  zero_value ()
+  {
+    if constexpr (std::is_same_v<T, Vec3>)
+      return Vec3::Zero ();
+    else
+      return T{};
+  }
+
+
   class PerCellState
   {
   public:
@@ -130,7 +143,7 @@ namespace cello
              const std::string &name,
              const OnDivision   rule,
              const Checkpointed saved   = Checkpointed::yes,
-             const T           &initial = T{})
+             const T           &initial = zero_value<T> ())
     {
       if constexpr (!std::is_same_v<T, double> && !std::is_same_v<T, Vec3>)
         if (rule == OnDivision::split)
@@ -190,8 +203,10 @@ namespace cello
         column->pack (c, out);
     }
 
-    /// Every array sized to @p n cells (new cells start at their initial
-    /// value), before unpack() fills them.
+    /// Every array sized to @p n cells, before unpack() or load() fills
+    /// them: a new cell's values start at their initial value, its random
+    /// stream unnamed until unpack() or load() names it by the cell's id
+    /// (a daughter's comes from divide()).
     void
     resize (const std::size_t n)
     {

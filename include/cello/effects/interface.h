@@ -63,8 +63,9 @@ namespace cello
   /// (Effect::check_scene()).
   struct SceneChoices
   {
-    std::string field_type;                 ///< Field/Type
-    bool        field_has_gradient = false; ///< a field that pulls
+    std::string field_type; ///< Field/Type
+    /// A chemoattractant, with a gradient to follow (not Field/Type = none).
+    bool field_has_chemoattractant = false;
   };
 
   /// Named scalar results, in the order they were added.

@@ -118,18 +118,18 @@ namespace cello
     /// with where they are (or, distributed, this rank's dump and an abort
     /// of all ranks).
     [[noreturn]] void
-    fail (const RunError &error,
-          unsigned long   step,
-          double          time,
-          double          wall_seconds,
-          ProgressLine   &progress);
+    fail (const RunError            &error,
+          unsigned long              step,
+          double                     time,
+          Timings::Clock::time_point start,
+          ProgressLine              &progress);
     /// summary.json for a run that did not fail, and its status.
     RunStatus
-    finish (const TimeGrid &grid,
-            unsigned long   step,
-            double          time,
-            int             interrupted,
-            double          wall_seconds);
+    finish (const TimeGrid            &grid,
+            unsigned long              step,
+            double                     time,
+            int                        interrupted,
+            Timings::Clock::time_point start);
     /// Distributed cells: the cells this rank holds are others now (the
     /// state after @p step at @p time).
     void
@@ -206,7 +206,7 @@ namespace cello
     void
     measure_sorting_over_ranks (double time);
 
-    // The end of a run (scenes/simulator_end_of_run.cc).
+    // The step guards and the end of a run (simulator_end_of_run.cc).
     /// Stops the run (RunError) if a force or a field value is not finite.
     void
     guard_forces (const StepContext &context) const;
@@ -327,7 +327,8 @@ namespace cello
     // Run output and checkpoints (simulator_output.cc, checkpointing.cc).
     /// Per cell, its node that was highest at the start (the apical node).
     std::vector<unsigned int> apical_node;
-    /// Cells outside the clump, for the distance-to-clump statistics.
+    /// Cells outside the clump, for the distance-to-clump statistics
+    /// (and the cells that secrete).
     std::vector<unsigned int> migrating_cells;
     StatisticsTable           statistics;
     PvdSeries                 cells_series;
