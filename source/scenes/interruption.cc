@@ -8,7 +8,8 @@ namespace cello
   {
     volatile std::sig_atomic_t received_signal = 0;
     using Handler                              = void (*) (int);
-    Handler previous_int = SIG_DFL, previous_term = SIG_DFL;
+    Handler previous_int = SIG_DFL, previous_term = SIG_DFL,
+            previous_hup = SIG_DFL;
 
     extern "C" void
     ask_to_stop (const int signal)
@@ -31,6 +32,10 @@ namespace cello
     received_signal = 0;
     previous_int    = std::signal (SIGINT, ask_to_stop);
     previous_term   = std::signal (SIGTERM, ask_to_stop);
+    // A closed terminal (or a job scheduler's hang-up) stops the run like
+    // SIGTERM, with its summary and checkpoint. SIGQUIT keeps its default
+    // (end now, with a core dump): it is how a user asks for exactly that.
+    previous_hup = std::signal (SIGHUP, ask_to_stop);
   }
 
 
@@ -38,6 +43,7 @@ namespace cello
   {
     std::signal (SIGINT, previous_int == SIG_ERR ? SIG_DFL : previous_int);
     std::signal (SIGTERM, previous_term == SIG_ERR ? SIG_DFL : previous_term);
+    std::signal (SIGHUP, previous_hup == SIG_ERR ? SIG_DFL : previous_hup);
   }
 
 
@@ -57,6 +63,8 @@ namespace cello
           return "SIGINT";
         case SIGTERM:
           return "SIGTERM";
+        case SIGHUP:
+          return "SIGHUP";
         default:
           return "a signal";
       }

@@ -55,7 +55,7 @@ namespace cello
                     "min",
                     "Minutes of wall time between checkpoints (at the "
                     "first step boundary after each); 0: none by wall "
-                    "time. A SIGINT or SIGTERM also writes one when "
+                    "time. A SIGINT, SIGTERM or SIGHUP also writes one when "
                     "either interval is set.");
     output.declare ("Checkpoints kept",
                     "2",

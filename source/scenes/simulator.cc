@@ -281,8 +281,8 @@ namespace cello
   }
 
 
-  // The step's frame and checkpoint when due. On a SIGINT/SIGTERM the run
-  // stops here, at a step boundary, with this step's frame written and a
+  // The step's frame and checkpoint when due. On a SIGINT/SIGTERM/SIGHUP the
+  // run stops here, at a step boundary, with this step's frame written and a
   // checkpoint after it (which counts the frame) to go on from.
   void
   Simulator::end_step (const TimeGrid     &grid,

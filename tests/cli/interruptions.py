@@ -4,7 +4,7 @@
 # labels: scene
 """Interrupted runs say so and leave whole files (issue: long runs).
 
-1. SIGINT and SIGTERM: the run stops at the next step boundary, writes
+1. SIGINT, SIGTERM and SIGHUP: the run stops at the next step boundary, writes
    that step's frame and a checkpoint, records status "interrupted" in
    summary.json (with the signal and the step), exits with status 4, and
    leaves no .tmp file; statistics.csv has one row per .pvd entry, the
@@ -70,7 +70,8 @@ def frames_whole(directory, label):
     return rows, series
 
 
-for name, number in (("SIGINT", signal.SIGINT), ("SIGTERM", signal.SIGTERM)):
+for name, number in (("SIGINT", signal.SIGINT), ("SIGTERM", signal.SIGTERM),
+                     ("SIGHUP", signal.SIGHUP)):
     directory = os.path.join(args.output, name.lower())
     shutil.rmtree(directory, ignore_errors=True)
     process = start(directory)

@@ -14,7 +14,7 @@ namespace cello
     exit_bad_input      = 1, ///< bad parameters, overrides, meshes, options
     exit_run_failed     = 2, ///< the run stopped (non-finite state, ...)
     exit_internal_error = 3,
-    exit_interrupted    = 4 ///< SIGINT or SIGTERM: stopped at a step boundary
+    exit_interrupted    = 4 ///< SIGINT, SIGTERM or SIGHUP: stopped at a step
   };
 
   int

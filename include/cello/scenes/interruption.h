@@ -1,4 +1,4 @@
-// SIGINT and SIGTERM ask a running scene to stop at the next step
+// SIGINT, SIGTERM and SIGHUP ask a running scene to stop at the next step
 // boundary, where it finishes the frame, records status "interrupted" and
 // exits with its own status; a second signal ends the process at once.
 #ifndef CELLO_SCENES_INTERRUPTION_H
@@ -16,7 +16,8 @@ namespace cello
     InterruptionHandlers &
     operator= (const InterruptionHandlers &) = delete;
 
-    /// The signal received since installation (SIGINT, SIGTERM), or 0.
+    /// The signal received since installation (SIGINT, SIGTERM, SIGHUP),
+    /// or 0.
     static int
     received ();
   };

@@ -48,7 +48,7 @@ namespace cello
     {
       completed,
       step_limit,  ///< --max-steps
-      interrupted, ///< SIGINT or SIGTERM, at a step boundary
+      interrupted, ///< SIGINT, SIGTERM or SIGHUP, at a step boundary
     } kind;
     unsigned long steps; ///< steps taken
     double        time;  ///< simulated time reached
