@@ -275,9 +275,9 @@ namespace cello
   Simulator::signal_on_any_rank ()
   {
     if (!distributed ())
-      return cello::max_over_ranks (InterruptionHandlers::received ());
+      return max_over_ranks (InterruptionHandlers::received ());
     ScopedTimer timer (timings, exchange_part);
-    return cello::max_over_ranks (InterruptionHandlers::received ());
+    return max_over_ranks (InterruptionHandlers::received ());
   }
 
 

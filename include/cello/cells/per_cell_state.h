@@ -250,13 +250,6 @@ namespace cello
         column->remove (c);
     }
 
-    /// The number of declared arrays.
-    std::size_t
-    size () const
-    {
-      return columns.size ();
-    }
-
   private:
     struct Column
     {
