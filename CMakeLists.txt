@@ -122,6 +122,7 @@ add_library(cello_core SHARED
   source/field/none.cc
   source/output/appended_file.cc
   source/output/atomic_file.cc
+  source/output/output_folder.cc
   source/output/progress_line.cc
   source/output/statistics_table.cc
   source/output/tally.cc

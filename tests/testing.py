@@ -121,7 +121,7 @@ def metadata(path, test_key):
     in a script, whose metadata is its first comment lines; 'case' in a
     bad-input case, whose metadata is its last), each with the keys shared
     by the file's tests (those before its first test line) under its own."""
-    lines = open(path, encoding="utf-8-sig").read().split("\n")
+    lines = open(path, encoding="utf-8-sig", errors="replace").read().split("\n")
     block = []
     if test_key == "ctest":
         for i, line in enumerate(lines):

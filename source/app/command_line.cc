@@ -6,6 +6,7 @@
 #include <cello/field/interface.h>
 #include <cello/output/atomic_file.h>
 #include <cello/output/checkpoint_file.h>
+#include <cello/output/output_folder.h>
 #include <cello/scenes/fit.h>
 #include <cello/scenes/interruption.h>
 #include <cello/scenes/scene.h>
@@ -91,21 +92,70 @@ namespace cello
       return line.str ();
     }
 
-    // Where the output goes, and who said so, for the messages.
-    void
-    check_output_of (const Scene &scene, const std::string &output)
+    // The output folder a new run would use, and who said so, for the
+    // messages.
+    struct OutputChoice
+    {
+      std::string directory, source;
+      bool        from_name = false; ///< output/<Scene/Name>
+    };
+
+    OutputChoice
+    output_of (const Scene &scene, const std::string &output)
     {
       if (!output.empty ())
-        check_output_directory (output, "--output");
-      else
+        return {output, "--output", false};
+      const ParameterValues o = scene.values.section ("Output");
+      if (o.get ("Directory").empty ())
+        return {scene.settings.output.directory,
+                "Scene/Name (the output directory " +
+                  scene.settings.output.directory + ")",
+                true};
+      return {scene.settings.output.directory,
+              o.origin ("Directory").describe () + ": entry 'Output/Directory'",
+              false};
+    }
+
+    /**
+     * Refuses, before anything runs, an output folder a run may not use:
+     * one it cannot write; output/<Scene/Name> that leads out of output/
+     * by a symbolic link; a folder of another's files (OutputFolder), for
+     * a new run; one that holds a file the scene reads where the run
+     * writes.
+     */
+    void
+    check_output_of (const Scene       &scene,
+                     const std::string &output,
+                     const bool         new_run,
+                     const bool         share)
+    {
+      namespace fs              = std::filesystem;
+      const OutputChoice choice = output_of (scene, output);
+      check_output_directory (choice.directory, choice.source);
+      std::error_code error;
+      const fs::path  folder = fs::weakly_canonical (choice.directory, error);
+      if (choice.from_name)
         {
-          const ParameterValues o     = scene.values.section ("Output");
-          const std::string     entry = o.get ("Directory").empty ()
-                                          ? "Scene/Name (the output directory " +
-                                          scene.settings.output.directory + ")"
-                                          : o.origin ("Directory").describe () +
-                                          ": entry 'Output/Directory'";
-          check_output_directory (scene.settings.output.directory, entry);
+          const fs::path top = fs::weakly_canonical ("output", error);
+          if (folder.parent_path () != top)
+            throw InputError (choice.source + " leads to '" + folder.string () +
+                              "', outside output/ (a symbolic link); give "
+                              "--output or Output/Directory to write there");
+        }
+      if (new_run)
+        OutputFolder::check_new_run (choice.directory, choice.source, share);
+      for (const auto &input : scene.input_files)
+        {
+          const fs::path    file = fs::weakly_canonical (input.path, error);
+          const std::string relative =
+            fs::relative (file, folder, error).generic_string ();
+          if (!error && !relative.empty () && relative.rfind ("..", 0) != 0 &&
+              OutputFolder::written_by_runs (relative))
+            throw InputError (
+              choice.source + ": the " + input.kind + " file '" + input.path +
+              "' is the run's own '" + relative +
+              "', which a run into '" + choice.directory +
+              "' replaces; copy it elsewhere first or give another --output");
         }
     }
 
@@ -168,8 +218,8 @@ namespace cello
 
     const char *usage_text =
       "usage: cello SCENE.prm [--set \"Section/Entry=value\"]... "
-      "[--output DIR] [--quiet] [--threads N]\n"
-      "       cello --restart CHECKPOINT.h5 [--set ...]... [--output DIR]\n"
+      "[--output DIR] [--use-existing-folder] [--quiet] [--threads N]\n"
+      "       cello --restart CHECKPOINT.h5 [--set ...]... [--output RUN_DIR]\n"
       "       cello --check SCENE.prm [--set ...]...\n"
       "       cello --print-output-directory SCENE.prm [--set ...] "
       "[--output DIR]\n"
@@ -185,16 +235,23 @@ namespace cello
       "\n"
       "  SCENE.prm            run the scene; output goes to output/<name>/\n"
       "  --set S/E=V          override entry E of section S (repeatable)\n"
-      "  --output DIR         write the output into DIR instead\n"
+      "  --output DIR         write the output into DIR instead: a new or\n"
+      "                       empty folder, or one a cello run wrote (its\n"
+      "                       cello-manifest.txt lists the files cello\n"
+      "                       removes or overwrites; no others)\n"
+      "  --use-existing-folder  write into a folder of other files, beside\n"
+      "                       them (cello removes and overwrites none)\n"
       "  --quiet              no progress line and no closing report\n"
       "  --threads N          threads for the per-cell mechanics (default 1);\n"
       "                       results are bit-identical for any N\n"
       "  --max-steps N        stop after N steps, status 'step limit' in\n"
       "                       summary.json (a testing aid)\n"
       "  --restart FILE       continue the run a checkpoint (Output/Checkpoint\n"
-      "                       interval) saved, into its output directory, bit\n"
-      "                       for bit; --set may change Scene/End time and\n"
-      "                       Output entries only\n"
+      "                       interval) saved, in the run folder that holds\n"
+      "                       it (or --output, the same run's), bit for bit;\n"
+      "                       --set may change Scene/End time and Output\n"
+      "                       entries only; a changed mesh or other input\n"
+      "                       file is refused\n"
       "  --check              read and validate the scene (meshes included),\n"
       "                       print the estimated memory and work, run\n"
       "                       nothing, write nothing\n"
@@ -222,7 +279,7 @@ namespace cello
       int                      threads   = 1;
       unsigned long            max_steps = 0;
       bool quiet = false, check = false, help = false, version = false,
-           print = false;
+           print = false, share_folder = false;
     };
 
     Options
@@ -234,6 +291,7 @@ namespace cello
                                               "--threads",
                                               "--max-steps",
                                               "--restart",
+                                              "--use-existing-folder",
                                               "--check",
                                               "--print-parameters",
                                               "--print-output-directory",
@@ -288,6 +346,8 @@ namespace cello
             o.restart = value_of ("--restart");
           else if (arg == "--check")
             o.check = true;
+          else if (arg == "--use-existing-folder")
+            o.share_folder = true;
           else if (arg == "--print-output-directory")
             o.print_directory = true;
           else if (arg == "--help" || arg == "-h")
@@ -335,23 +395,25 @@ namespace cello
         err << "cello: note: " << note << "\n";
       const std::string directory =
         o.output.empty () ? scene.settings.output.directory + "-fit" : o.output;
-      check_output_directory (directory,
-                              o.output.empty () ? "the fit's output directory"
-                                                : "--output");
+      const std::string source =
+        o.output.empty () ? "the fit's output directory" : "--output";
+      check_output_directory (directory, source);
+      OutputFolder::check_new_run (directory, source, o.share_folder);
       std::ostringstream log;
       const FitResult    r = fit_scene_parameter (o.prm_file,
                                                o.overrides,
                                                o.data_file,
                                                o.quiet ? log : out);
 
-      std::filesystem::create_directories (directory);
+      OutputFolder folder;
+      folder.start_new_run (directory, scene.settings.name, o.share_folder);
       std::ostringstream csv;
       csv.precision (12);
       csv << "load,measured,simulated\n";
       for (std::size_t i = 0; i < r.loads.size (); ++i)
         csv << r.loads[i] << "," << r.measured[i] << "," << r.simulated[i]
             << "\n";
-      write_file_atomically (directory + "/fit.csv", csv.str ());
+      write_file_atomically (folder.file ("fit.csv"), csv.str ());
       nlohmann::ordered_json j;
       j["scene"]            = scene.settings.name;
       j["data"]             = o.data_file;
@@ -361,7 +423,7 @@ namespace cello
       j["rms residual"]     = r.rms_residual;
       j["observable"]       = scene.values.get ("Fit/Observable");
       j["simulated curves"] = r.evaluations;
-      write_file_atomically (directory + "/fit.json", j.dump (2) + "\n");
+      write_file_atomically (folder.file ("fit.json"), j.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
       if (!o.quiet)
         out << "cello fit: " << r.parameter << " = " << r.value << " ± "
             << r.standard_error << " (rms residual " << r.rms_residual
@@ -372,8 +434,8 @@ namespace cello
 
     // What a run starts from: the scene file and the --set list, and for
     // a restart the checkpoint, whose scene, --set list (then the new
-    // one, which may change what can change mid-run only) and output
-    // directory these are.
+    // one, which may change what can change mid-run only) and run folder
+    // these are.
     struct RunInputs
     {
       std::string              prm_file;
@@ -382,9 +444,37 @@ namespace cello
       std::string              restart_directory;
     };
 
+    // The folder a checkpoint continues in: --output, or the run folder
+    // that holds it (DIR/checkpoints/checkpoint_N.h5), which must be the
+    // checkpoint's run's by its manifest.
+    std::string
+    restart_folder (const Options &o, const StateArchive &checkpoint)
+    {
+      namespace fs          = std::filesystem;
+      const std::string run = checkpoint.get_text ("scene/run id");
+      if (!o.output.empty ())
+        {
+          OutputFolder::check_restart (o.output, run, "--output");
+          return o.output;
+        }
+      const fs::path holder = fs::path (o.restart).parent_path ();
+      if (holder.filename () != "checkpoints")
+        throw InputError ("--restart " + o.restart +
+                          ": the checkpoint is not in a run folder's "
+                          "checkpoints/; give --output with the run's folder");
+      const std::string folder =
+        holder.has_parent_path () ? holder.parent_path ().string () : ".";
+      OutputFolder::check_restart (folder,
+                                   run,
+                                   "--restart " + o.restart +
+                                     " (its run folder)");
+      return folder;
+    }
+
     RunInputs
     run_inputs (const Options &o)
     {
+      namespace fs = std::filesystem;
       RunInputs in{o.prm_file, o.overrides, {}, {}};
       if (o.restart.empty ())
         return in;
@@ -394,7 +484,17 @@ namespace cello
         throw InputError (o.restart + ": written by cello " + header.version +
                           "; this is cello " + version_string () +
                           " (continue it with the version that wrote it)");
-      in.prm_file = in.checkpoint.get_text ("scene/parameter file");
+      in.restart_directory = restart_folder (o, in.checkpoint);
+      // The scene file where it was, or, if it is not there, where it lies
+      // from the run folder (the project and its runs moved together).
+      const std::string then = in.checkpoint.get_text ("scene/parameter file");
+      const fs::path    from_run = fs::path (in.restart_directory) /
+                                in.checkpoint.get_text (
+                                  "scene/parameter file from the run folder");
+      std::error_code error;
+      in.prm_file = fs::exists (then, error) || !fs::exists (from_run, error)
+                      ? then
+                      : from_run.lexically_normal ().string ();
       in.overrides.clear ();
       std::istringstream saved (in.checkpoint.get_text ("scene/overrides"));
       for (std::string line; std::getline (saved, line);)
@@ -403,8 +503,67 @@ namespace cello
       in.overrides.insert (in.overrides.end (),
                            o.overrides.begin (),
                            o.overrides.end ());
-      in.restart_directory = in.checkpoint.get_text ("scene/output directory");
       return in;
+    }
+
+    /**
+     * A restart is the same run or it is refused: every file the scene
+     * read (meshes, links, the substrate; not the scene files, whose
+     * entries check_restart_parameters compares) with the content the
+     * checkpoint's run read, and an end (Scene/End time, --max-steps) not
+     * before the checkpoint's step.
+     */
+    void
+    check_restart_identity (const Options      &o,
+                            const StateArchive &checkpoint,
+                            const Scene        &scene)
+    {
+      const auto           is_input = [] (const InputFileRead &f) {
+        return f.kind != "parameter";
+      };
+      std::vector<InputFileRead> then, now;
+      for (const auto &f :
+           parse_input_files (checkpoint.get_text ("scene/input files")))
+        if (is_input (f))
+          then.push_back (f);
+      for (const auto &f : scene.input_files)
+        if (is_input (f))
+          now.push_back (f);
+      for (std::size_t k = 0; k < std::max (then.size (), now.size ()); ++k)
+        {
+          if (k >= now.size ())
+            throw InputError (o.restart + ": the checkpoint's run read the " +
+                              then[k].kind + " file '" + then[k].path +
+                              "', which this scene does not");
+          if (k >= then.size ())
+            throw InputError (o.restart + ": the scene reads the " +
+                              now[k].kind + " file '" + now[k].path +
+                              "', which the checkpoint's run did not");
+          if (then[k].hash != now[k].hash || then[k].bytes != now[k].bytes ||
+              then[k].kind != now[k].kind)
+            throw InputError (
+              o.restart + ": the " + now[k].kind + " file '" + now[k].path +
+              "' is not what the checkpoint's run read (" +
+              std::to_string (now[k].bytes) + " bytes now, " +
+              std::to_string (then[k].bytes) +
+              " then, or other content): a restart continues the same "
+              "scene (restore the file, or start a new run)");
+        }
+      const double        time  = checkpoint.get_scalar ("run/time");
+      const unsigned long step  = checkpoint.get_count ("run/step");
+      const TimeSettings &grid  = scene.settings.time;
+      if (grid.n_steps < step)
+        throw InputError (
+          scene.values.section ("Scene").origin ("End time").describe () +
+          ": entry 'Scene/End time' = " + short_number (grid.end_time) +
+          " s lies before the checkpoint's t = " + short_number (time) +
+          " s (step " + std::to_string (step) +
+          "); a restart goes on from there");
+      if (o.max_steps > 0 && o.max_steps < step)
+        throw InputError ("--max-steps " + std::to_string (o.max_steps) +
+                          " lies before the checkpoint's step " +
+                          std::to_string (step) +
+                          " (the count is from the run's start)");
     }
 
     // The line that says how a run ended, and its exit status.
@@ -489,7 +648,10 @@ namespace cello
                      notes,
                      o.restart.empty () && !o.check && !o.print_directory);
       if (!o.restart.empty ())
-        check_restart_parameters (o.restart, in.checkpoint, scene);
+        {
+          check_restart_parameters (o.restart, in.checkpoint, scene);
+          check_restart_identity (o, in.checkpoint, scene);
+        }
       // Under mpirun every rank reads the same scene: one prints.
       for (const auto &note : notes)
         if (is_lead_process ())
@@ -501,7 +663,10 @@ namespace cello
               << "\n";
           return exit_success;
         }
-      check_output_of (scene, o.output);
+      if (o.restart.empty ())
+        check_output_of (scene, o.output, true, o.share_folder);
+      else
+        check_output_directory (in.restart_directory, "--restart");
       if (o.check)
         {
           if (!o.quiet)
@@ -515,7 +680,8 @@ namespace cello
 
       RunOptions run_options;
       run_options.output_directory =
-        o.output.empty () ? in.restart_directory : o.output;
+        o.restart.empty () ? o.output : in.restart_directory;
+      run_options.share_folder = o.share_folder;
       run_options.restart   = o.restart.empty () ? nullptr : &in.checkpoint;
       run_options.max_steps = o.max_steps;
       run_options.show_progress =
@@ -551,18 +717,18 @@ namespace cello
     catch (const InputError &e)
       {
         if (is_lead_process ())
-          err << "cello: error: " << e.what () << "\n";
+          err << "cello: error: " << printable (e.what ()) << "\n";
         return exit_bad_input;
       }
     catch (const RunError &e)
       {
         if (is_lead_process ())
-          err << "cello: run stopped: " << e.what () << "\n";
+          err << "cello: run stopped: " << printable (e.what ()) << "\n";
         return exit_run_failed;
       }
     catch (const std::exception &e)
       {
-        err << "cello: internal error: " << e.what () << "\n";
+        err << "cello: internal error: " << printable (e.what ()) << "\n";
         return exit_internal_error;
       }
   }

@@ -5,9 +5,82 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace cello
 {
+  namespace
+  {
+    InputFileRecord *active_record = nullptr;
+  }
+
+
+  InputFileRecord::InputFileRecord ()
+  {
+    active_record = this;
+  }
+
+
+  InputFileRecord::~InputFileRecord ()
+  {
+    if (active_record == this)
+      active_record = nullptr;
+  }
+
+
+  std::uint64_t
+  content_hash (const std::string &filename)
+  {
+    std::ifstream in (filename, std::ios::binary);
+    std::uint64_t hash = 0xcbf29ce484222325ULL;
+    char          buffer[1 << 16];
+    while (in)
+      {
+        in.read (buffer, sizeof (buffer));
+        for (std::streamsize k = 0; k < in.gcount (); ++k)
+          {
+            hash ^= static_cast<unsigned char> (buffer[k]);
+            hash *= 0x100000001b3ULL;
+          }
+      }
+    return hash;
+  }
+
+
+  std::string
+  describe_input_files (const std::vector<InputFileRead> &files)
+  {
+    std::ostringstream text;
+    for (const auto &f : files)
+      text << f.kind << '\t' << std::hex << f.hash << std::dec << '\t'
+           << f.bytes << '\t' << f.path << '\n';
+    return text.str ();
+  }
+
+
+  std::vector<InputFileRead>
+  parse_input_files (const std::string &text)
+  {
+    std::vector<InputFileRead> files;
+    std::istringstream         lines (text);
+    for (std::string line; std::getline (lines, line);)
+      {
+        std::istringstream fields (line);
+        InputFileRead      f;
+        std::string        hash, bytes;
+        if (std::getline (fields, f.kind, '\t') &&
+            std::getline (fields, hash, '\t') &&
+            std::getline (fields, bytes, '\t') && std::getline (fields, f.path))
+          {
+            f.hash  = std::stoull (hash, nullptr, 16);
+            f.bytes = std::stoull (bytes);
+            files.push_back (f);
+          }
+      }
+    return files;
+  }
+
+
   void
   check_input_file (const std::string   &filename,
                     const std::string   &kind,
@@ -32,5 +105,14 @@ namespace cello
                         std::to_string (max_bytes) + ")");
     if (!std::ifstream (filename))
       throw InputError (head + std::strerror (errno));
+    if (active_record == nullptr)
+      return;
+    const std::string path =
+      fs::absolute (filename, error).lexically_normal ().string ();
+    for (const auto &f : active_record->read)
+      if (f.path == path)
+        return;
+    active_record->read.push_back (
+      {kind, path, content_hash (filename), std::uint64_t (size)});
   }
 } // namespace cello

@@ -188,6 +188,14 @@ namespace cello
             "'" + did_you_mean (a.entry, section->entry_names ()) +
             "; known entries: " + quoted_list (section->entry_names ()));
 
+        // Values go into JSON, VTK, HDF5 attributes and onto the terminal.
+        const std::string not_text = text_problem (a.value);
+        if (!not_text.empty ())
+          throw InputError (where + "entry '" + a.path () + "' = '" +
+                            abbreviated (a.value) + "' is not text: " +
+                            not_text +
+                            " (save the file as UTF-8; values hold no "
+                            "control characters)");
         const auto pattern = to_deal_ii (entry->pattern);
         if (!pattern->match (a.value))
           {

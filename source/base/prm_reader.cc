@@ -96,6 +96,20 @@ namespace cello
               if (!std::getline (in, next))
                 break;
               ++line_number;
+              // A line that reads as a statement of its own was not meant
+              // as the rest of a value: the '\' is a slip.
+              const std::string joined = trim (next.substr (0, next.find ('#')));
+              for (const char *word : {"set", "subsection", "end", "include"})
+                if (std::string (word) == "end" ? joined == "end"
+                                                : starts_with_word (joined, word))
+                  throw InputError (
+                    location_prefix (filename, line_number - 1) +
+                    "the '\\' at the end of this line would join line " +
+                    std::to_string (line_number) + " ('" +
+                    abbreviated (joined, 60) +
+                    "') into its value; remove the '\\' (or, for a value "
+                    "that goes on, do not begin its next line with '" +
+                    word + "')");
               raw += " " + trim (next);
             }
           const std::string line = trim (raw.substr (0, raw.find ('#')));

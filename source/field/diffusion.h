@@ -256,7 +256,7 @@ namespace cello
         copy_relevant_values ();
       }
 
-      std::string
+      std::vector<std::string>
       write_output (const std::string &directory,
                     const unsigned int index,
                     double) override;

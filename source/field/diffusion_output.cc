@@ -7,7 +7,7 @@ namespace cello
   namespace diffusion_field
   {
 
-    std::string
+    std::vector<std::string>
     Diffusion::write_output (const std::string &directory,
                              const unsigned int index,
                              double)
@@ -30,6 +30,7 @@ namespace cello
                                         5);
       // deal.II declares an active scalar "scalars" that does not exist,
       // so ParaView colours nothing until c is picked: make c the one.
+      std::vector<std::string> written{record};
       if (Utilities::MPI::this_mpi_process (communicator) == 0)
         {
           std::ifstream     in (directory + "/" + record);
@@ -42,8 +43,17 @@ namespace cello
               pvtu.replace (at, 17, "Scalars=\"c\"");
               write_file_atomically (directory + "/" + record, pvtu);
             }
+          // The pieces the record lists, every rank's.
+          const std::string source = "Source=\"";
+          for (auto from = pvtu.find (source); from != std::string::npos;
+               from      = pvtu.find (source, from))
+            {
+              from += source.size ();
+              written.push_back (
+                pvtu.substr (from, pvtu.find ('"', from) - from));
+            }
         }
-      return record;
+      return written;
     }
 
 

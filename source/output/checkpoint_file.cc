@@ -1,4 +1,5 @@
 #include <cello/base/exceptions.h>
+#include <cello/base/input_file.h>
 #include <cello/output/checkpoint_file.h>
 
 #include <hdf5.h>
@@ -264,6 +265,7 @@ namespace cello
   StateArchive
   read_checkpoint_file (const std::string &path, CheckpointHeader &header)
   {
+    check_input_file (path, "checkpoint", std::uintmax_t (1) << 40);
     H5Eset_auto2 (H5E_DEFAULT, nullptr, nullptr);
     if (H5Fis_hdf5 (path.c_str ()) <= 0)
       throw InputError (path +

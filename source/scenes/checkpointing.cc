@@ -36,6 +36,7 @@ namespace cello
     StateArchive      a;
     const Population &p = scene.population;
     a.put_scalar ("run/time", time);
+    a.put_scalar ("run/last output time", last_output_time);
     a.put_count ("run/step", step);
     a.put_count ("run/outputs", n_outputs);
     a.put ("run/counters",
@@ -69,14 +70,24 @@ namespace cello
                       ParameterFormat::json,
                       parameters);
     a.put ("scene/parameters", parameters.str ());
-    a.put ("scene/parameter file",
-           std::filesystem::absolute (scene.prm_file).string ());
+    // Where the scene's files are: from the run's folder (a moved or
+    // copied project restarts in place) and as they were.
+    namespace fs = std::filesystem;
+    std::error_code error;
+    a.put ("scene/parameter file", fs::absolute (scene.prm_file).string ());
+    a.put ("scene/parameter file from the run folder",
+           fs::relative (fs::absolute (scene.prm_file),
+                         fs::absolute (directory),
+                         error)
+             .generic_string ());
     std::string overrides;
     for (const auto &o : scene.overrides)
       overrides += o + '\n';
     a.put ("scene/overrides", overrides);
-    a.put ("scene/output directory",
-           std::filesystem::absolute (directory).string ());
+    // What the scene is: its run (the folder's manifest) and the content
+    // of every file it read (a restart refuses any other).
+    a.put ("scene/run id", folder.run_id ());
+    a.put ("scene/input files", describe_input_files (scene.input_files));
     return a;
   }
 
@@ -96,6 +107,7 @@ namespace cello
         " nodes; this scene has " + std::to_string (p.n_cells ()) + " of " +
         std::to_string (p.n_nodes ()));
     time                 = a.get_scalar ("run/time");
+    last_output_time     = a.get_scalar ("run/last output time");
     step                 = a.get_count ("run/step");
     n_outputs            = unsigned (a.get_count ("run/outputs"));
     const auto &counters = a.get_integers ("run/counters");
@@ -156,25 +168,22 @@ namespace cello
     last_checkpoint_wall = Timings::Clock::now ();
     if (!is_output_rank ())
       return;
-    const fs::path  folder = fs::path (directory) / "checkpoints";
-    std::error_code error;
-    fs::create_directories (folder, error);
-    if (error)
-      throw RunError ("cannot create '" + folder.string () +
-                      "': " + error.message ());
+    const fs::path   checkpoints = folder.folder ("checkpoints");
     CheckpointHeader header;
     header.version = version_string ();
     header.scene   = scene.settings.name;
-    write_checkpoint_file ((folder / checkpoint_name (step)).string (),
+    write_checkpoint_file (folder.file ("checkpoints/" + checkpoint_name (step)),
                            a,
                            header);
-    // The newest Checkpoints kept stay (names sort by step).
+    // The newest Checkpoints kept of this run's stay (names sort by step).
     std::vector<fs::path> written;
-    for (const auto &entry : fs::directory_iterator (folder))
+    std::error_code       error;
+    for (const auto &entry : fs::directory_iterator (checkpoints))
       {
         const std::string name = entry.path ().filename ().string ();
         if (name.rfind ("checkpoint_", 0) == 0 &&
-            entry.path ().extension () == ".h5")
+            entry.path ().extension () == ".h5" &&
+            folder.lists ("checkpoints/" + name))
           written.push_back (entry.path ());
       }
     std::sort (written.begin (), written.end ());
@@ -185,33 +194,64 @@ namespace cello
   }
 
 
+  // A restart's folder, the checkpoint's run's: what that run wrote
+  // after the checkpoint goes (its frames from the first the checkpoint
+  // does not count, its checkpoints after this step, and what a run
+  // writes at its end), and its files go on from the checkpoint's last
+  // output.
   void
-  Simulator::prepare_restart_directory (const double        time,
-                                        const unsigned long step)
+  Simulator::prepare_restart_directory (const unsigned long step)
   {
     namespace fs = std::filesystem;
-    if (is_output_rank ())
+    if (!is_output_rank ())
       {
-        // What the interrupted run wrote after the checkpoint goes.
-        clear_output_after (n_outputs, step);
-        const fs::path root (directory);
-        if (!fs::exists (root / "statistics.csv"))
-          throw RunError ("cannot continue '" + directory +
-                          "/statistics.csv': it is missing (restart into the "
-                          "directory the run wrote, or give --output)");
-        statistics.open (directory + "/statistics.csv", time);
-        if (scene.settings.output.write_vtk && scene.settings.output.cells_hdf5)
-          trajectory.open (directory, scene.population, long (n_outputs));
-        if (scene.settings.output.write_vtk && scene.settings.output.cells_vtk)
-          {
-            if (fs::exists (root / "cells.pvd"))
-              cells_series.open (directory + "/cells.pvd", time);
-            else
-              cells_series.open (directory + "/cells.pvd");
-          }
-        if (scene.settings.output.write_vtk && fs::exists (root / "field.pvd"))
-          field_series.open (directory + "/field.pvd", time);
+        mpi_barrier ();
+        folder.join (directory, restart->get_text ("scene/run id"));
+        return;
       }
+    const auto index_of = [] (const std::string &name) {
+      const auto digits = name.find_first_of ("0123456789");
+      return digits == std::string::npos
+               ? 0UL
+               : std::strtoul (name.c_str () + digits, nullptr, 10);
+    };
+    const unsigned int frames = n_outputs;
+    folder.continue_run (
+      directory,
+      restart->get_text ("scene/run id"),
+      [&] (const std::string &relative) {
+        const std::string name = fs::path (relative).filename ().string ();
+        if (relative.rfind ("vtk/", 0) == 0)
+          return (name.rfind ("cells_", 0) == 0 ||
+                  name.rfind ("field_", 0) == 0) &&
+                 index_of (name) >= frames;
+        if (relative.rfind ("checkpoints/checkpoint_", 0) == 0)
+          return index_of (name) > step;
+        return relative.rfind ("failure/", 0) == 0 ||
+               relative == "summary.json" || relative == "field_samples.csv";
+      });
+    folder.folder ("vtk");
+    write_parameters ();
+    const fs::path root (directory);
+    if (!fs::exists (root / "statistics.csv"))
+      throw RunError ("cannot continue '" + directory +
+                      "/statistics.csv': it is missing");
+    statistics.open (folder.file ("statistics.csv"), last_output_time);
+    if (scene.settings.output.write_vtk && scene.settings.output.cells_hdf5)
+      {
+        folder.record ("cells.h5");
+        folder.record ("cells.xdmf");
+        trajectory.open (directory, scene.population, long (n_outputs));
+      }
+    if (scene.settings.output.write_vtk && scene.settings.output.cells_vtk)
+      {
+        if (fs::exists (root / "cells.pvd"))
+          cells_series.open (folder.file ("cells.pvd"), last_output_time);
+        else
+          cells_series.open (folder.file ("cells.pvd"));
+      }
+    if (scene.settings.output.write_vtk && fs::exists (root / "field.pvd"))
+      field_series.open (folder.file ("field.pvd"), last_output_time);
     mpi_barrier ();
   }
 } // namespace cello

@@ -1,5 +1,6 @@
 #include <cello/analysis/sorting_observer.h>
 #include <cello/base/exceptions.h>
+#include <cello/base/input_file.h>
 #include <cello/base/parameter_handler.h>
 #include <cello/base/prm_reader.h>
 #include <cello/geometry/mesh_io.h>
@@ -396,6 +397,8 @@ namespace cello
                std::vector<std::string>       &notes,
                const bool                      in_blocks_if_distributed)
   {
+    // Every file the scene reads, with its content (a restart checks it).
+    const InputFileRecord   record;
     std::vector<Assignment> assignments = read_prm_file (prm_file);
     // An empty file is a truncated or a wrong one far more often than a
     // wish for every default.
@@ -489,6 +492,7 @@ namespace cello
       effect->initialize (scene.population);
     scene.field->initialize (scene.population, chemo);
     check_combinations (scene);
+    scene.input_files = record.files ();
     return scene;
   }
 

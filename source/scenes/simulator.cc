@@ -34,6 +34,7 @@ namespace cello
     , directory (options.output_directory.empty ()
                    ? scene.settings.output.directory
                    : options.output_directory)
+    , share_folder (options.share_folder)
     , show_progress (options.show_progress)
     , write_files (options.write_files)
     , max_steps (options.max_steps)
@@ -207,7 +208,7 @@ namespace cello
         if (write_files)
           {
             ScopedTimer timer (timings, output_part);
-            prepare_restart_directory (time, done);
+            prepare_restart_directory (done);
           }
         guard.remember (scene.population, done, time);
       }
@@ -282,18 +283,23 @@ namespace cello
 
 
   // The step's frame and checkpoint when due. On a SIGINT/SIGTERM/SIGHUP the
-  // run stops here, at a step boundary, with this step's frame written and a
-  // checkpoint after it (which counts the frame) to go on from.
+  // run stops here, at a step boundary, with a checkpoint to go on from and
+  // this step's frame. A frame off the output grid comes after the
+  // checkpoint, which does not count it: the restart removes it and goes
+  // on as the run would have without the signal.
   void
   Simulator::end_step (const TimeGrid     &grid,
                        const unsigned long step,
                        const double        time,
                        const bool          interrupted)
   {
-    if (grid.output_after (step) || interrupted)
+    const bool frame_due = grid.output_after (step);
+    if (frame_due)
       write_output (time, step);
     if (checkpoint_due (grid, step) || (interrupted && write_files))
       write_checkpoint (time, step);
+    if (interrupted && !frame_due)
+      write_output (time, step);
   }
 
 

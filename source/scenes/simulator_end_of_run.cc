@@ -53,7 +53,7 @@ namespace cello
   std::string
   Simulator::write_failure_dump ()
   {
-    const std::string dump = directory + "/failure";
+    const std::string dump = "failure";
     if (is_output_rank ())
       write_failed_cells (dump);
     mpi_barrier ();
@@ -68,26 +68,27 @@ namespace cello
         CheckpointHeader header;
         header.version = version_string ();
         header.scene   = scene.settings.name;
-        write_checkpoint_file (dump + "/field.h5", field_state, header);
+        write_checkpoint_file (folder.file (dump + "/field.h5"),
+                               field_state,
+                               header);
       }
-    return dump + "/";
+    return directory + "/" + dump + "/";
   }
 
 
   bool
   Simulator::write_failed_cells (const std::string &dump)
   {
-    Population     &p = scene.population;
-    std::error_code error;
-    std::filesystem::create_directories (dump, error);
-    write_cells_vtp (p, dump + "/cells_failed.vtp");
+    Population &p = scene.population;
+    folder.folder (dump);
+    write_cells_vtp (p, folder.file (dump + "/cells_failed.vtp"));
     // The last good state has the layout of the cells now unless they
     // were exchanged between ranks since (then only the failed state).
     if (guard.good_positions.size () != p.positions.size ())
       return false;
     std::swap (p.positions, guard.good_positions);
     std::swap (p.velocities, guard.good_velocities);
-    write_cells_vtp (p, dump + "/cells_last_good.vtp");
+    write_cells_vtp (p, folder.file (dump + "/cells_last_good.vtp"));
     std::ostringstream csv;
     csv.precision (17);
     csv << "# step " << guard.good_step << ", t = " << guard.good_time
@@ -101,7 +102,8 @@ namespace cello
               << p.velocities[i][1] << ',' << p.velocities[i][2] << '\n';
     std::swap (p.positions, guard.good_positions);
     std::swap (p.velocities, guard.good_velocities);
-    write_file_atomically (dump + "/state_last_good.csv", csv.str ());
+    write_file_atomically (folder.file (dump + "/state_last_good.csv"),
+                           csv.str ());
     return true;
   }
 
@@ -116,8 +118,7 @@ namespace cello
     std::string message = error;
     if (!write_files)
       return message;
-    const std::string dump =
-      directory + "/failure/rank-" + std::to_string (rank);
+    const std::string dump = "failure/rank-" + std::to_string (rank);
     try
       {
         const bool last_good = write_failed_cells (dump);
@@ -125,7 +126,7 @@ namespace cello
                    (last_good ? " at their last good state (step " +
                                   std::to_string (guard.good_step) + ") and"
                               : "") +
-                   " as they failed are in " + dump + "/";
+                   " as they failed are in " + directory + "/" + dump + "/";
       }
     catch (const RunError &dump_error)
       {
@@ -141,8 +142,9 @@ namespace cello
         cells_over_ranks["cells"]          = "distributed";
         cells_over_ranks["failed on rank"] = rank;
         summary["cells over ranks"]        = cells_over_ranks;
-        write_file_atomically (directory + "/summary.json",
-                               summary.dump (2) + "\n");
+        write_file_atomically (folder.file ("summary.json"),
+                               summary.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                             "\n");
       }
     catch (const RunError &summary_error)
       {
@@ -273,7 +275,8 @@ namespace cello
     summary["observables"] = observables;
     if (!is_output_rank ())
       return;
-    write_file_atomically (directory + "/summary.json",
-                           summary.dump (2) + "\n");
+    write_file_atomically (folder.file ("summary.json"),
+                           summary.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                             "\n");
   }
 } // namespace cello

@@ -176,6 +176,6 @@ namespace cello
       csv << points[k][0] << ',' << points[k][1] << ',' << weights[k] << ','
           << values[k] << ',' << gradients[k][0] << ',' << gradients[k][1]
           << '\n';
-    write_file_atomically (directory + "/field_samples.csv", csv.str ());
+    write_file_atomically (folder.file ("field_samples.csv"), csv.str ());
   }
 } // namespace cello

@@ -8,6 +8,7 @@
 #include <cello/scenes/simulator.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
@@ -119,79 +120,39 @@ namespace cello
   }
 
 
+  // A new run: the folder claimed (output/output_folder.h), whatever an
+  // earlier run wrote there removed, and the run's files opened.
   void
   Simulator::prepare_output_directory ()
   {
     if (!is_output_rank ())
       {
-        mpi_barrier (); // until rank 0 has made the directory
+        mpi_barrier (); // until rank 0 has claimed the folder
+        folder.join (directory, "");
         return;
       }
-    // Files of an earlier run in the same place would mix with this one.
-    clear_output_after (0, std::numeric_limits<unsigned long>::max ());
-    namespace fs = std::filesystem;
-    std::error_code error;
-    for (const char *stale :
-         {"cells.pvd", "cells.h5", "cells.xdmf", "field.pvd", "statistics.csv"})
-      fs::remove (fs::path (directory) / stale, error);
-    statistics.open (directory + "/statistics.csv");
+    folder.start_new_run (directory, scene.settings.name, share_folder);
+    folder.folder ("vtk");
+    write_parameters ();
+    statistics.open (folder.file ("statistics.csv"));
     if (scene.settings.output.write_vtk && scene.settings.output.cells_vtk)
-      cells_series.open (directory + "/cells.pvd");
+      cells_series.open (folder.file ("cells.pvd"));
     if (scene.settings.output.write_vtk && scene.settings.output.cells_hdf5)
-      trajectory.open (directory, scene.population);
+      {
+        folder.record ("cells.h5");
+        folder.record ("cells.xdmf");
+        trajectory.open (directory, scene.population);
+      }
     mpi_barrier ();
   }
 
 
-  // The output rank's part of preparing the directory, for a new run and
-  // a restart alike: it exists, holds the resolved parameters, and has
-  // none of what a run wrote from frame @p first_frame or after step
-  // @p last_step on (frames, checkpoints), nor its failure dump, summary,
-  // field samples or the temporary files of a run killed while writing.
   void
-  Simulator::clear_output_after (const unsigned int  first_frame,
-                                 const unsigned long last_step)
+  Simulator::write_parameters ()
   {
-    namespace fs = std::filesystem;
-    std::error_code error;
-    const fs::path  root (directory);
-    fs::create_directories (root / "vtk", error);
-    if (error)
-      throw RunError ("cannot create output directory '" + directory +
-                      "': " + error.message ());
-    const auto index_of = [] (const std::string &name) {
-      const auto digits = name.find_first_of ("0123456789");
-      return digits == std::string::npos
-               ? 0UL
-               : std::strtoul (name.c_str () + digits, nullptr, 10);
-    };
-    for (const auto &entry : fs::directory_iterator (root / "vtk"))
-      {
-        const std::string name = entry.path ().filename ().string ();
-        if ((name.rfind ("cells_", 0) == 0 || name.rfind ("field_", 0) == 0) &&
-            (entry.path ().extension () == ".tmp" ||
-             index_of (name) >= first_frame))
-          fs::remove (entry.path (), error);
-      }
-    for (const auto &entry : fs::directory_iterator (root))
-      if (entry.path ().extension () == ".tmp")
-        fs::remove (entry.path (), error);
-    if (fs::is_directory (root / "checkpoints"))
-      for (const auto &entry : fs::directory_iterator (root / "checkpoints"))
-        {
-          const std::string name = entry.path ().filename ().string ();
-          if (entry.path ().extension () == ".tmp" ||
-              (name.rfind ("checkpoint_", 0) == 0 &&
-               index_of (name) > last_step))
-            fs::remove (entry.path (), error);
-        }
-    fs::remove_all (root / "failure", error);
-    fs::remove (root / "summary.json", error);
-    fs::remove (root / "field_samples.csv", error);
-
     std::ostringstream prm;
     print_parameters (scene.schema, &scene.values, ParameterFormat::prm, prm);
-    write_file_atomically (directory + "/parameters.prm", prm.str ());
+    write_file_atomically (folder.file ("parameters.prm"), prm.str ());
   }
 
 
@@ -234,7 +195,7 @@ namespace cello
           {
             if (lead)
               write_cells_vtp (scene.population,
-                               directory + "/" + frame.str () + ".vtp",
+                               folder.file (frame.str () + ".vtp"),
                                scene.settings.output.vtk_encoding);
             cells_series.add (time, frame.str () + ".vtp");
           }
@@ -246,19 +207,38 @@ namespace cello
         if (scene.settings.output.cells_hdf5 && lead)
           trajectory.write_frame (scene.population, time, n_outputs);
 
-        const std::string field_file =
+        const std::vector<std::string> field_files =
           scene.field->write_output (directory + "/vtk", n_outputs, time);
-        if (!field_file.empty ())
+        if (lead)
+          for (const auto &name : field_files)
+            folder.record ("vtk/" + name);
+        if (!field_files.empty ())
           {
             if (lead && !field_series.opened ())
-              field_series.open (directory + "/field.pvd");
-            field_series.add (time, "vtk/" + field_file);
+              field_series.open (folder.file ("field.pvd"));
+            field_series.add (time, "vtk/" + field_files.front ());
           }
       }
     // The row last: a killed run's statistics.csv never runs ahead of its
     // frames (each file is whole up to its last line or frame).
     statistics.add_row (row);
     ++n_outputs;
+    last_output_time = time;
+    // A run whose results are not numbers does not go on to end
+    // "completed", guards or not (the guards, on, stop the step before).
+    for (const auto &[column, value] : row)
+      if (!std::isfinite (value))
+        {
+          std::ostringstream message;
+          message << "step " << step << " (t = " << time
+                  << " s): the statistics column '" << column << "' is "
+                  << value << " (not a finite number)"
+                  << (scene.settings.time.step_guards
+                        ? ""
+                        : "; Scene/Step guards are off, which would have "
+                          "stopped the step that made it");
+          throw RunError (message.str ());
+        }
   }
 
 
@@ -326,7 +306,7 @@ namespace cello
       return frame + "_" + std::to_string (r) + ".vtp";
     };
     write_cells_vtp (p,
-                     directory + "/" + piece (rank),
+                     folder.file (piece (rank)),
                      scene.settings.output.vtk_encoding);
     mpi_barrier ();
     if (rank != 0)
@@ -334,6 +314,6 @@ namespace cello
     std::vector<std::string> names;
     for (int r = 0; r < size; ++r)
       names.push_back (std::filesystem::path (piece (r)).filename ().string ());
-    write_cells_pvtp (directory + "/" + frame + ".pvtp", names);
+    write_cells_pvtp (folder.file (frame + ".pvtp"), names);
   }
 } // namespace cello

@@ -13,8 +13,10 @@
 2. SIGKILL mid-run leaves every earlier frame whole; a new run in the same
    directory removes the killed run's .tmp files and frames. Checkpoints
    by wall time keep the newest Output/Checkpoints kept.
-3. A stale failure/ of an earlier failed run does not survive a later
+3. The failure/ of an earlier failed run does not survive a later
    successful run in the same directory.
+4. A run stopped by SIGINT and restarted from the checkpoint the signal
+   wrote ends with the uninterrupted run's files, byte for byte.
 
 usage: interruptions.py --cello EXE --prm SCENE --output DIR
 """
@@ -125,13 +127,15 @@ for delay in (0.0, 0.013, 0.029):
     process.kill()
     process.communicate()
     frames_whole(directory, f"SIGKILL after {delay} s")
-# A failure dump of an earlier run, and the kill's leftovers, go.
-os.makedirs(os.path.join(directory, "failure"), exist_ok=True)
-open(os.path.join(directory, "failure", "cells_failed.vtp"), "w").write("stale")
-open(os.path.join(directory, "vtk", "cells_99999.vtp.tmp"), "w").write("stale")
+# A failure dump of an earlier failed run goes with the next run there.
+failed = subprocess.run([args.cello, args.prm, "--quiet", "--output", directory,
+                         "--set", "Scene/Effects=gravity, fault injection",
+                         "--set", "Fault injection/Step=5"], capture_output=True, text=True)
+check(failed.returncode == 2 and os.path.isdir(os.path.join(directory, "failure")),
+      f"the fault-injected run did not fail with a dump ({failed.returncode}): {failed.stderr}")
 result = subprocess.run([args.cello, args.prm, "--quiet", "--output", directory],
                         capture_output=True, text=True)
-check(result.returncode == 0, f"rerun after SIGKILL failed: {result.stderr}")
+check(result.returncode == 0, f"rerun after a failure failed: {result.stderr}")
 check(not os.path.exists(os.path.join(directory, "failure")),
       "a stale failure/ survived a successful run")
 check(not temporaries(directory), f"the rerun left {temporaries(directory)}")
@@ -139,6 +143,36 @@ rows, series = frames_whole(directory, "rerun")
 names = sorted(os.listdir(os.path.join(directory, "vtk")))
 check(len(names) == len(series), f"rerun: {len(names)} files in vtk/ for {len(series)} frames")
 check(len(rows) == len(series), f"rerun: {len(rows)} rows for {len(series)} frames")
+
+# A run stopped by SIGINT off the output grid and restarted ends with the
+# files of the run that was not stopped, byte for byte (the signal's frame
+# is not counted by the checkpoint, and the restart removes it).
+stopped = os.path.join(args.output, "sigint-restarted")
+shutil.rmtree(stopped, ignore_errors=True)
+process = start(stopped)
+wait_for_frames(stopped, process, 7)
+process.send_signal(signal.SIGINT)
+process.communicate(timeout=60)
+summary = testing.read_summary(stopped)
+end = repr(summary["simulated time"] + 250 * 1e-6)
+saved = sorted(os.listdir(os.path.join(stopped, "checkpoints")))
+subprocess.run([args.cello, "--quiet", "--restart", os.path.join(stopped, "checkpoints", saved[-1]),
+                "--set", f"Scene/End time={end}"], check=True)
+whole = os.path.join(args.output, "sigint-uninterrupted")
+shutil.rmtree(whole, ignore_errors=True)
+subprocess.run([args.cello, args.prm, "--quiet", "--output", whole, *LONG,
+                "--set", f"Scene/End time={end}"], check=True)
+for name in ["statistics.csv", "cells.pvd"] + \
+        ["vtk/" + f for f in sorted(os.listdir(os.path.join(whole, "vtk")))]:
+    same = os.path.exists(os.path.join(stopped, name)) and \
+        open(os.path.join(stopped, name), "rb").read() == open(os.path.join(whole, name), "rb").read()
+    check(same, f"SIGINT at step {summary['steps']} and restart: {name} differs from the "
+          "uninterrupted run's")
+check(sorted(os.listdir(os.path.join(stopped, "vtk"))) == sorted(os.listdir(os.path.join(whole, "vtk"))),
+      "SIGINT and restart: other frames than the uninterrupted run's")
+print(f"SIGINT at step {summary['steps']} (off the output grid: "
+      f"{summary['steps'] % 100 != 0}), restarted to t = {end} s: byte for byte the "
+      "uninterrupted run's files")
 
 # Checkpoints by wall time, the newest Checkpoints kept of them staying.
 directory = os.path.join(args.output, "wall")

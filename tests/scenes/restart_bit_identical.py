@@ -210,8 +210,9 @@ for label, arguments, expected in [
         ("a flipped byte", ["--restart", flipped, "--output", os.path.join(bad, "o2")], "flipped.h5"),
         ("another version", ["--restart", other_version, "--output", os.path.join(bad, "o3")],
          "written by cello 0.0.1"),
-        ("a changed number of cells", ["--restart", source, "--output", os.path.join(bad, "o4"),
-                                       "--set", "Cells/Number of cells=40"],
+        # (In the run's own folder: any other is refused before the scene
+        # is read; tests/cli/output_folder.py.)
+        ("a changed number of cells", ["--restart", source, "--set", "Cells/Number of cells=40"],
          "Cells/Number of cells"),
         ("a scene file too", [scene, "--restart", source], "takes no scene file")]:
     result = cello(arguments, check_status=False)

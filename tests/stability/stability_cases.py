@@ -311,6 +311,13 @@ def case_nan_injection():
     expect("has a non-finite force" not in stderr,
            f"broken variant (guards off): nothing names the bad force (exit {status}: "
            f"{(stderr.strip().splitlines() or [''])[-1][:100]})")
+    # Even so the run does not end "completed": its first row that is not
+    # a number stops it (exit 2, status failed, naming the column).
+    expect(status == 2 and summary["status"] == "failed" and
+           "not a finite number" in summary.get("error", "") and
+           "Step guards are off" in summary.get("error", ""),
+           f"guards off: the non-finite statistics stop the run (exit {status}, "
+           f"status {summary['status']}: {summary.get('error', '')[:120]})")
 
 
 def case_long_aggregation():

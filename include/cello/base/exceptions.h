@@ -42,6 +42,22 @@ namespace cello
   std::string
   abbreviated (const std::string &text, std::size_t at_most = 80);
 
+  /**
+   * Why @p text is not text a scene may hold (valid UTF-8 without
+   * control characters, a tab excepted): "byte 0xE9 at byte 4 is not
+   * UTF-8", "control character 0x1B at byte 0", or "" when it is.
+   */
+  std::string
+  text_problem (const std::string &text);
+
+  /**
+   * @p text safe for a terminal: control characters (but newlines and
+   * tabs) and bytes that are not UTF-8 written as \xHH, so that an echoed
+   * value cannot move the cursor or change the terminal's colours.
+   */
+  std::string
+  printable (const std::string &text);
+
   /// @p x with six significant digits, as messages quote a number.
   std::string
   short_number (double x);

@@ -204,13 +204,15 @@ namespace cello
 
     /**
      * Writes the field at output number @p index into @p directory and
-     * returns the file to list in field.pvd, or "" if the field has
-     * nothing to write.
+     * returns the names (in @p directory) of the files written, the one
+     * to list in field.pvd first, or nothing if the field has nothing to
+     * write. Collective over the field's ranks; rank 0's list names every
+     * rank's files (the run's manifest records them).
      */
-    virtual std::string
+    virtual std::vector<std::string>
     write_output (const std::string &, unsigned int, double)
     {
-      return "";
+      return {};
     }
 
     /**

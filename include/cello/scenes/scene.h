@@ -5,6 +5,7 @@
 #ifndef CELLO_SCENES_SCENE_H
 #define CELLO_SCENES_SCENE_H
 
+#include <cello/base/input_file.h>
 #include <cello/base/parameter_schema.h>
 #include <cello/base/parameter_values.h>
 #include <cello/cells/population.h>
@@ -58,6 +59,9 @@ namespace cello
 
     std::string                          prm_file;
     std::vector<std::string>             overrides; ///< the --set list
+    /// Every file the scene read (its parameter files, meshes, links...),
+    /// with its content hash.
+    std::vector<InputFileRead> input_files;
     SceneSettings                        settings;
     SectionSpec                          schema; ///< this run's sections
     ParameterValues                      values;

@@ -12,6 +12,7 @@
 #include <cello/base/timer.h>
 #include <cello/effects/interface.h>
 #include <cello/output/hdf5_trajectory.h>
+#include <cello/output/output_folder.h>
 #include <cello/output/progress_line.h>
 #include <cello/output/statistics_table.h>
 #include <cello/output/vtk_output.h>
@@ -30,6 +31,10 @@ namespace cello
   struct RunOptions
   {
     std::string output_directory; ///< empty: the scene's own
+    /// Write into a folder that holds files of no cello run
+    /// (--use-existing-folder): beside them, neither removing nor
+    /// overwriting any.
+    bool share_folder = false;
     bool        show_progress = false;
     /// False: run the time loop only, writing no file (fits, studies).
     bool write_files = true;
@@ -191,14 +196,13 @@ namespace cello
     write_field_samples () const;
 
     // Run output (scenes/simulator_output.cc; observe() is public).
+    /// Claims the output folder for a new run (output/output_folder.h:
+    /// what an earlier run there wrote goes) and opens its files.
     void
     prepare_output_directory ();
-    /// Makes the output directory, writes parameters.prm and removes
-    /// frames from @p first_frame and checkpoints after @p last_step on,
-    /// and the failure dump, summary, field samples and .tmp files of an
-    /// earlier run (output rank only).
+    /// The resolved parameters, DIR/parameters.prm (output rank only).
     void
-    clear_output_after (unsigned int first_frame, unsigned long last_step);
+    write_parameters ();
     void
     write_output (double time, unsigned long step);
     void
@@ -216,7 +220,8 @@ namespace cello
     /// Writes DIR/failure/ and returns its path.
     std::string
     write_failure_dump ();
-    /// This rank's cells, failed and last good, into @p dump; false if
+    /// This rank's cells, failed and last good, into folder @p dump of the
+    /// output directory (e.g. "failure"); false if
     /// only the failed state could be written (the cells were exchanged
     /// between ranks since the last good step).
     bool
@@ -263,14 +268,21 @@ namespace cello
     /// time, agreed over MPI ranks).
     bool
     checkpoint_due (const TimeGrid &grid, unsigned long step);
-    /// The output directory of a restart: files after the checkpoint's
-    /// time cut off, the frames after it removed.
+    /// The output folder of a restart, which must be the checkpoint's
+    /// run's: what the run wrote after the checkpoint goes (frames and
+    /// rows after its last output, checkpoints after its step, the
+    /// failure dump, summary and field samples).
     void
-    prepare_restart_directory (double time, unsigned long step);
+    prepare_restart_directory (unsigned long step);
 
     // What the run is (simulator.cc).
     Scene              &scene;
     std::string         directory;
+    /// What in the directory is this run's (its manifest). Mutable: the
+    /// const writers (summary, field samples) name their files in it, a
+    /// log of the output, not the state of the run.
+    mutable OutputFolder folder;
+    bool                share_folder;
     bool                show_progress;
     bool                write_files;
     unsigned long       max_steps;
@@ -335,6 +347,10 @@ namespace cello
     Hdf5Trajectory            trajectory; ///< Output/Format = hdf5, both
     PvdSeries                 field_series;
     unsigned int              n_outputs = 0;
+    /// The time of the last output written on the output grid (a frame
+    /// written because a signal stopped the run is not counted: a restart
+    /// goes on as if it had not been).
+    double                    last_output_time = 0;
     /// Sorting/Statistics: measured at every output time.
     SortingObserver            sorting;
     Timings::Clock::time_point last_checkpoint_wall;
