@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -282,6 +283,18 @@ namespace cello
            print = false, share_folder = false;
     };
 
+    // A whole number of at most @p largest, in decimal digits only (no
+    // sign, blank, exponent or fraction), or -1.
+    long long
+    whole_number (const std::string &text, const long long largest)
+    {
+      if (text.empty () || text.size () > 18 ||
+          text.find_first_not_of ("0123456789") != std::string::npos)
+        return -1;
+      const long long n = std::stoll (text);
+      return n <= largest ? n : -1;
+    }
+
     Options
     parse (const int argc, const char *const *argv)
     {
@@ -298,10 +311,16 @@ namespace cello
                                               "--help",
                                               "--version"};
       Options                        o;
+      // An option that takes one value, given twice, would leave one of
+      // them unused without a word.
+      std::set<std::string> given;
       for (int i = 1; i < argc; ++i)
         {
           const std::string arg      = argv[i];
           const auto        value_of = [&] (const std::string &option) {
+            if (option != "--set" && !given.insert (option).second)
+              throw InputError (option + " is given twice (it takes one "
+                                         "value)");
             if (arg.size () > option.size () && arg[option.size ()] == '=')
               return arg.substr (option.size () + 1);
             if (i + 1 >= argc)
@@ -325,25 +344,30 @@ namespace cello
           else if (is ("--threads"))
             {
               const std::string text = value_of ("--threads");
-              char             *end  = nullptr;
-              const long        n    = std::strtol (text.c_str (), &end, 10);
-              if (text.empty () || *end != '\0' || n < 1 || n > 1024)
-                throw InputError ("--threads " + text +
+              const long long   n    = whole_number (text, 1024);
+              if (n < 1)
+                throw InputError ("--threads " + abbreviated (text) +
                                   ": expected a whole number from 1 to 1024");
               o.threads = int (n);
             }
           else if (is ("--max-steps"))
             {
               const std::string text = value_of ("--max-steps");
-              char             *end  = nullptr;
-              const long long   n    = std::strtoll (text.c_str (), &end, 10);
-              if (text.empty () || *end != '\0' || n < 1)
-                throw InputError ("--max-steps " + text +
-                                  ": expected a whole number of at least 1");
+              // (A step count beyond 1e15 is no run of this machine.)
+              const long long n = whole_number (text, 1000000000000000LL);
+              if (n < 1)
+                throw InputError ("--max-steps " + abbreviated (text) +
+                                  ": expected a whole number from 1 to "
+                                  "1e15");
               o.max_steps = static_cast<unsigned long> (n);
             }
           else if (is ("--restart"))
-            o.restart = value_of ("--restart");
+            {
+              o.restart = value_of ("--restart");
+              if (o.restart.empty ())
+                throw InputError ("--restart needs a checkpoint file (it was "
+                                  "given an empty name)");
+            }
           else if (arg == "--check")
             o.check = true;
           else if (arg == "--use-existing-folder")
@@ -372,14 +396,25 @@ namespace cello
                    !arg.empty () && arg[0] != '-')
             o.data_file = arg;
           else if (!arg.empty () && arg[0] == '-')
-            throw InputError ("unknown option '" + arg + "'" +
+            throw InputError ("unknown option '" + abbreviated (arg) + "'" +
                               did_you_mean (arg, known) + "\n" + usage_text);
+          else if (arg.empty ())
+            throw InputError ("an empty argument (where a scene file or an "
+                              "option was expected)");
           else if (o.prm_file.empty ())
             o.prm_file = arg;
           else
-            throw InputError ("more than one parameter file ('" + o.prm_file +
-                              "' and '" + arg + "')\n" + usage_text);
+            throw InputError ("more than one parameter file ('" +
+                              abbreviated (o.prm_file) + "' and '" +
+                              abbreviated (arg) + "')\n" + usage_text);
         }
+      if (o.fit && o.restart.size () > 0)
+        throw InputError ("cello fit takes no --restart (a fit runs its "
+                          "scene from the start for every evaluation)");
+      if (o.print_directory && !o.restart.empty ())
+        throw InputError ("--print-output-directory takes a scene file, not "
+                          "--restart (a restart continues in its run's "
+                          "folder)");
       return o;
     }
 

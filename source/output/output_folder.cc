@@ -234,10 +234,16 @@ namespace cello
     const Survey s = survey (directory);
     if (!s.exists)
       return;
+    const bool earlier_cello =
+      std::find (s.foreign.begin (), s.foreign.end (), "summary.json") !=
+      s.foreign.end ();
     if (!s.has_manifest && !s.foreign.empty () && !share)
       throw InputError (
         source + ": '" + directory + "' holds files no cello run wrote (" +
         listed_example (s.foreign) + ") and no " + manifest_name +
+        (earlier_cello ? " (a run of a cello before manifests, perhaps: "
+                         "remove the folder yourself)"
+                       : "") +
         "; cello writes only into a new or empty folder or one of its own "
         "runs (give another --output, or --use-existing-folder to write "
         "beside those files, which cello then neither removes nor "
