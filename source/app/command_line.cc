@@ -90,6 +90,7 @@ namespace cello
       if (e.field_dofs > 0)
         line << ", " << e.field_dof_steps << " field DoF-steps ("
              << e.field_dofs << " DoFs)";
+      line << ", output about " << describe_bytes (e.disk_bytes ());
       return line.str ();
     }
 
@@ -115,6 +116,62 @@ namespace cello
       return {scene.settings.output.directory,
               o.origin ("Directory").describe () + ": entry 'Output/Directory'",
               false};
+    }
+
+    // The space free for a new user on the file system that holds
+    // @p directory (or its nearest existing parent), bytes; 0 if unknown.
+    double
+    free_bytes (const std::string &directory)
+    {
+      namespace fs = std::filesystem;
+      std::error_code error;
+      fs::path        path = fs::absolute (directory, error);
+      while (!path.empty () && !fs::exists (path, error))
+        path = path.parent_path ();
+      const fs::space_info space = fs::space (path, error);
+      return error ? 0.0 : double (space.available);
+    }
+
+    /**
+     * Refuses a new run whose output cannot fit: on the file system of
+     * @p directory, or within Scene/Disk limit. The message names the
+     * entry that drives the largest part.
+     */
+    void
+    check_disk (const Scene &scene, const std::string &directory)
+    {
+      const ResourceEstimate &e     = scene.estimate;
+      const double            given = scene.values.get_double ("Scene/Disk limit");
+      const double            limit = given > 0 ? given * 1e9 : free_bytes (directory);
+      if (!(limit > 0) || e.disk_bytes () <= limit)
+        return;
+      const double frames = e.frame_bytes + e.field_frame_bytes;
+      const std::string entry =
+        frames >= e.checkpoint_bytes && frames >= e.other_output_bytes
+          ? "Scene/Output interval"
+        : e.checkpoint_bytes >= e.other_output_bytes
+          ? (scene.settings.output.checkpoint_every > 0
+               ? "Output/Checkpoints kept"
+               : "Cells/Number of cells")
+        : scene.settings.output.field_samples > 0 ? "Output/Field samples"
+                                                  : "Cells/Number of cells";
+      std::ostringstream parts;
+      parts << short_number (e.frames) << " frames of "
+            << short_number (e.nodes) << " nodes = "
+            << describe_bytes (e.frame_bytes);
+      if (e.field_frame_bytes > 0)
+        parts << ", the field's frames " << describe_bytes (e.field_frame_bytes);
+      parts << ", checkpoints " << describe_bytes (e.checkpoint_bytes)
+            << ", statistics and the rest "
+            << describe_bytes (e.other_output_bytes);
+      scene.values.fail (
+        entry,
+        "the run would write about " + describe_bytes (e.disk_bytes ()) +
+          " (" + parts.str () + "), more than the " + describe_bytes (limit) +
+          (given > 0 ? " of Scene/Disk limit"
+                     : " free where it writes ('" + directory + "')") +
+          "; write less often, fewer checkpoints or fewer cells, or give "
+          "another --output");
     }
 
     /**
@@ -144,7 +201,10 @@ namespace cello
                               "--output or Output/Directory to write there");
         }
       if (new_run)
-        OutputFolder::check_new_run (choice.directory, choice.source, share);
+        {
+          OutputFolder::check_new_run (choice.directory, choice.source, share);
+          check_disk (scene, choice.directory);
+        }
       for (const auto &input : scene.input_files)
         {
           const fs::path    file = fs::weakly_canonical (input.path, error);

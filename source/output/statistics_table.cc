@@ -92,8 +92,20 @@ namespace cello
       out << (i ? "," : "") << row[i].second;
     out << '\n';
     // One write of the whole row, then a flush: a reader (or a killed
-    // run) sees whole rows.
+    // run) sees whole rows. A row that does not fit (a full disk) is cut
+    // off again.
+    const auto before = file.tellp ();
     if (!(file << out.str ()) || !file.flush ())
-      cannot_write (path);
+      {
+        const int why = errno;
+        file.close ();
+        std::error_code error;
+        if (before >= 0)
+          std::filesystem::resize_file (path,
+                                        static_cast<std::uintmax_t> (before),
+                                        error);
+        errno = why;
+        cannot_write (path);
+      }
   }
 } // namespace cello

@@ -246,6 +246,54 @@ namespace cello
                         pushes * ResourceEstimate::bytes_per_push);
     }
 
+    // What a run of the scene writes (ResourceEstimate::disk_bytes), from
+    // its output times, checkpoints and sizes.
+    void
+    estimate_output (const SceneSettings &s, ResourceEstimate &e)
+    {
+      const TimeSettings   &t = s.time;
+      const OutputSettings &o = s.output;
+      // The first state, every Output interval, and the last.
+      e.frames = t.output_every > 0
+                   ? std::floor (double (t.n_steps) / double (t.output_every)) + 2
+                   : 2;
+      if (o.write_vtk)
+        {
+          const double per_node =
+            o.vtk_encoding == VtkEncoding::compressed
+              ? ResourceEstimate::vtp_bytes_per_node_compressed
+              : ResourceEstimate::vtp_bytes_per_node_binary;
+          e.frame_bytes =
+            e.frames *
+            ((o.cells_vtk ? ResourceEstimate::vtp_bytes_per_frame +
+                              e.nodes * per_node
+                          : 0.0) +
+             (o.cells_hdf5 ? e.nodes * ResourceEstimate::hdf5_bytes_per_node
+                           : 0.0));
+          e.field_frame_bytes =
+            e.frames * e.field_dofs * ResourceEstimate::field_vtu_bytes_per_dof;
+        }
+      const double checkpoints =
+        o.checkpoint_every > 0
+          ? std::min (double (o.checkpoints_kept),
+                      std::floor (double (t.n_steps) /
+                                  double (o.checkpoint_every))) +
+              1
+          : (o.checkpoint_wall_minutes > 0 ? double (o.checkpoints_kept) + 1
+                                            : 1); // a signal's
+      e.checkpoint_bytes =
+        checkpoints *
+        (e.nodes * ResourceEstimate::checkpoint_bytes_per_node +
+         e.field_dofs * ResourceEstimate::checkpoint_bytes_per_dof);
+      // The rows, the field samples, and a failure dump (two frames and
+      // the last good state as text, ~100 B a node).
+      e.other_output_bytes =
+        e.frames * ResourceEstimate::bytes_per_statistics_row +
+        4.0 * o.field_samples * o.field_samples * 60.0 +
+        e.nodes * (2 * ResourceEstimate::vtp_bytes_per_node_binary + 100);
+    }
+
+
     // The estimate, and the refusal of a scene that would not fit: the
     // message names the estimate, what it is made of and the entry of the
     // largest part.
@@ -285,6 +333,7 @@ namespace cello
                                       s.coupling.cell_steps_per_field_step)
                          : 0;
       e.field_dof_steps = e.field_dofs * field_steps;
+      estimate_output (s, e);
 
       const double given = scene.values.get_double ("Scene/Memory limit");
       const double limit = given > 0 ? given * 1e9 : available_memory_bytes ();

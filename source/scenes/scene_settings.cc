@@ -147,6 +147,16 @@ namespace cello
                    "refused before anything is allocated (the estimate is "
                    "printed by --check and recorded in summary.json); 0: "
                    "the memory available when cello starts (MemAvailable).");
+    scene.declare ("Disk limit",
+                   "0",
+                   Pattern::real (0),
+                   "GB",
+                   "A new run whose output (frames, field frames, the "
+                   "checkpoints kept, statistics) is estimated beyond this "
+                   "is refused before it starts, naming the entry that "
+                   "drives it (the estimate is printed by --check and "
+                   "recorded in summary.json); 0: the space free on the "
+                   "output folder's file system.");
     scene.declare ("Random seed",
                    "1",
                    Pattern::integer (0),

@@ -207,6 +207,7 @@ namespace cello
     estimate["node-steps"]        = e.node_steps;
     estimate["field DoFs"]        = e.field_dofs;
     estimate["field DoF-steps"]   = e.field_dof_steps;
+    estimate["output bytes"]      = e.disk_bytes ();
     summary["estimate"]           = estimate;
     summary["peak memory bytes"]  = peak_rss_bytes ();
     // The deterministic cost of what ran (the studies assert on it, not on

@@ -3,9 +3,13 @@
 #   --output @BINARY@/contract-output/disk-full
 # labels: scene
 # skip return code: 77
-"""A full disk: the run stops (exit 2) with a message that names the first
-file that could not be written, and every frame written before it is whole
-(cells.pvd lists only whole frames, statistics.csv only whole rows).
+"""A full disk: a run whose output cannot fit on it is refused before it
+starts (exit 1, naming Scene/Output interval, writing nothing); one that
+fills it anyway (here: told by Scene/Disk limit that there is room, as when
+another process fills the disk) stops (exit 2) with a message that names
+the first file that could not be written, and every frame written before
+it is whole (cells.pvd lists only whole frames, statistics.csv only whole
+rows).
 
 The output goes to a tmpfs of a few hundred kB mounted for the test (root
 only); where mounting is not allowed the test is skipped (exit 77).
@@ -32,9 +36,17 @@ if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", mount],
 problems = testing.problems
 try:
     directory = os.path.join(mount, "run")
-    result = subprocess.run([args.cello, args.prm, "--quiet", "--output", directory,
-                             "--set", "Scene/End time=1e-2", "--set", "Scene/Output interval=1e-5",
-                             "--set", "Output/VTK encoding=ascii"],
+    command = [args.cello, args.prm, "--quiet", "--output", directory,
+               "--set", "Scene/End time=1e-2", "--set", "Scene/Output interval=1e-5",
+               "--set", "Output/VTK encoding=ascii"]
+    refused = subprocess.run(command, capture_output=True, text=True)
+    if refused.returncode != 1 or "entry 'Scene/Output interval'" not in refused.stderr \
+            or "free where it writes" not in refused.stderr or os.path.exists(directory):
+        problems.append(f"the run that cannot fit was not refused at the start, naming "
+                        f"Scene/Output interval (exit {refused.returncode}): "
+                        f"{refused.stderr.strip()}")
+    print(refused.stderr.strip())
+    result = subprocess.run(command + ["--set", "Scene/Disk limit=1000"],
                             capture_output=True, text=True)
     err = result.stderr.strip()
     print(err)

@@ -52,6 +52,44 @@ namespace cello
     /// gradient, and its line of field_samples.csv).
     static constexpr double bytes_per_sample = 150;
 
+    /// What the run writes (the output folder at its fullest: every frame
+    /// and row, the checkpoints kept and one being written, the field
+    /// samples and a failure dump), by what drives it.
+    double frames = 0;                ///< output times
+    double frame_bytes = 0;           ///< the cells' frames (VTK, HDF5)
+    double field_frame_bytes = 0;     ///< the field's frames
+    double checkpoint_bytes = 0;      ///< the checkpoints at once
+    double other_output_bytes = 0;    ///< statistics, samples, dump
+    /// Per node and frame of the cells' .vtp, by Output/VTK encoding:
+    /// 161–186 B raw ('binary'), 124–173 B as text ('ascii'), 32–61 B
+    /// compressed (the demo, the red cell and the aggregation scenes;
+    /// doc/stability.md), each bounded here by its largest with a margin.
+    static constexpr double vtp_bytes_per_node_binary     = 190;
+    static constexpr double vtp_bytes_per_node_ascii      = 190;
+    static constexpr double vtp_bytes_per_node_compressed = 70;
+    /// Per frame file, whatever its size (the XML, the per-cell arrays, its
+    /// line in cells.pvd): 4–7 kB for the 66-node cell of compression-cell1.
+    static constexpr double vtp_bytes_per_frame = 5000;
+    /// Per node and frame of cells.h5 (positions, velocities, cell data).
+    static constexpr double hdf5_bytes_per_node = 60;
+    /// Per DoF and frame of the field's .vtu: 18 B measured (65² and 129²
+    /// meshes).
+    static constexpr double field_vtu_bytes_per_dof = 24;
+    /// Per node and per field DoF of a checkpoint: 213 B and 190 B
+    /// measured (the aggregation scenes with the fixed and the diffusion
+    /// field).
+    static constexpr double checkpoint_bytes_per_node = 240;
+    static constexpr double checkpoint_bytes_per_dof  = 220;
+    /// A row of statistics.csv (up to ~60 columns of 12 digits).
+    static constexpr double bytes_per_statistics_row = 1200;
+
+    double
+    disk_bytes () const
+    {
+      return frame_bytes + field_frame_bytes + checkpoint_bytes +
+             other_output_bytes;
+    }
+
     double
     peak_bytes () const
     {
