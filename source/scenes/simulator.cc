@@ -2,6 +2,7 @@
 // a scene, and the run as a list of named calls over the time grid. What
 // each call does lives in the simulator_*.cc file that simulator.h names.
 #include <cello/base/exceptions.h>
+#include <cello/base/exit_status.h>
 #include <cello/base/mpi.h>
 #include <cello/output/progress_line.h>
 #include <cello/scenes/interruption.h>
@@ -316,14 +317,17 @@ namespace cello
   {
     // With cells distributed, the rank that failed may be alone in it
     // while the others wait in a collective: it writes what it holds,
-    // says why and stops them all.
+    // says why in the line a run that stops prints, and stops them all
+    // with the status of a run that stopped (mpirun adds its own notice
+    // of the abort unless it is given -q).
     if (distributed ())
       {
         const std::string message =
           write_rank_failure (error.what (), step, time, seconds_since (start));
-        std::cerr << "error (MPI rank " << mpi_rank () << "): " << message
-                  << std::endl;
-        abort_all_ranks (1);
+        progress.finish ();
+        std::cerr << "cello: run stopped (MPI rank " << mpi_rank ()
+                  << "): " << printable (message) << std::endl;
+        abort_all_ranks (exit_run_failed);
       }
     std::string message = error.what ();
     if (write_files)

@@ -4,7 +4,8 @@
 # labels: mpi stability
 # processors: 2
 """A run with distributed cells that fails on one MPI rank stops every rank
-with a non-zero exit, and the failing rank leaves what one rank would:
+with the exit status of a run that stopped (2) and one line (with
+mpirun -q), and the failing rank leaves what one rank would:
 its cells as they failed and at the last good step, and a summary.json
 with status 'failed' that names the rank and the error.
 
@@ -14,7 +15,9 @@ scene). The step guard must stop the run in that step on the rank that
 owns the cell, naming the cell by that same index; failure/rank-R/ must
 hold the owned cells of that rank (a .vtp of each state, and the last
 good state as numbers, that cell among them); the other rank writes no
-dump. The same scene on one rank fails with the same message.
+dump. The same scene on one rank fails with the same message. And a
+SIGTERM to the ranks (as a batch system sends it) stops them at a step
+boundary with status 'interrupted' and mpirun's exit status 4.
 
 usage: mpi_failure_dump.py --cello EXE --mpirun MPIRUN --prms DIR --output DIR
 """
@@ -22,8 +25,10 @@ import csv
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import testing  # noqa: E402
@@ -47,7 +52,7 @@ def run(directory, ranks):
     command = [args.cello, os.path.join(args.prms, "aggregation-fixed.prm"), "--quiet",
                "--output", directory, *testing.sets(settings)]
     if ranks > 1:
-        command = [args.mpirun, "-np", str(ranks), *command]
+        command = [args.mpirun, "-q", "-np", str(ranks), *command]
     result = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
     return result
 
@@ -60,9 +65,13 @@ check(expected in one.stderr and f"node 3 of cell {CELL} has a non-finite force"
 
 directory = os.path.join(args.output, "np2")
 two = run(directory, 2)
-check(two.returncode != 0, "two ranks: the run did not fail")
-said = re.findall(r"error \(MPI rank (\d)\): (.*)", two.stderr)
+# The status of a run that stopped, as on one rank; with mpirun -q, the
+# one line of the rank that failed and nothing else.
+check(two.returncode == 2, f"two ranks: exit status {two.returncode}, not 2")
+said = re.findall(r"^cello: run stopped \(MPI rank (\d)\): (.*)$", two.stderr, re.M)
 check(len(said) == 1, f"two ranks: not one rank's error line: {two.stderr!r}")
+others = [x for x in two.stderr.splitlines() if x and not x.startswith("cello: ")]
+check(not others, f"two ranks (mpirun -q): more than cello's line: {others[:3]}")
 if said:
     rank, message = int(said[0][0]), said[0][1]
     check(expected in message and f"node 3 of cell {CELL} has a non-finite force" in message,
@@ -98,5 +107,31 @@ if said:
         check(over.get("failed on rank") == rank and over.get("cells") == "distributed",
               f"two ranks: 'cells over ranks' {over}")
     print(f"rank {rank} failed at step {STEP} and wrote {len(ids)} cells to {dump}/")
+
+# SIGTERM to the ranks (not to mpirun, whose own status on a signal is
+# its own: 1 for Open MPI; doc/parallel.md).
+directory = os.path.join(args.output, "sigterm")
+shutil.rmtree(directory, ignore_errors=True)
+process = subprocess.Popen([args.mpirun, "-q", "-np", "2", args.cello,
+                            os.path.join(args.prms, "aggregation-fixed.prm"), "--quiet",
+                            "--output", directory, "--set", "Scene/End time=100000",
+                            "--set", "Output/Postprocess="], env=env,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+deadline = time.time() + 120
+while time.time() < deadline and not os.path.exists(os.path.join(directory, "statistics.csv")):
+    time.sleep(0.1)
+time.sleep(1)
+ranks = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True,
+                       text=True).stdout.split()
+for pid in ranks:
+    os.kill(int(pid), signal.SIGTERM)
+out, err = process.communicate(timeout=120)
+check(len(ranks) == 2, f"SIGTERM: found ranks {ranks}")
+check(process.returncode == 4, f"SIGTERM to the ranks: mpirun exit {process.returncode}, not 4: "
+      f"{err.strip()[-300:]}")
+if os.path.exists(os.path.join(directory, "summary.json")):
+    status = testing.read_summary(directory).get("status")
+    check(status == "interrupted", f"SIGTERM to the ranks: status {status}")
+print(f"SIGTERM to the 2 ranks: mpirun exit {process.returncode}")
 
 testing.finish(ok="OK")
