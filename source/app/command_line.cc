@@ -518,7 +518,17 @@ namespace cello
       j["rms residual"]     = r.rms_residual;
       j["observable"]       = scene.values.get ("Fit/Observable");
       j["simulated curves"] = r.evaluations;
+      j["determined"]       = r.not_determined.empty ();
+      if (!r.not_determined.empty ())
+        j["not determined because"] = r.not_determined;
       write_file_atomically (folder.file ("fit.json"), j.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+      if (!r.not_determined.empty ())
+        {
+          err << "cello fit: the data do not determine " << r.parameter
+              << ": " << r.not_determined << "; " << directory
+              << "/fit.json says so\n";
+          return exit_run_failed;
+        }
       if (!o.quiet)
         out << "cello fit: " << r.parameter << " = " << r.value << " ± "
             << r.standard_error << " (rms residual " << r.rms_residual

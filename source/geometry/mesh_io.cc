@@ -110,14 +110,20 @@ namespace cello
     // 1 GiB: some millions of facets, far beyond a cell's surface.
     check_input_file (filename, "mesh", std::uintmax_t (1) << 30);
     PolygonSoup soup;
+    const bool  ply = ends_with (filename, ".ply");
+    if (ply)
+      check_ply_header (filename);
     if (ends_with (filename, ".off"))
       soup = read_off (filename);
     else if (ends_with (filename, ".obj"))
       soup = read_obj (filename);
+    else if (ends_with (filename, ".stl") && is_text_stl (filename))
+      soup = read_text_stl (filename);
+    else if (ply && is_text_ply (filename))
+      soup = read_text_ply (filename);
     else
       {
-        if (ends_with (filename, ".ply"))
-          check_ply_header (filename);
+        // Binary PLY and STL (and what has no extension cello knows).
         using Point = CGAL::Simple_cartesian<double>::Point_3;
         std::vector<Point> points;
         bool               ok = false;

@@ -2,10 +2,12 @@
 
 #include <cello/base/exceptions.h>
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace cello
@@ -206,6 +208,182 @@ namespace cello
                  keyword != "usemtl" && keyword != "mtllib" && keyword != "l")
           lines.fail ("unknown OBJ line '" + keyword + "'");
       }
+    return soup;
+  }
+
+
+  bool
+  is_text_stl (const std::string &filename)
+  {
+    Lines              lines (filename);
+    std::istringstream words;
+    std::string        keyword;
+    if (!lines.next (words) || !(words >> keyword) || keyword != "solid")
+      return false;
+    return lines.next (words) && (words >> keyword) &&
+           (keyword == "facet" || keyword == "endsolid");
+  }
+
+
+  PolygonSoup
+  read_text_stl (const std::string &filename)
+  {
+    Lines              lines (filename);
+    std::istringstream words;
+    std::string        keyword, word;
+    PolygonSoup        soup;
+    std::map<std::array<double, 3>, std::size_t> index_of;
+    const auto expect = [&] (const char *what) {
+      if (!lines.next (words) || !(words >> keyword) || keyword != what)
+        lines.fail (std::string ("expected '") + what + "'" +
+                    (keyword.empty () ? "" : ", found '" + keyword + "'"));
+    };
+    lines.next (words); // 'solid NAME' (is_text_stl looked)
+    while (true)
+      {
+        if (!lines.next (words) || !(words >> keyword))
+          lines.fail ("the file ends before 'endsolid'");
+        if (keyword == "endsolid")
+          break;
+        if (keyword != "facet")
+          lines.fail ("expected 'facet' or 'endsolid', found '" + keyword + "'");
+        expect ("outer");
+        std::vector<std::size_t> polygon;
+        while (true)
+          {
+            if (!lines.next (words) || !(words >> keyword))
+              lines.fail ("the file ends inside a facet");
+            if (keyword == "endloop")
+              break;
+            if (keyword != "vertex")
+              lines.fail ("expected 'vertex' or 'endloop', found '" + keyword +
+                          "'");
+            const Vec3 x = point (words, lines);
+            if (words >> word)
+              lines.fail ("a vertex has three coordinates, not more");
+            const auto [at, added] =
+              index_of.emplace (std::array<double, 3>{x[0], x[1], x[2]},
+                                soup.points.size ());
+            if (added)
+              soup.points.push_back (x);
+            polygon.push_back (at->second);
+            if (polygon.size () > 1000)
+              lines.fail ("a facet of more than 1000 nodes");
+          }
+        expect ("endfacet");
+        if (soup.polygons.size () >= std::size_t (max_items))
+          lines.fail ("more than " + std::to_string (max_items) + " facets");
+        soup.polygons.push_back (std::move (polygon));
+      }
+    return soup;
+  }
+
+
+  bool
+  is_text_ply (const std::string &filename)
+  {
+    Lines              lines (filename);
+    std::istringstream words;
+    std::string        keyword, format;
+    while (lines.next (words) && (words >> keyword) && keyword != "end_header")
+      if (keyword == "format" && (words >> format))
+        return format == "ascii";
+    return false;
+  }
+
+
+  PolygonSoup
+  read_text_ply (const std::string &filename)
+  {
+    // The header: each element's name, count and scalar properties (a
+    // face's list is its first property, as cello's check requires).
+    struct Element
+    {
+      std::string              name;
+      long long                count = 0;
+      std::vector<std::string> properties;
+    };
+    Lines                lines (filename);
+    std::istringstream   words;
+    std::string          keyword, token;
+    std::vector<Element> elements;
+    while (lines.next (words) && (words >> keyword) && keyword != "end_header")
+      if (keyword == "element")
+        {
+          Element e;
+          words >> e.name >> token;
+          e.count = integer (token, lines, "an element count");
+          if (e.count < 0 || e.count > max_items)
+            lines.fail ("element '" + e.name + "' counts " + token +
+                        "; 0 to " + std::to_string (max_items) + " allowed");
+          elements.push_back (e);
+        }
+      else if (keyword == "property" && !elements.empty ())
+        {
+          std::string type, name;
+          words >> type;
+          if (type == "list")
+            words >> token >> token;
+          words >> name;
+          elements.back ().properties.push_back (name);
+        }
+    PolygonSoup soup;
+    for (const Element &e : elements)
+      {
+        const auto column = [&e] (const char *name) {
+          for (std::size_t k = 0; k < e.properties.size (); ++k)
+            if (e.properties[k] == name)
+              return long (k);
+          return -1L;
+        };
+        const long x = column ("x"), y = column ("y"), z = column ("z");
+        for (long long k = 0; k < e.count; ++k)
+          {
+            if (!lines.next (words))
+              lines.fail ("the file ends in element '" + e.name + "' (" +
+                          std::to_string (k) + " of its " +
+                          std::to_string (e.count) + " lines)");
+            std::vector<std::string> values;
+            while (words >> token)
+              values.push_back (token);
+            if (e.name == "vertex")
+              {
+                if (values.size () != e.properties.size ())
+                  lines.fail ("vertex " + std::to_string (k) + " has " +
+                              std::to_string (values.size ()) +
+                              " values; the header gives " +
+                              std::to_string (e.properties.size ()) +
+                              " properties");
+                std::istringstream xyz (values[std::size_t (x)] + " " +
+                                        values[std::size_t (y)] + " " +
+                                        values[std::size_t (z)]);
+                soup.points.push_back (point (xyz, lines));
+              }
+            else if (e.name == "face")
+              {
+                const long long n =
+                  values.empty () ? -1
+                                  : integer (values[0], lines, "a node count");
+                if (n < 1 || n > 1000 || values.size () < std::size_t (n + 1))
+                  lines.fail ("face " + std::to_string (k) + ": expected a " +
+                              "node count and as many node indices");
+                std::vector<std::size_t> polygon;
+                for (long long i = 1; i <= n; ++i)
+                  {
+                    const long long v =
+                      integer (values[std::size_t (i)], lines, "a node index");
+                    if (v < 0 || v >= (long long)soup.points.size ())
+                      lines.fail ("face " + std::to_string (k) +
+                                  " refers to node " + values[std::size_t (i)] +
+                                  " of " + std::to_string (soup.points.size ()));
+                    polygon.push_back (std::size_t (v));
+                  }
+                soup.polygons.push_back (std::move (polygon));
+              }
+          }
+      }
+    if (lines.next (words))
+      lines.fail ("more lines than the header's elements count");
     return soup;
   }
 } // namespace cello

@@ -161,12 +161,18 @@ namespace cello
     read_fit_data (data_file, result.loads, result.measured);
     const double lower = fit.get_double ("Lower"),
                  upper = fit.get_double ("Upper");
-    if (!(lower > 0) || !(upper > lower))
-      fit.fail ("Upper", "the bracket needs 0 < Lower < Upper");
+    if (!(lower > 0))
+      fit.fail ("Lower", "must be positive (the search runs in the log of "
+                         "the parameter)");
+    if (!(upper > lower))
+      fit.fail ("Upper", "must be above Fit/Lower = " + short_number (lower));
     const std::string load_entry = fit.get ("Load entry");
     const std::string templ      = fit.get ("Load template");
     const std::string observable = fit.get ("Observable");
 
+    // A candidate the scene refuses (a stiffness past the stability limit
+    // of its time step, say) is the bracket's doing: the message names
+    // the end it came from.
     const auto curve = [&] (const double value) {
       std::vector<double> out;
       for (const double load : result.loads)
@@ -174,16 +180,32 @@ namespace cello
           auto o = overrides;
           o.push_back (result.parameter + "=" + substitute ("{}", value));
           o.push_back (load_entry + "=" + substitute (templ, load));
-          out.push_back (simulate (prm_file, o, observable));
+          try
+            {
+              out.push_back (simulate (prm_file, o, observable));
+            }
+          catch (const InputError &e)
+            {
+              const bool        high = value > std::sqrt (lower * upper);
+              const std::string end  = high ? "Upper" : "Lower";
+              fit.fail (end,
+                        "the bracket reaches " + result.parameter + " = " +
+                          short_number (value) + ", where the scene is "
+                          "refused (" + e.what () + "); " +
+                          (high ? "lower" : "raise") + " Fit/" + end);
+            }
         }
       ++result.evaluations;
       return out;
     };
+    double     least = INFINITY, most = 0; // the misfits seen
     const auto misfit = [&] (const double log_value) {
       const auto simulated = curve (std::exp (log_value));
       double     sum       = 0;
       for (std::size_t i = 0; i < simulated.size (); ++i)
         sum += std::pow (simulated[i] - result.measured[i], 2);
+      least = std::min (least, sum);
+      most  = std::max (most, sum);
       log << "cello fit: " << result.parameter << " = " << std::exp (log_value)
           << ": rms misfit " << std::sqrt (sum / simulated.size ()) << "\n";
       return sum;
@@ -218,6 +240,21 @@ namespace cello
         result.standard_error =
           jj > 0 ? std::sqrt (sum / double (n - 1) / jj) : INFINITY;
       }
+    // Whether the data determine the value: a misfit that does not change
+    // over the bracket (the observable does not see the parameter), or a
+    // 95 % interval wider than the bracket, do not.
+    const double interval = 1.96 * result.standard_error;
+    if (!(most > least * (1 + 1e-9) + 1e-300))
+      result.not_determined =
+        "the misfit is the same (" + short_number (least) +
+        ") wherever " + result.parameter + " lies in [" +
+        short_number (lower) + ", " + short_number (upper) + "]: " +
+        observable + " does not depend on it";
+    else if (!(2 * interval < upper - lower))
+      result.not_determined =
+        "its 95 % interval " + short_number (result.value) + " ± " +
+        short_number (interval) + " is wider than the bracket [" +
+        short_number (lower) + ", " + short_number (upper) + "]";
     // Within 1 % of an end, the minimum may lie outside the bracket.
     if (std::abs (best.first - std::log (lower)) < std::log (1.01) ||
         std::abs (best.first - std::log (upper)) < std::log (1.01))

@@ -413,11 +413,32 @@ namespace cello
           std::ostringstream allowed;
           allowed.precision (3);
           allowed << limit;
+          // Which effect makes the limit: where a stiffness was set too
+          // high, the entry to look at is that effect's, not the step.
+          double      total = 0, largest = 0;
+          std::string stiffest;
+          for (const auto &effect : scene.effects)
+            {
+              const double k = effect->stiffness (scene.population);
+              total += k;
+              if (k > largest)
+                {
+                  largest  = k;
+                  stiffest = effect->name;
+                }
+            }
+          const std::string cause =
+            stiffest.empty ()
+              ? std::string ()
+              : " (" + std::to_string (int (std::round (100 * largest / total))) +
+                  " % of the stiffness is '" + stiffest + "': " +
+                  short_number (largest) + " pN/µm per node; its section's "
+                  "stiffness entries set it)";
           scene.values.fail ("Scene/Time step",
                              "is above the explicit stability limit " +
                                allowed.str () +
-                               " s of the named effects with this integrator; "
-                               "set Scene/Time step <= " +
+                               " s of the named effects with this integrator" +
+                               cause + "; set Scene/Time step <= " +
                                allowed.str () +
                                ", or Scene/Time step control = substep");
         }
@@ -525,6 +546,14 @@ namespace cello
         block.parts           = static_cast<unsigned long> (mpi_ranks ());
         scene.cells_in_blocks = true;
       }
+    // Where the clump sits is the Field's to say: a centre that puts
+    // cells out of reach is refused there, not at the placement.
+    for (const double x :
+         scene.values.section ("Field").get_point ("Clump centre"))
+      if (!(std::abs (x) <= 1e9))
+        scene.values.fail ("Field/Clump centre",
+                           "lies farther than 1e9 µm (a km) from the origin "
+                           "along an axis; the cells are placed around it");
     scene.population = build_population (
       cells,
       std::move (shape),

@@ -158,13 +158,15 @@ namespace cello
     const auto     start = Timings::Clock::now ();
     const TimeGrid grid  = time_grid ();
     double         time  = 0;
-    unsigned long  step  = start_run (time);
+    unsigned long  step  = 0;
 
     ProgressLine progress (show_progress, scene.settings.time.end_time);
     const InterruptionHandlers handlers;
     int                        interrupted = 0;
     try
       {
+        // (The first frame may already find what stops a run.)
+        step = start_run (time);
         for (++step; step <= grid.last_step (); ++step)
           {
             exchange_cells (step - 1, time);

@@ -109,7 +109,7 @@ if said:
     print(f"rank {rank} failed at step {STEP} and wrote {len(ids)} cells to {dump}/")
 
 # SIGTERM to the ranks (not to mpirun, whose own status on a signal is
-# its own: 1 for Open MPI; doc/parallel.md).
+# its own: 1 for Open MPI; the README says so).
 directory = os.path.join(args.output, "sigterm")
 shutil.rmtree(directory, ignore_errors=True)
 process = subprocess.Popen([args.mpirun, "-q", "-np", "2", args.cello,

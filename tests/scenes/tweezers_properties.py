@@ -14,7 +14,9 @@ a known answer (on a coarser sphere, to stay fast):
 - data simulated at a stiffness k = 7 pN/µm (with ±1 nm added, after a
   comment line and a header) are fitted back to 7 within 1 %, and the
   fit's standard error is positive and covers the distance to 7 three
-  times (the fit is told nothing but the data and the bracket [1, 50]).
+  times (the fit is told nothing but the data and the bracket [1, 50]);
+  fitted to an observable that does not depend on k (the volume), it says
+  the data do not determine k (exit 2).
 
 usage: tweezers_properties.py --cello EXE --prm SCENE --output DIR
 """
@@ -88,4 +90,21 @@ se = fit["standard error"]
 print(f"standard error {se:.3g}")
 if not (0 < se < 0.05 * 7) or abs(fit["fitted value"] - 7) > 3 * se:
     problems.append(f"standard error {se} does not cover |{fit['fitted value']} - 7|")
+if not fit.get("determined"):
+    problems.append("the fit says the data do not determine k, which they do")
+
+# Data that cannot see the parameter: the cell's volume (held by the
+# incompressibility) does not depend on k. The fit must say so (exit 2,
+# fit.json "determined": false), not return a value with a huge error bar.
+blind_dir = os.path.join(args.output, "fit-blind")
+blind = subprocess.run([args.cello, "fit", args.prm, data, "--quiet", "--output", blind_dir,
+                        "--set", "Fit/Lower=1", "--set", "Fit/Upper=50",
+                        "--set", "Fit/Observable=total_volume", *coarse],
+                       capture_output=True, text=True)
+verdict = json.load(open(os.path.join(blind_dir, "fit.json")))
+if blind.returncode != 2 or verdict.get("determined") is not False or \
+        "does not depend on it" not in blind.stderr:
+    problems.append(f"a fit the data cannot determine: exit {blind.returncode}, "
+                    f"determined {verdict.get('determined')}: {blind.stderr.strip()}")
+print(f"a blind observable: exit {blind.returncode}: {blind.stderr.strip()}")
 testing.finish()

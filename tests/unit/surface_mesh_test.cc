@@ -189,7 +189,24 @@ TEST (MeshIo, BrokenFilesOfEveryFormatGiveALocatedError)
       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty "
       "float y\nproperty uchar z\n" +
         tetra_ply_tail},
-     {"integer_z.ply:6: vertex property 'uchar z'", ""}}};
+     {"integer_z.ply:6: vertex property 'uchar z'", ""}},
+    {{"short_vertex.ply",
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty "
+      "float y\nproperty float z\nelement face 4\nproperty list uchar int "
+      "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1\n"},
+     {"short_vertex.ply:12: vertex 2 has 2 values", ""}},
+    {{"far_face.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty "
+      "float y\nproperty float z\nelement face 1\nproperty list uchar int "
+      "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"},
+     {"far_face.ply:13: face 0 refers to node 7 of 3", ""}},
+    {{"short_vertex.stl",
+      "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0\n"},
+     {"short_vertex.stl:5: a vertex needs three coordinates", ""}},
+    {{"unclosed.stl",
+      "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+      "vertex 0 1 0\nendloop\n"},
+     {"unclosed.stl:7: expected 'endfacet'", ""}}};
   for (const auto &c : cases)
     EXPECT_NE (error_of (c[0].first, c[0].second).find (c[1].first),
                std::string::npos)
@@ -205,6 +222,53 @@ TEST (MeshIo, BrokenFilesOfEveryFormatGiveALocatedError)
        "float x\nproperty float y\nproperty float z\n"
     << tetra_ply_tail;
   EXPECT_NEAR (read_surface_mesh (dir + "tetra.ply").volume (), 1.0 / 6, 1e-15);
+}
+
+// One surface written as OFF, text STL (each facet with its own copies of
+// its vertices) and text PLY (of doubles) reads back as
+// the same mesh: the same nodes in the same order, the same facets.
+TEST (MeshIo, EveryTextFormatReadsTheSameSurface)
+{
+  const std::string dir   = testing::TempDir ();
+  const SurfaceMesh shape = make_icosphere (1, 2.0);
+  const std::string off   = write_off (shape, "shape.off");
+  std::ofstream     stl (dir + "shape.stl");
+  stl.precision (17);
+  stl << "solid shape\n";
+  for (const Facet &f : shape.facets)
+    {
+      stl << "  facet normal 0 0 0\n    outer loop\n";
+      for (const unsigned int v : f)
+        stl << "      vertex " << shape.vertices[v][0] << " "
+            << shape.vertices[v][1] << " " << shape.vertices[v][2] << "\n";
+      stl << "    endloop\n  endfacet\n";
+    }
+  stl << "endsolid shape\n";
+  stl.close ();
+  std::ofstream ply (dir + "shape.ply");
+  ply.precision (17);
+  ply << "ply\nformat ascii 1.0\nelement vertex " << shape.vertices.size ()
+      << "\nproperty double x\nproperty double y\nproperty double z\n"
+         "element face "
+      << shape.facets.size ()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const Vec3 &x : shape.vertices)
+    ply << x[0] << " " << x[1] << " " << x[2] << "\n";
+  for (const Facet &f : shape.facets)
+    ply << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+  ply.close ();
+  const SurfaceMesh from_off = read_surface_mesh (off);
+  for (const std::string name : {"shape.stl", "shape.ply"})
+    {
+      const SurfaceMesh m = read_surface_mesh (dir + name);
+      ASSERT_EQ (m.vertices.size (), from_off.vertices.size ()) << name;
+      ASSERT_EQ (m.facets.size (), from_off.facets.size ()) << name;
+      EXPECT_NEAR (m.volume (), from_off.volume (), 1e-12) << name;
+      // STL's vertices come in the order the facets first name them.
+      if (std::string (name) == "shape.ply")
+        for (std::size_t i = 0; i < m.vertices.size (); ++i)
+          EXPECT_EQ (m.vertices[i], from_off.vertices[i]) << name;
+    }
 }
 
 TEST (MeshIo, RefusesSelfIntersectingAndDisconnectedSurfaces)
