@@ -211,10 +211,11 @@ namespace cello
         table.assign (n * n, 0.0);
         std::stringstream entries (section.get ("Stiffness table"));
         std::string       entry;
-        // Which entry set each pair: a pair set twice (directly, in the
-        // other order, or through a type group) would keep one of the two
-        // values without a word.
-        std::vector<std::string> set_by (n * n);
+        // Which entry set each pair: a pair set by two entries (directly,
+        // in the other order, or through a type group) would keep one of
+        // the two values without a word.
+        std::vector<int>         set_by (n * n, -1);
+        std::vector<std::string> entry_texts;
         while (std::getline (entries, entry, ';'))
           {
             std::istringstream words (entry);
@@ -225,16 +226,18 @@ namespace cello
             if (!(words >> t1 >> t2 >> k) || (words >> extra) || !(k >= 0))
               section.fail ("Stiffness table",
                             "'" + entry + "' is not 'TYPE TYPE k' with k >= 0");
-            const std::string here =
-              entry.substr (entry.find_first_not_of (" \t"));
+            const int here = int (entry_texts.size ());
+            entry_texts.push_back (
+              entry.substr (entry.find_first_not_of (" \t")));
             for (const unsigned int i : types_named (p, t1))
               for (const unsigned int j : types_named (p, t2))
                 {
-                  if (!set_by[i * n + j].empty ())
+                  const int before = set_by[i * n + j];
+                  if (before >= 0 && before != here)
                     section.fail ("Stiffness table",
-                                  "'" + here + "' sets the pair (" +
+                                  "'" + entry_texts[here] + "' sets the pair (" +
                                     p.type_names[i] + ", " + p.type_names[j] +
-                                    ") that '" + set_by[i * n + j] +
+                                    ") that '" + entry_texts[before] +
                                     "' set already; give each pair once");
                   set_by[i * n + j] = set_by[j * n + i] = here;
                   table[i * n + j] = table[j * n + i] = k;

@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace cello
@@ -46,22 +47,32 @@ namespace cello
             w.push_back (word);
           if (w.empty ())
             continue;
-          char      *end = nullptr;
-          const long i   = std::strtol (w[0].c_str (), &end, 10);
-          bool       ok  = *end == '\0';
-          const long j =
-            w.size () > 1 ? std::strtol (w[1].c_str (), &end, 10) : -1;
-          ok       = ok && *end == '\0';
-          double L = -1;
+          // Node numbers in range before they become unsigned (a number
+          // beyond it would wrap around to another node).
+          const auto node = [&] (const std::string &word) {
+            char *end = nullptr;
+            errno     = 0;
+            const long n = std::strtol (word.c_str (), &end, 10);
+            return *end == '\0' && errno == 0 && n >= 0 &&
+                       n <= long (std::numeric_limits<unsigned int>::max () / 2)
+                     ? n
+                     : -1L;
+          };
+          const long i = node (w[0]);
+          const long j = w.size () > 1 ? node (w[1]) : -1;
+          double     L = -1;
+          bool       ok = true;
           if (w.size () == 3)
             {
-              L  = std::strtod (w[2].c_str (), &end);
-              ok = ok && *end == '\0' && L > 0;
+              char *end = nullptr;
+              L         = std::strtod (w[2].c_str (), &end);
+              ok        = *end == '\0' && L > 0 && std::isfinite (L);
             }
           if (!ok || w.size () < 2 || w.size () > 3 || i < 0 || j < 0 || i == j)
             throw InputError (location_prefix (filename, number) +
                               "expected 'i j' or 'i j rest_length' with two "
-                              "different node numbers and a positive length");
+                              "different node numbers (0 to 2^31) and a "
+                              "positive, finite length");
           links.push_back (
             {static_cast<unsigned int> (i), static_cast<unsigned int> (j), L});
         }

@@ -171,7 +171,7 @@ namespace cello
           annulus[1] > domain.half_width)
         section.fail ("Error annulus",
                       "reaches beyond the disc (radius " +
-                        std::to_string (domain.half_width) + " µm)");
+                        short_number (domain.half_width) + " µm)");
     }
 
 
@@ -205,19 +205,19 @@ namespace cello
         smoothing = 2 * h;
       if (smoothing < 2 * h * (1 - 1e-12))
         section.fail ("Source smoothing",
-                      "is below two cells (h = " + std::to_string (h) +
+                      "is below two cells (h = " + short_number (h) +
                         " µm at the source); use at least " +
-                        std::to_string (2 * h) + " or 0");
+                        short_number (2 * h) + " or 0");
       if (smoothing > 2 * chemo.source_radius)
         section.fail ("Source smoothing",
-                      "the taper, " + std::to_string (smoothing) +
+                      "the taper, " + short_number (smoothing) +
                         " µm, is wider than the clump (2 a = " +
-                        std::to_string (2 * chemo.source_radius) +
+                        short_number (2 * chemo.source_radius) +
                         " µm); refine the mesh or enlarge Field/Source radius");
       if (annulus[0] < chemo.source_radius + 0.5 * smoothing)
         section.fail ("Error annulus",
                       "must start outside the source, at r >= a + w/2 = " +
-                        std::to_string (chemo.source_radius + 0.5 * smoothing));
+                        short_number (chemo.source_radius + 0.5 * smoothing));
       fe          = std::make_unique<FE_Q<dim>> (degree);
       dof_handler = std::make_unique<DoFHandler<dim>> (*triangulation);
       dof_handler->distribute_dofs (*fe);

@@ -113,7 +113,7 @@ namespace cello
             "surface");
     if (!(volume () > 0))
       fail ("inward-oriented surface (enclosed volume " +
-            std::to_string (volume ()) +
+            short_number (volume ()) +
             " <= 0); facets must be counter-clockwise seen from outside");
   }
 

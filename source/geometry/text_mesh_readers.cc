@@ -337,6 +337,10 @@ namespace cello
           return -1L;
         };
         const long x = column ("x"), y = column ("y"), z = column ("z");
+        if (e.name == "vertex" && (x < 0 || y < 0 || z < 0))
+          throw InputError (filename +
+                            ": the vertex element lacks one of the "
+                            "properties x, y, z (in its header)");
         for (long long k = 0; k < e.count; ++k)
           {
             if (!lines.next (words))

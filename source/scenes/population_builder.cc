@@ -456,7 +456,7 @@ namespace cello
               section.fail ("Number of cells",
                             "cannot place " + std::to_string (n) +
                               " cells at least Spacing = " +
-                              std::to_string (spacing) +
+                              short_number (spacing) +
                               " µm apart in the annulus; widen Scatter radii "
                               "or lower Spacing");
             placed.push_back (centre);

@@ -230,13 +230,22 @@ namespace cello
       if (!std::isfinite (value))
         {
           std::ostringstream message;
-          message << "step " << step << " (t = " << time
-                  << " s): the statistics column '" << column << "' is "
-                  << value << " (not a finite number)"
-                  << (scene.settings.time.step_guards
-                        ? ""
-                        : "; Scene/Step guards are off, which would have "
-                          "stopped the step that made it");
+          message << "step " << step << " (t = " << time << " s): ";
+          // The state itself, where the guards can say which node of which
+          // cell (a state given bad before the first step, say).
+          const std::string problem =
+            scene.settings.time.step_guards
+              ? guard.check (scene.population, field_sample.values)
+              : std::string ();
+          if (!problem.empty ())
+            message << problem;
+          else
+            message << "the statistics column '" << column << "' is " << value
+                    << " (not a finite number)"
+                    << (scene.settings.time.step_guards
+                          ? ""
+                          : "; Scene/Step guards are off, which would have "
+                            "stopped the step that made it");
           throw RunError (message.str ());
         }
   }

@@ -138,8 +138,9 @@ TEST (Simulator, NonFiniteStateStopsTheRunNamingStepCellAndNode)
     }
   catch (const RunError &e)
     {
+      // Found in the first frame (t = 0), before any step moves by it.
       EXPECT_NE (std::string (e.what ()).find (
-                   "step 1 (t = 0 s): node 3 of cell 1 "
+                   "step 0 (t = 0 s): node 3 of cell 1 "
                    "has a non-finite position"),
                  std::string::npos)
         << e.what ();
