@@ -8,6 +8,7 @@
 - run: run cello with its output captured, and fail with its stderr;
 - mpi_environment, sets: the environment for mpirun, '--set' arguments;
 - read_statistics, read_summary: statistics.csv and summary.json of a run;
+- schema_entries: every entry of `cello --print-parameters json`;
 - problems, check, finish: collect what is wrong, then fail with the list
   (or print "ok");
 - metadata: the tests a file declares in its comment lines (the format is
@@ -79,6 +80,19 @@ def run(command, check=True, **kwargs):
         print(result.stdout, result.stderr)
         sys.exit(f"cello exited with {result.returncode}: {shlex.join(command)}")
     return result
+
+
+def schema_entries(tree, path=""):
+    """[(path, declaration)] of every entry of a `cello --print-parameters
+    json` tree (the fuzzers draw from it)."""
+    out = []
+    for name, value in tree.items():
+        full = f"{path}/{name}" if path else name
+        if isinstance(value, dict) and "pattern_description" in value:
+            out.append((full, value))
+        elif isinstance(value, dict):
+            out += schema_entries(value, full)
+    return out
 
 
 def read_statistics(directory):

@@ -140,12 +140,12 @@ namespace cello
     void
     check_disk (const Scene &scene, const std::string &directory)
     {
-      const ResourceEstimate &e     = scene.estimate;
-      const double            given = scene.values.get_double ("Scene/Disk limit");
-      const double            limit = given > 0 ? given * 1e9 : free_bytes (directory);
+      const ResourceEstimate &e = scene.estimate;
+      const double given        = scene.values.get_double ("Scene/Disk limit");
+      const double limit = given > 0 ? given * 1e9 : free_bytes (directory);
       if (!(limit > 0) || e.disk_bytes () <= limit)
         return;
-      const double frames = e.frame_bytes + e.field_frame_bytes;
+      const double      frames = e.frame_bytes + e.field_frame_bytes;
       const std::string entry =
         frames >= e.checkpoint_bytes && frames >= e.other_output_bytes
           ? "Scene/Output interval"
@@ -157,17 +157,18 @@ namespace cello
                                                   : "Cells/Number of cells";
       std::ostringstream parts;
       parts << short_number (e.frames) << " frames of "
-            << short_number (e.nodes) << " nodes = "
-            << describe_bytes (e.frame_bytes);
+            << short_number (e.nodes)
+            << " nodes = " << describe_bytes (e.frame_bytes);
       if (e.field_frame_bytes > 0)
-        parts << ", the field's frames " << describe_bytes (e.field_frame_bytes);
+        parts << ", the field's frames "
+              << describe_bytes (e.field_frame_bytes);
       parts << ", checkpoints " << describe_bytes (e.checkpoint_bytes)
             << ", statistics and the rest "
             << describe_bytes (e.other_output_bytes);
       scene.values.fail (
         entry,
-        "the run would write about " + describe_bytes (e.disk_bytes ()) +
-          " (" + parts.str () + "), more than the " + describe_bytes (limit) +
+        "the run would write about " + describe_bytes (e.disk_bytes ()) + " (" +
+          parts.str () + "), more than the " + describe_bytes (limit) +
           (given > 0 ? " of Scene/Disk limit"
                      : " free where it writes ('" + directory + "')") +
           "; write less often, fewer checkpoints or fewer cells, or give "
@@ -214,8 +215,8 @@ namespace cello
               OutputFolder::written_by_runs (relative))
             throw InputError (
               choice.source + ": the " + input.kind + " file '" + input.path +
-              "' is the run's own '" + relative +
-              "', which a run into '" + choice.directory +
+              "' is the run's own '" + relative + "', which a run into '" +
+              choice.directory +
               "' replaces; copy it elsewhere first or give another --output");
         }
     }
@@ -380,7 +381,7 @@ namespace cello
           const auto        value_of = [&] (const std::string &option) {
             if (option != "--set" && !given.insert (option).second)
               throw InputError (option + " is given twice (it takes one "
-                                         "value)");
+                                                "value)");
             if (arg.size () > option.size () && arg[option.size ()] == '=')
               return arg.substr (option.size () + 1);
             if (i + 1 >= argc)
@@ -521,12 +522,14 @@ namespace cello
       j["determined"]       = r.not_determined.empty ();
       if (!r.not_determined.empty ())
         j["not determined because"] = r.not_determined;
-      write_file_atomically (folder.file ("fit.json"), j.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+      write_file_atomically (
+        folder.file ("fit.json"),
+        j.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) +
+          "\n");
       if (!r.not_determined.empty ())
         {
-          err << "cello fit: the data do not determine " << r.parameter
-              << ": " << r.not_determined << "; " << directory
-              << "/fit.json says so\n";
+          err << "cello fit: the data do not determine " << r.parameter << ": "
+              << r.not_determined << "; " << directory << "/fit.json says so\n";
           return exit_run_failed;
         }
       if (!o.quiet)
@@ -593,9 +596,9 @@ namespace cello
       // The scene file where it was, or, if it is not there, where it lies
       // from the run folder (the project and its runs moved together).
       const std::string then = in.checkpoint.get_text ("scene/parameter file");
-      const fs::path    from_run = fs::path (in.restart_directory) /
-                                in.checkpoint.get_text (
-                                  "scene/parameter file from the run folder");
+      const fs::path    from_run =
+        fs::path (in.restart_directory) /
+        in.checkpoint.get_text ("scene/parameter file from the run folder");
       std::error_code error;
       in.prm_file = fs::exists (then, error) || !fs::exists (from_run, error)
                       ? then
@@ -623,7 +626,7 @@ namespace cello
                             const StateArchive &checkpoint,
                             const Scene        &scene)
     {
-      const auto           is_input = [] (const InputFileRead &f) {
+      const auto is_input = [] (const InputFileRead &f) {
         return f.kind != "parameter";
       };
       std::vector<InputFileRead> then, now;
@@ -654,9 +657,9 @@ namespace cello
               " then, or other content): a restart continues the same "
               "scene (restore the file, or start a new run)");
         }
-      const double        time  = checkpoint.get_scalar ("run/time");
-      const unsigned long step  = checkpoint.get_count ("run/step");
-      const TimeSettings &grid  = scene.settings.time;
+      const double        time = checkpoint.get_scalar ("run/time");
+      const unsigned long step = checkpoint.get_count ("run/step");
+      const TimeSettings &grid = scene.settings.time;
       if (grid.n_steps < step)
         throw InputError (
           scene.values.section ("Scene").origin ("End time").describe () +
@@ -787,8 +790,8 @@ namespace cello
       run_options.output_directory =
         o.restart.empty () ? o.output : in.restart_directory;
       run_options.share_folder = o.share_folder;
-      run_options.restart   = o.restart.empty () ? nullptr : &in.checkpoint;
-      run_options.max_steps = o.max_steps;
+      run_options.restart      = o.restart.empty () ? nullptr : &in.checkpoint;
+      run_options.max_steps    = o.max_steps;
       run_options.show_progress =
         !o.quiet && isatty (STDOUT_FILENO) && is_output_rank ();
       if (!o.quiet && is_lead_process ())

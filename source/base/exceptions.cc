@@ -14,8 +14,8 @@ namespace cello
       const auto byte = [&] (const std::size_t k) {
         return k < text.size () ? static_cast<unsigned char> (text[k]) : 0u;
       };
-      const unsigned int b = byte (at);
-      const auto continues = [&] (const std::size_t k) {
+      const unsigned int b         = byte (at);
+      const auto         continues = [&] (const std::size_t k) {
         return (byte (k) & 0xC0) == 0x80;
       };
       if (b < 0x80)
@@ -35,8 +35,7 @@ namespace cello
           const unsigned int c = byte (at + 1);
           if ((b == 0xF0 && c < 0x90) || (b == 0xF4 && c > 0x8F))
             return 0;
-          return continues (at + 1) && continues (at + 2) &&
-                     continues (at + 3)
+          return continues (at + 1) && continues (at + 2) && continues (at + 3)
                    ? 4
                    : 0;
         }

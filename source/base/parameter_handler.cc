@@ -192,8 +192,8 @@ namespace cello
         const std::string not_text = text_problem (a.value);
         if (!not_text.empty ())
           throw InputError (where + "entry '" + a.path () + "' = '" +
-                            abbreviated (a.value) + "' is not text: " +
-                            not_text +
+                            abbreviated (a.value) +
+                            "' is not text: " + not_text +
                             " (save the file as UTF-8; values hold no "
                             "control characters)");
         const auto pattern = to_deal_ii (entry->pattern);

@@ -98,10 +98,12 @@ namespace cello
               ++line_number;
               // A line that reads as a statement of its own was not meant
               // as the rest of a value: the '\' is a slip.
-              const std::string joined = trim (next.substr (0, next.find ('#')));
+              const std::string joined =
+                trim (next.substr (0, next.find ('#')));
               for (const char *word : {"set", "subsection", "end", "include"})
-                if (std::string (word) == "end" ? joined == "end"
-                                                : starts_with_word (joined, word))
+                if (std::string (word) == "end"
+                      ? joined == "end"
+                      : starts_with_word (joined, word))
                   throw InputError (
                     location_prefix (filename, line_number - 1) +
                     "the '\\' at the end of this line would join line " +

@@ -235,9 +235,10 @@ namespace cello
                   const int before = set_by[i * n + j];
                   if (before >= 0 && before != here)
                     section.fail ("Stiffness table",
-                                  "'" + entry_texts[here] + "' sets the pair (" +
-                                    p.type_names[i] + ", " + p.type_names[j] +
-                                    ") that '" + entry_texts[before] +
+                                  "'" + entry_texts[here] +
+                                    "' sets the pair (" + p.type_names[i] +
+                                    ", " + p.type_names[j] + ") that '" +
+                                    entry_texts[before] +
                                     "' set already; give each pair once");
                   set_by[i * n + j] = set_by[j * n + i] = here;
                   table[i * n + j] = table[j * n + i] = k;

@@ -50,17 +50,17 @@ namespace cello
           // Node numbers in range before they become unsigned (a number
           // beyond it would wrap around to another node).
           const auto node = [&] (const std::string &word) {
-            char *end = nullptr;
-            errno     = 0;
+            char *end    = nullptr;
+            errno        = 0;
             const long n = std::strtol (word.c_str (), &end, 10);
             return *end == '\0' && errno == 0 && n >= 0 &&
                        n <= long (std::numeric_limits<unsigned int>::max () / 2)
                      ? n
                      : -1L;
           };
-          const long i = node (w[0]);
-          const long j = w.size () > 1 ? node (w[1]) : -1;
-          double     L = -1;
+          const long i  = node (w[0]);
+          const long j  = w.size () > 1 ? node (w[1]) : -1;
+          double     L  = -1;
           bool       ok = true;
           if (w.size () == 3)
             {

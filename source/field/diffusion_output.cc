@@ -48,8 +48,8 @@ namespace cello
           for (auto from = pvtu.find (source); from != std::string::npos;
                from      = pvtu.find (source, from))
             {
-              from += source.size ();
-              written.push_back (
+                   from += source.size ();
+                   written.push_back (
                 pvtu.substr (from, pvtu.find ('"', from) - from));
             }
         }

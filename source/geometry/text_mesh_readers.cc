@@ -228,10 +228,10 @@ namespace cello
   PolygonSoup
   read_text_stl (const std::string &filename)
   {
-    Lines              lines (filename);
-    std::istringstream words;
-    std::string        keyword, word;
-    PolygonSoup        soup;
+    Lines                                        lines (filename);
+    std::istringstream                           words;
+    std::string                                  keyword, word;
+    PolygonSoup                                  soup;
     std::map<std::array<double, 3>, std::size_t> index_of;
     const auto expect = [&] (const char *what) {
       if (!lines.next (words) || !(words >> keyword) || keyword != what)
@@ -246,7 +246,8 @@ namespace cello
         if (keyword == "endsolid")
           break;
         if (keyword != "facet")
-          lines.fail ("expected 'facet' or 'endsolid', found '" + keyword + "'");
+          lines.fail ("expected 'facet' or 'endsolid', found '" + keyword +
+                      "'");
         expect ("outer");
         std::vector<std::size_t> polygon;
         while (true)
@@ -314,8 +315,8 @@ namespace cello
           words >> e.name >> token;
           e.count = integer (token, lines, "an element count");
           if (e.count < 0 || e.count > max_items)
-            lines.fail ("element '" + e.name + "' counts " + token +
-                        "; 0 to " + std::to_string (max_items) + " allowed");
+            lines.fail ("element '" + e.name + "' counts " + token + "; 0 to " +
+                        std::to_string (max_items) + " allowed");
           elements.push_back (e);
         }
       else if (keyword == "property" && !elements.empty ())
@@ -338,9 +339,8 @@ namespace cello
         };
         const long x = column ("x"), y = column ("y"), z = column ("z");
         if (e.name == "vertex" && (x < 0 || y < 0 || z < 0))
-          throw InputError (filename +
-                            ": the vertex element lacks one of the "
-                            "properties x, y, z (in its header)");
+          throw InputError (filename + ": the vertex element lacks one of the "
+                                       "properties x, y, z (in its header)");
         for (long long k = 0; k < e.count; ++k)
           {
             if (!lines.next (words))
@@ -379,7 +379,8 @@ namespace cello
                     if (v < 0 || v >= (long long)soup.points.size ())
                       lines.fail ("face " + std::to_string (k) +
                                   " refers to node " + values[std::size_t (i)] +
-                                  " of " + std::to_string (soup.points.size ()));
+                                  " of " +
+                                  std::to_string (soup.points.size ()));
                     polygon.push_back (std::size_t (v));
                   }
                 soup.polygons.push_back (std::move (polygon));

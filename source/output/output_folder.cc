@@ -170,7 +170,7 @@ namespace cello
           throw InputError (manifest.string () + ":" + std::to_string (number) +
                             ": " + why +
                             " (cello wrote no such manifest; remove the "
-                            "folder yourself or choose another one)");
+                               "folder yourself or choose another one)");
         };
         while (std::getline (in, line))
           {
@@ -204,7 +204,9 @@ namespace cello
           refuse ("empty");
       }
     for (auto it = fs::recursive_directory_iterator (
-           root, fs::directory_options::skip_permission_denied, error);
+           root,
+           fs::directory_options::skip_permission_denied,
+           error);
          !error && it != fs::recursive_directory_iterator ();
          it.increment (error))
       {
@@ -249,14 +251,14 @@ namespace cello
         "beside those files, which cello then neither removes nor "
         "overwrites)");
     if (!s.foreign_at_cello_names.empty ())
-      throw InputError (
-        source + ": '" + directory + "' holds " +
-        listed_example (s.foreign_at_cello_names) +
-        ", where a run writes, but " +
-        (s.has_manifest ? std::string ("its ") + manifest_name +
-                            " does not list it (cello did not write it)"
-                        : std::string ("no cello run wrote it")) +
-        "; move it away or give another --output");
+      throw InputError (source + ": '" + directory + "' holds " +
+                        listed_example (s.foreign_at_cello_names) +
+                        ", where a run writes, but " +
+                        (s.has_manifest
+                           ? std::string ("its ") + manifest_name +
+                               " does not list it (cello did not write it)"
+                           : std::string ("no cello run wrote it")) +
+                        "; move it away or give another --output");
   }
 
 
@@ -273,8 +275,8 @@ namespace cello
                                   : std::string ("does not exist")) +
                         "); restart into the run's own folder");
     if (s.run_id != run_id)
-      throw InputError (source + ": '" + directory + "' holds run " +
-                        s.run_id + " (scene '" + s.scene +
+      throw InputError (source + ": '" + directory + "' holds run " + s.run_id +
+                        " (scene '" + s.scene +
                         "'), not the checkpoint's run " + run_id +
                         "; restart into the run's own folder");
   }
@@ -286,10 +288,10 @@ namespace cello
                                const bool         share)
   {
     check_new_run (directory, "the output folder", share);
-    root                  = directory;
-    const fs::path    top = root;
-    const Survey      s   = survey (directory);
-    std::error_code   error;
+    root                         = directory;
+    const fs::path           top = root;
+    const Survey             s   = survey (directory);
+    std::error_code          error;
     std::vector<std::string> folders;
     for (const auto &relative : s.listed)
       {
@@ -333,14 +335,13 @@ namespace cello
     const std::function<bool (const std::string &)> &drop)
   {
     check_restart (directory, run_id, "the output folder");
-    root              = directory;
-    id                = run_id;
-    const fs::path top = root;
-    const Survey   s   = survey (directory);
-    std::error_code error;
+    root                   = directory;
+    id                     = run_id;
+    const fs::path     top = root;
+    const Survey       s   = survey (directory);
+    std::error_code    error;
     std::ostringstream kept;
-    kept << first_line << "\nrun " << s.run_id << "\nscene " << s.scene
-         << "\n";
+    kept << first_line << "\nrun " << s.run_id << "\nscene " << s.scene << "\n";
     listed.clear ();
     for (const auto &relative : s.listed)
       {
@@ -383,9 +384,8 @@ namespace cello
     const std::string path = (fs::path (root) / manifest_name).string ();
     const int fd = open (path.c_str (), O_WRONLY | O_APPEND | O_CREAT, 0644);
     const std::string text = line + "\n";
-    const bool        written =
-      fd >= 0 && write (fd, text.data (), text.size ()) ==
-                   static_cast<ssize_t> (text.size ());
+    const bool written = fd >= 0 && write (fd, text.data (), text.size ()) ==
+                                      static_cast<ssize_t> (text.size ());
     const int why = errno;
     if (fd >= 0)
       close (fd);
@@ -429,7 +429,8 @@ namespace cello
           append ("folder " + made.generic_string ());
         fs::create_directory (fs::path (root) / made, error);
         if (error)
-          throw RunError ("cannot create '" + (fs::path (root) / made).string () +
+          throw RunError ("cannot create '" +
+                          (fs::path (root) / made).string () +
                           "': " + error.message ());
       }
     return full.string ();

@@ -172,7 +172,8 @@ namespace cello
     CheckpointHeader header;
     header.version = version_string ();
     header.scene   = scene.settings.name;
-    write_checkpoint_file (folder.file ("checkpoints/" + checkpoint_name (step)),
+    write_checkpoint_file (folder.file ("checkpoints/" +
+                                        checkpoint_name (step)),
                            a,
                            header);
     // The newest Checkpoints kept of this run's stay (names sort by step).
@@ -216,20 +217,22 @@ namespace cello
                : std::strtoul (name.c_str () + digits, nullptr, 10);
     };
     const unsigned int frames = n_outputs;
-    folder.continue_run (
-      directory,
-      restart->get_text ("scene/run id"),
-      [&] (const std::string &relative) {
-        const std::string name = fs::path (relative).filename ().string ();
-        if (relative.rfind ("vtk/", 0) == 0)
-          return (name.rfind ("cells_", 0) == 0 ||
-                  name.rfind ("field_", 0) == 0) &&
-                 index_of (name) >= frames;
-        if (relative.rfind ("checkpoints/checkpoint_", 0) == 0)
-          return index_of (name) > step;
-        return relative.rfind ("failure/", 0) == 0 ||
-               relative == "summary.json" || relative == "field_samples.csv";
-      });
+    folder.continue_run (directory,
+                         restart->get_text ("scene/run id"),
+                         [&] (const std::string &relative) {
+                           const std::string name =
+                             fs::path (relative).filename ().string ();
+                           if (relative.rfind ("vtk/", 0) == 0)
+                             return (name.rfind ("cells_", 0) == 0 ||
+                                     name.rfind ("field_", 0) == 0) &&
+                                    index_of (name) >= frames;
+                           if (relative.rfind ("checkpoints/checkpoint_", 0) ==
+                               0)
+                             return index_of (name) > step;
+                           return relative.rfind ("failure/", 0) == 0 ||
+                                  relative == "summary.json" ||
+                                  relative == "field_samples.csv";
+                         });
     folder.folder ("vtk");
     write_parameters ();
     const fs::path root (directory);

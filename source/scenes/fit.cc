@@ -162,8 +162,9 @@ namespace cello
     const double lower = fit.get_double ("Lower"),
                  upper = fit.get_double ("Upper");
     if (!(lower > 0))
-      fit.fail ("Lower", "must be positive (the search runs in the log of "
-                         "the parameter)");
+      fit.fail ("Lower",
+                "must be positive (the search runs in the log of "
+                "the parameter)");
     if (!(upper > lower))
       fit.fail ("Upper", "must be above Fit/Lower = " + short_number (lower));
     const std::string load_entry = fit.get ("Load entry");
@@ -190,9 +191,11 @@ namespace cello
               const std::string end  = high ? "Upper" : "Lower";
               fit.fail (end,
                         "the bracket reaches " + result.parameter + " = " +
-                          short_number (value) + ", where the scene is "
-                          "refused (" + e.what () + "); " +
-                          (high ? "lower" : "raise") + " Fit/" + end);
+                          short_number (value) +
+                          ", where the scene is "
+                          "refused (" +
+                          e.what () + "); " + (high ? "lower" : "raise") +
+                          " Fit/" + end);
             }
         }
       ++result.evaluations;
@@ -246,10 +249,9 @@ namespace cello
     const double interval = 1.96 * result.standard_error;
     if (!(most > least * (1 + 1e-9) + 1e-300))
       result.not_determined =
-        "the misfit is the same (" + short_number (least) +
-        ") wherever " + result.parameter + " lies in [" +
-        short_number (lower) + ", " + short_number (upper) + "]: " +
-        observable + " does not depend on it";
+        "the misfit is the same (" + short_number (least) + ") wherever " +
+        result.parameter + " lies in [" + short_number (lower) + ", " +
+        short_number (upper) + "]: " + observable + " does not depend on it";
     else if (!(2 * interval < upper - lower))
       result.not_determined =
         "its 95 % interval " + short_number (result.value) + " ± " +

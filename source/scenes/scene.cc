@@ -254,9 +254,10 @@ namespace cello
       const TimeSettings   &t = s.time;
       const OutputSettings &o = s.output;
       // The first state, every Output interval, and the last.
-      e.frames = t.output_every > 0
-                   ? std::floor (double (t.n_steps) / double (t.output_every)) + 2
-                   : 2;
+      e.frames =
+        t.output_every > 0
+          ? std::floor (double (t.n_steps) / double (t.output_every)) + 2
+          : 2;
       if (o.write_vtk)
         {
           const double per_node =
@@ -265,9 +266,9 @@ namespace cello
               : ResourceEstimate::vtp_bytes_per_node_binary;
           e.frame_bytes =
             e.frames *
-            ((o.cells_vtk ? ResourceEstimate::vtp_bytes_per_frame +
-                              e.nodes * per_node
-                          : 0.0) +
+            ((o.cells_vtk
+                ? ResourceEstimate::vtp_bytes_per_frame + e.nodes * per_node
+                : 0.0) +
              (o.cells_hdf5 ? e.nodes * ResourceEstimate::hdf5_bytes_per_node
                            : 0.0));
           e.field_frame_bytes =
@@ -280,7 +281,7 @@ namespace cello
                                   double (o.checkpoint_every))) +
               1
           : (o.checkpoint_wall_minutes > 0 ? double (o.checkpoints_kept) + 1
-                                            : 1); // a signal's
+                                           : 1); // a signal's
       e.checkpoint_bytes =
         checkpoints *
         (e.nodes * ResourceEstimate::checkpoint_bytes_per_node +
@@ -430,16 +431,18 @@ namespace cello
           const std::string cause =
             stiffest.empty ()
               ? std::string ()
-              : " (" + std::to_string (int (std::round (100 * largest / total))) +
-                  " % of the stiffness is '" + stiffest + "': " +
-                  short_number (largest) + " pN/µm per node; its section's "
+              : " (" +
+                  std::to_string (int (std::round (100 * largest / total))) +
+                  " % of the stiffness is '" + stiffest +
+                  "': " + short_number (largest) +
+                  " pN/µm per node; its section's "
                   "stiffness entries set it)";
           scene.values.fail ("Scene/Time step",
                              "is above the explicit stability limit " +
                                allowed.str () +
                                " s of the named effects with this integrator" +
-                               cause + "; set Scene/Time step <= " +
-                               allowed.str () +
+                               cause +
+                               "; set Scene/Time step <= " + allowed.str () +
                                ", or Scene/Time step control = substep");
         }
     }

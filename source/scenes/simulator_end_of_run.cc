@@ -142,9 +142,13 @@ namespace cello
         cells_over_ranks["cells"]          = "distributed";
         cells_over_ranks["failed on rank"] = rank;
         summary["cells over ranks"]        = cells_over_ranks;
-        write_file_atomically (folder.file ("summary.json"),
-                               summary.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) +
-                             "\n");
+        write_file_atomically (
+          folder.file ("summary.json"),
+          summary.dump (2,
+                        ' ',
+                        false,
+                        nlohmann::json::error_handler_t::replace) +
+            "\n");
       }
     catch (const RunError &summary_error)
       {
@@ -276,8 +280,9 @@ namespace cello
     summary["observables"] = observables;
     if (!is_output_rank ())
       return;
-    write_file_atomically (folder.file ("summary.json"),
-                           summary.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) +
-                             "\n");
+    write_file_atomically (
+      folder.file ("summary.json"),
+      summary.dump (2, ' ', false, nlohmann::json::error_handler_t::replace) +
+        "\n");
   }
 } // namespace cello

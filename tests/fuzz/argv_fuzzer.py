@@ -60,18 +60,7 @@ SCHEMA = json.loads(subprocess.run([args.cello, "--print-parameters", "json"], c
                                    capture_output=True, text=True).stdout)
 
 
-def entries(tree, path=""):
-    out = []
-    for name, value in tree.items():
-        full = f"{path}/{name}" if path else name
-        if isinstance(value, dict) and "pattern_description" in value:
-            out.append((full, value))
-        elif isinstance(value, dict):
-            out += entries(value, full)
-    return out
-
-
-ENTRIES = entries(SCHEMA)
+ENTRIES = testing.schema_entries(SCHEMA)
 
 # The fixtures, named by the words the corpus uses for them.
 fixtures = os.path.join(work, "fixtures")

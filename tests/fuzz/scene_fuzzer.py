@@ -102,19 +102,7 @@ CORPUS = [
 ]
 
 
-def entries(tree, path=""):
-    """[(path, declaration)] of every entry of the schema."""
-    out = []
-    for name, value in tree.items():
-        full = f"{path}/{name}" if path else name
-        if isinstance(value, dict) and "pattern_description" in value:
-            out.append((full, value))
-        elif isinstance(value, dict):
-            out += entries(value, full)
-    return out
-
-
-ENTRIES = entries(SCHEMA)
+ENTRIES = testing.schema_entries(SCHEMA)
 NUMBER = r"(-?MAX_DOUBLE|-?[0-9.eE+-]+)"
 
 

@@ -30,8 +30,7 @@ TEST (Text, EveryKindOfBadByteIsNamedWithItsPlace)
   EXPECT_EQ (text_problem ("\xF4\x90\x80\x80"),
              "byte 0xF4 at byte 0 is not UTF-8");
   EXPECT_EQ (text_problem ("\xFF"), "byte 0xFF at byte 0 is not UTF-8");
-  EXPECT_EQ (text_problem ("\x1B[31mred"),
-             "control character 0x1B at byte 0");
+  EXPECT_EQ (text_problem ("\x1B[31mred"), "control character 0x1B at byte 0");
   EXPECT_EQ (text_problem ("line\nbreak"), "control character 0x0A at byte 4");
   EXPECT_EQ (text_problem (std::string ("nul\0", 4)),
              "control character 0x00 at byte 3");
@@ -51,7 +50,8 @@ TEST (Text, PrintableEscapesWhatATerminalWouldObey)
   EXPECT_EQ (text_problem (printable (all)).find ("not UTF-8"),
              std::string::npos);
   for (const char c : printable (all))
-    EXPECT_TRUE (c == '\n' || c == '\t' || static_cast<unsigned char> (c) >= 0x20);
+    EXPECT_TRUE (c == '\n' || c == '\t' ||
+                 static_cast<unsigned char> (c) >= 0x20);
 }
 
 TEST (Text, AbbreviatedValuesAreEscapedToo)

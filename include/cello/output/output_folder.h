@@ -88,8 +88,8 @@ namespace cello
     /// @p drop says so and rewrites the manifest without them. Only the
     /// output rank calls it.
     void
-    continue_run (const std::string                             &directory,
-                  const std::string                             &run_id,
+    continue_run (const std::string                               &directory,
+                  const std::string                               &run_id,
                   const std::function<bool (const std::string &)> &drop);
 
     /// On ranks other than the output rank: the folder the output rank

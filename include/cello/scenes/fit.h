@@ -24,11 +24,11 @@ namespace cello
     double      value        = 0;
     double      rms_residual = 0; ///< in the observable's unit
     /// of the value, from the residuals (linearised; n ≥ 2 points)
-    double              standard_error = 0;
+    double standard_error = 0;
     /// Why the data do not determine the value (a flat misfit, a 95 %
     /// interval wider than the bracket), or empty.
-    std::string not_determined;
-    unsigned int        evaluations    = 0; ///< simulated curves
+    std::string         not_determined;
+    unsigned int        evaluations = 0; ///< simulated curves
     std::vector<double> loads, measured, simulated;
   };
 

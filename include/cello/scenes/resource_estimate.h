@@ -55,11 +55,11 @@ namespace cello
     /// What the run writes (the output folder at its fullest: every frame
     /// and row, the checkpoints kept and one being written, the field
     /// samples and a failure dump), by what drives it.
-    double frames = 0;                ///< output times
-    double frame_bytes = 0;           ///< the cells' frames (VTK, HDF5)
-    double field_frame_bytes = 0;     ///< the field's frames
-    double checkpoint_bytes = 0;      ///< the checkpoints at once
-    double other_output_bytes = 0;    ///< statistics, samples, dump
+    double frames             = 0; ///< output times
+    double frame_bytes        = 0; ///< the cells' frames (VTK, HDF5)
+    double field_frame_bytes  = 0; ///< the field's frames
+    double checkpoint_bytes   = 0; ///< the checkpoints at once
+    double other_output_bytes = 0; ///< statistics, samples, dump
     /// Per node and frame of the cells' .vtp, by Output/VTK encoding:
     /// 161–186 B raw ('binary'), 124–173 B as text ('ascii'), 32–61 B
     /// compressed (the demo, the red cell and the aggregation scenes;

@@ -57,11 +57,11 @@ namespace cello
     double
     stable_time_step () const;
 
-    std::string                          prm_file;
-    std::vector<std::string>             overrides; ///< the --set list
+    std::string              prm_file;
+    std::vector<std::string> overrides; ///< the --set list
     /// Every file the scene read (its parameter files, meshes, links...),
     /// with its content hash.
-    std::vector<InputFileRead> input_files;
+    std::vector<InputFileRead>           input_files;
     SceneSettings                        settings;
     SectionSpec                          schema; ///< this run's sections
     ParameterValues                      values;

@@ -34,8 +34,8 @@ namespace cello
     /// Write into a folder that holds files of no cello run
     /// (--use-existing-folder): beside them, neither removing nor
     /// overwriting any.
-    bool share_folder = false;
-    bool        show_progress = false;
+    bool share_folder  = false;
+    bool show_progress = false;
     /// False: run the time loop only, writing no file (fits, studies).
     bool write_files = true;
     /// > 0: stop after this many steps, with status "step limit" (a
@@ -276,18 +276,18 @@ namespace cello
     prepare_restart_directory (unsigned long step);
 
     // What the run is (simulator.cc).
-    Scene              &scene;
-    std::string         directory;
+    Scene      &scene;
+    std::string directory;
     /// What in the directory is this run's (its manifest). Mutable: the
     /// const writers (summary, field samples) name their files in it, a
     /// log of the output, not the state of the run.
     mutable OutputFolder folder;
-    bool                share_folder;
-    bool                show_progress;
-    bool                write_files;
-    unsigned long       max_steps;
-    const StateArchive *restart = nullptr;
-    Timings             timings;
+    bool                 share_folder;
+    bool                 show_progress;
+    bool                 write_files;
+    unsigned long        max_steps;
+    const StateArchive  *restart = nullptr;
+    Timings              timings;
     // Timing parts, registered once (timing a step allocates nothing).
     std::size_t              field_part, integration_part, constraints_part;
     std::size_t              output_part, sorting_part = 0;
@@ -350,7 +350,7 @@ namespace cello
     /// The time of the last output written on the output grid (a frame
     /// written because a signal stopped the run is not counted: a restart
     /// goes on as if it had not been).
-    double                    last_output_time = 0;
+    double last_output_time = 0;
     /// Sorting/Statistics: measured at every output time.
     SortingObserver            sorting;
     Timings::Clock::time_point last_checkpoint_wall;
