@@ -50,6 +50,11 @@ namespace cello
       if (fs::exists (path, error) && !fs::is_directory (path, error))
         throw InputError (source + ": '" + directory +
                           "' is a file, not a directory");
+      if (fs::is_symlink (fs::symlink_status (path, error)) &&
+          !fs::exists (path, error))
+        throw InputError (source + ": '" + directory + "' is a link to '" +
+                          fs::read_symlink (path, error).string () +
+                          "', which does not exist");
       while (!path.empty () && !fs::exists (path, error))
         path = path.parent_path ();
       // Whether a file can be made there, by making one (and removing it):
@@ -145,11 +150,15 @@ namespace cello
       const double limit = given > 0 ? given * 1e9 : free_bytes (directory);
       if (!(limit > 0) || e.disk_bytes () <= limit)
         return;
-      const double      frames = e.frame_bytes + e.field_frame_bytes;
+      // What comes once per output time (frames and rows) is the output
+      // interval's; the rest the checkpoints', the samples' or the cells'.
+      const double rows = e.frames * ResourceEstimate::bytes_per_statistics_row;
+      const double per_output = e.frame_bytes + e.field_frame_bytes + rows;
+      const double rest       = e.other_output_bytes - rows;
       const std::string entry =
-        frames >= e.checkpoint_bytes && frames >= e.other_output_bytes
+        per_output >= e.checkpoint_bytes && per_output >= rest
           ? "Scene/Output interval"
-        : e.checkpoint_bytes >= e.other_output_bytes
+        : e.checkpoint_bytes >= rest
           ? (scene.settings.output.checkpoint_every > 0
                ? "Output/Checkpoints kept"
                : "Cells/Number of cells")
@@ -386,7 +395,16 @@ namespace cello
               return arg.substr (option.size () + 1);
             if (i + 1 >= argc)
               throw InputError (option + " needs a value");
-            return std::string (argv[++i]);
+            // The next argument is an option, not this one's value (write
+            // --output=--quiet for a folder of that name).
+            const std::string next = argv[i + 1];
+            if (next.rfind ("--", 0) == 0 && option != "--set")
+              throw InputError (
+                option + " needs a value (the next argument, '" +
+                abbreviated (next) + "', is an option; write " + option + "=" +
+                abbreviated (next) + " if you mean it as the value)");
+            ++i;
+            return next;
           };
           const auto is = [&] (const std::string &option) {
             return arg == option || arg.rfind (option + "=", 0) == 0;
@@ -469,6 +487,17 @@ namespace cello
                               abbreviated (o.prm_file) + "' and '" +
                               abbreviated (arg) + "')\n" + usage_text);
         }
+      if ((o.version || o.print) &&
+          (!o.prm_file.empty () || !o.overrides.empty () ||
+           !o.output.empty () || !o.restart.empty () || o.check || o.fit ||
+           o.print_directory || (o.version && o.print)))
+        throw InputError (
+          std::string (o.version ? "--version" : "--print-parameters") +
+          " takes no scene, option or other argument"
+          " (it was given " +
+          (o.prm_file.empty () ? std::string ("an option")
+                               : "'" + abbreviated (o.prm_file) + "'") +
+          ")");
       if (o.fit && o.restart.size () > 0)
         throw InputError ("cello fit takes no --restart (a fit runs its "
                           "scene from the start for every evaluation)");
@@ -488,7 +517,7 @@ namespace cello
       std::vector<std::string> notes;
       const Scene scene = Scene::load (o.prm_file, o.overrides, notes);
       for (const auto &note : notes)
-        err << "cello: note: " << note << "\n";
+        err << "cello: note: " << printable (note, false) << "\n";
       const std::string directory =
         o.output.empty () ? scene.settings.output.directory + "-fit" : o.output;
       const std::string source =
@@ -583,7 +612,8 @@ namespace cello
     run_inputs (const Options &o)
     {
       namespace fs = std::filesystem;
-      RunInputs in{o.prm_file, o.overrides, {}, {}};
+      std::error_code error_code;
+      RunInputs       in{o.prm_file, o.overrides, {}, {}};
       if (o.restart.empty ())
         return in;
       CheckpointHeader header;
@@ -593,6 +623,15 @@ namespace cello
                           "; this is cello " + version_string () +
                           " (continue it with the version that wrote it)");
       in.restart_directory = restart_folder (o, in.checkpoint);
+      // What the restart appends to must be there (else it would go on
+      // with the rows before the checkpoint lost).
+      if (!fs::is_regular_file (fs::path (in.restart_directory) /
+                                  "statistics.csv",
+                                error_code))
+        throw InputError ("--restart " + o.restart + ": its run folder '" +
+                          in.restart_directory +
+                          "' has no statistics.csv to continue (a restart "
+                          "goes on with the run's own files)");
       // The scene file where it was, or, if it is not there, where it lies
       // from the run folder (the project and its runs moved together).
       const std::string then = in.checkpoint.get_text ("scene/parameter file");
@@ -622,9 +661,10 @@ namespace cello
      * before the checkpoint's step.
      */
     void
-    check_restart_identity (const Options      &o,
-                            const StateArchive &checkpoint,
-                            const Scene        &scene)
+    check_restart_identity (const Options            &o,
+                            const StateArchive       &checkpoint,
+                            const Scene              &scene,
+                            std::vector<std::string> &notes)
     {
       const auto is_input = [] (const InputFileRead &f) {
         return f.kind != "parameter";
@@ -667,6 +707,31 @@ namespace cello
           " s lies before the checkpoint's t = " + short_number (time) +
           " s (step " + std::to_string (step) +
           "); a restart goes on from there");
+      // The checkpoint of a run's last step, whose length and end landed
+      // on its End time exactly: a longer run's step there ends at
+      // step × Time step, which may differ in the last bit.
+      std::map<std::string, std::string> saved;
+      flatten_parameters (nlohmann::json::parse (
+                            checkpoint.get_text ("scene/parameters")),
+                          "",
+                          saved);
+      const double then_end =
+        saved.count ("Scene/End time") > 0
+          ? std::strtod (saved["Scene/End time"].c_str (), nullptr)
+          : -1;
+      const bool last_step_landed =
+        step > 0 && time == then_end &&
+        (double (step) * grid.time_step != time ||
+         time - double (step - 1) * grid.time_step != grid.time_step);
+      if (step < grid.n_steps && last_step_landed)
+        notes.push_back (
+          o.restart +
+          ": the checkpoint is of the last step of a run that "
+          "ended at t = " +
+          short_number (time) + " s exactly; going on to " +
+          short_number (grid.end_time) +
+          " s, the results differ by round-off from one run to that end "
+          "(doc/restart.md)");
       if (o.max_steps > 0 && o.max_steps < step)
         throw InputError ("--max-steps " + std::to_string (o.max_steps) +
                           " lies before the checkpoint's step " +
@@ -692,7 +757,7 @@ namespace cello
                 << signal_name (status.signal) << " at t = " << status.time
                 << " s (step " << status.steps << " of "
                 << settings.time.n_steps << "); output in "
-                << simulator.output_directory () << "/\n";
+                << printable (simulator.output_directory (), false) << "/\n";
           return exit_interrupted;
         }
       const bool limited =
@@ -705,8 +770,8 @@ namespace cello
             << (limited ? o.max_steps * settings.time.time_step
                         : settings.time.end_time)
             << " s simulated in " << std::fixed << std::setprecision (2)
-            << wall_seconds << " s; output in " << simulator.output_directory ()
-            << "/\n";
+            << wall_seconds << " s; output in "
+            << printable (simulator.output_directory (), false) << "/\n";
       return exit_success;
     }
 
@@ -738,6 +803,10 @@ namespace cello
       if (o.prm_file.empty () && o.restart.empty ())
         throw InputError (std::string ("no scene given\n") + usage_text);
 
+      // From here on a SIGINT, SIGTERM or SIGHUP asks the run to stop at
+      // a step boundary: one that comes while the scene loads is kept for
+      // its first step, and one after its end no longer kills the process.
+      const InterruptionHandlers handlers;
       if (o.fit)
         return run_fit (o, out, err);
 
@@ -758,16 +827,17 @@ namespace cello
       if (!o.restart.empty ())
         {
           check_restart_parameters (o.restart, in.checkpoint, scene);
-          check_restart_identity (o, in.checkpoint, scene);
+          check_restart_identity (o, in.checkpoint, scene, notes);
         }
       // Under mpirun every rank reads the same scene: one prints.
       for (const auto &note : notes)
         if (is_lead_process ())
-          err << "cello: note: " << note << "\n";
+          err << "cello: note: " << printable (note, false) << "\n";
       if (o.print_directory)
         {
-          out << (o.output.empty () ? scene.settings.output.directory
-                                    : o.output)
+          out << printable (o.output.empty () ? scene.settings.output.directory
+                                              : o.output,
+                            false)
               << "\n";
           return exit_success;
         }
@@ -778,8 +848,12 @@ namespace cello
       if (o.check)
         {
           if (!o.quiet)
-            out << "cello: " << o.prm_file << ": scene '" << scene.settings.name
-                << "' is valid (" << scene.population.n_cells () << " cells, "
+            out << "cello: "
+                << printable (o.restart.empty () ? o.prm_file
+                                                 : "--restart " + o.restart,
+                              false)
+                << ": scene '" << scene.settings.name << "' is valid ("
+                << scene.population.n_cells () << " cells, "
                 << scene.population.n_nodes () << " nodes, "
                 << scene.settings.time.n_steps << " steps; "
                 << estimate_line (scene) << ")\n";
@@ -825,18 +899,20 @@ namespace cello
     catch (const InputError &e)
       {
         if (is_lead_process ())
-          err << "cello: error: " << printable (e.what ()) << "\n";
+          err << "cello: error: " << printable_message (e.what ()) << "\n";
         return exit_bad_input;
       }
     catch (const RunError &e)
       {
         if (is_lead_process ())
-          err << "cello: run stopped: " << printable (e.what ()) << "\n";
+          err << "cello: run stopped: " << printable_message (e.what ())
+              << "\n";
         return exit_run_failed;
       }
     catch (const std::exception &e)
       {
-        err << "cello: internal error: " << printable (e.what ()) << "\n";
+        err << "cello: internal error: " << printable_message (e.what ())
+            << "\n";
         return exit_internal_error;
       }
   }

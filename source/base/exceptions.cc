@@ -42,6 +42,17 @@ namespace cello
       return 0;
     }
 
+    // A C1 control character (U+0080 to U+009F: 0xC2 0x80-0x9F), which
+    // terminals may obey as they do ESC sequences (U+009B is CSI).
+    bool
+    c1_control (const std::string &text, const std::size_t at)
+    {
+      return at + 1 < text.size () &&
+             static_cast<unsigned char> (text[at]) == 0xC2 &&
+             static_cast<unsigned char> (text[at + 1]) >= 0x80 &&
+             static_cast<unsigned char> (text[at + 1]) <= 0x9F;
+    }
+
     std::string
     hex_byte (const unsigned char b)
     {
@@ -65,6 +76,11 @@ namespace cello
         if ((b < 0x20 && b != '\t') || b == 0x7F)
           return "control character " + hex_byte (b) + " at byte " +
                  std::to_string (k);
+        if (c1_control (text, k))
+          return "control character U+00" +
+                 hex_byte (static_cast<unsigned char> (text[k + 1]))
+                   .substr (2) +
+                 " at byte " + std::to_string (k);
         k += n;
       }
     return "";
@@ -72,14 +88,27 @@ namespace cello
 
 
   std::string
-  printable (const std::string &text)
+  printable (const std::string &text, const bool keep_newlines)
   {
     std::string out;
     for (std::size_t k = 0; k < text.size ();)
       {
         const auto        b = static_cast<unsigned char> (text[k]);
         const std::size_t n = utf8_length (text, k);
-        if (n == 0 || (b < 0x20 && b != '\n' && b != '\t') || b == 0x7F)
+        if (c1_control (text, k))
+          {
+            char escaped[16];
+            std::snprintf (escaped,
+                           sizeof (escaped),
+                           "\\xC2\\x%02X",
+                           static_cast<unsigned char> (text[k + 1]));
+            out += escaped;
+            k += 2;
+            continue;
+          }
+        if (n == 0 ||
+            (b < 0x20 && b != '\t' && (b != '\n' || !keep_newlines)) ||
+            b == 0x7F)
           {
             char escaped[8];
             std::snprintf (escaped, sizeof (escaped), "\\x%02X", b);
@@ -115,15 +144,26 @@ namespace cello
 
 
   std::string
+  printable_message (const std::string &message)
+  {
+    const auto usage = message.find ("\nusage: ");
+    if (usage == std::string::npos)
+      return printable (message, false);
+    return printable (message.substr (0, usage), false) + "\n" +
+           printable (message.substr (usage + 1));
+  }
+
+
+  std::string
   abbreviated (const std::string &text, const std::size_t at_most)
   {
     if (text.size () <= at_most)
-      return printable (text);
+      return printable (text, false);
     // Cut at a character boundary of UTF-8, not inside one.
     std::size_t cut = at_most * 3 / 4;
     while (cut > 0 && (static_cast<unsigned char> (text[cut]) & 0xC0) == 0x80)
       --cut;
-    return printable (text.substr (0, cut)) + "… (" +
+    return printable (text.substr (0, cut), false) + "… (" +
            std::to_string (text.size ()) + " characters)";
   }
 } // namespace cello

@@ -180,6 +180,11 @@ namespace cello
           continue;
 
         const EntrySpec *entry = section->find_entry (a.entry);
+        if (entry == nullptr && section_path.empty () &&
+            section->entry_names ().empty ())
+          throw InputError (where + "unknown entry '" + abbreviated (a.entry) +
+                            "': every entry is in a section (name it "
+                            "'Section/Entry', as 'Scene/End time')");
         if (entry == nullptr)
           throw InputError (
             where + "unknown entry '" + a.entry + "' in section '" +

@@ -9,7 +9,7 @@ namespace cello
 {
   AtomicFile::AtomicFile (std::string path_)
     : path (std::move (path_))
-    , temporary (path + ".tmp")
+    , temporary (path + ".cello-tmp")
     , out (temporary, std::ios::binary | std::ios::trunc)
   {
     if (!out)

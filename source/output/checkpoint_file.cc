@@ -208,7 +208,7 @@ namespace cello
                          const CheckpointHeader &header)
   {
     H5Eset_auto2 (H5E_DEFAULT, nullptr, nullptr);
-    const std::string temporary = path + ".tmp";
+    const std::string temporary = path + ".cello-tmp";
     {
       Handle file{
         H5Fcreate (temporary.c_str (), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,10 +25,12 @@ namespace cello
     constexpr const char *first_line = "cello output folder";
 
     // The temporary names cello's writers use beside a file: a .vtp's
-    // appended section "X.appended.tmp", an atomic write's "X.tmp" (the
-    // longer first: it ends like the other).
-    const std::vector<std::string> temporary_suffixes = {".appended.tmp",
-                                                         ".tmp"};
+    // appended section "X.appended.cello-tmp", an atomic write's
+    // "X.cello-tmp" (the longer first: it ends like the other). Names no
+    // user's file has, so that removing those of a listed file removes
+    // nobody else's (a user's "summary.json.tmp" stays).
+    const std::vector<std::string> temporary_suffixes = {".appended.cello-tmp",
+                                                         ".cello-tmp"};
 
     std::string
     without_temporary_suffix (const std::string &name)
@@ -131,12 +134,17 @@ namespace cello
     const auto starts = [] (const std::string &text, const char *head) {
       return text.rfind (head, 0) == 0;
     };
-    // The frames (cells and field, any piece), the checkpoints, and the
-    // failure dumps (one per rank under rank-R/).
+    // The frames (cells and field, any piece: cells_00003.vtp,
+    // cells_00003_1.vtp, cells_00003.pvtp, field_00003.pvtu,
+    // field_00003.1.vtu), the checkpoints, and the failure dumps (one per
+    // rank under rank-R/).
+    static const std::regex frame (
+      "vtk/(cells|field)_[0-9]+([_.][0-9]+)?\\.(vtp|pvtp|vtu|pvtu)");
+    static const std::regex checkpoint ("checkpoints/checkpoint_[0-9]+\\.h5");
     if (starts (name, "vtk/"))
-      return starts (name, "vtk/cells_") || starts (name, "vtk/field_");
+      return std::regex_match (name, frame);
     if (starts (name, "checkpoints/"))
-      return starts (name, "checkpoints/checkpoint_");
+      return std::regex_match (name, checkpoint);
     if (!starts (name, "failure/"))
       return false;
     std::string inside = name.substr (8);
@@ -161,6 +169,10 @@ namespace cello
       return s;
     const fs::path manifest = root / manifest_name;
     s.has_manifest          = fs::is_regular_file (manifest, error);
+    // (A folder, or a link, where the manifest goes is no manifest and in
+    // the way of one.)
+    if (!s.has_manifest && fs::exists (fs::symlink_status (manifest, error)))
+      s.foreign_at_cello_names.push_back (manifest_name);
     if (s.has_manifest)
       {
         std::ifstream in (manifest);
@@ -202,6 +214,8 @@ namespace cello
           }
         if (number == 0)
           refuse ("empty");
+        if (s.run_id.empty ())
+          refuse ("no 'run' line");
       }
     for (auto it = fs::recursive_directory_iterator (
            root,

@@ -30,7 +30,7 @@ namespace cello
     public:
       VtpArrays (const VtkEncoding encoding_, const std::string &frame)
         : encoding (encoding_)
-        , section_path (frame + ".appended.tmp")
+        , section_path (frame + ".appended.cello-tmp")
       {
         if (encoding == VtkEncoding::ascii)
           return;

@@ -10,6 +10,11 @@ namespace cello
     using Handler                              = void (*) (int);
     Handler previous_int = SIG_DFL, previous_term = SIG_DFL,
             previous_hup = SIG_DFL;
+    // Installed by the command line for the whole command and by every
+    // run: the outermost installs and restores, and a signal that came
+    // before a run (while its scene loaded) is not forgotten when it
+    // starts.
+    int depth = 0;
 
     extern "C" void
     ask_to_stop (const int signal)
@@ -29,6 +34,8 @@ namespace cello
 
   InterruptionHandlers::InterruptionHandlers ()
   {
+    if (depth++ > 0)
+      return;
     received_signal = 0;
     previous_int    = std::signal (SIGINT, ask_to_stop);
     previous_term   = std::signal (SIGTERM, ask_to_stop);
@@ -41,6 +48,8 @@ namespace cello
 
   InterruptionHandlers::~InterruptionHandlers ()
   {
+    if (--depth > 0)
+      return;
     std::signal (SIGINT, previous_int == SIG_ERR ? SIG_DFL : previous_int);
     std::signal (SIGTERM, previous_term == SIG_ERR ? SIG_DFL : previous_term);
     std::signal (SIGHUP, previous_hup == SIG_ERR ? SIG_DFL : previous_hup);

@@ -328,7 +328,7 @@ namespace cello
           write_rank_failure (error.what (), step, time, seconds_since (start));
         progress.finish ();
         std::cerr << "cello: run stopped (MPI rank " << mpi_rank ()
-                  << "): " << printable (message) << std::endl;
+                  << "): " << printable (message, false) << std::endl;
         abort_all_ranks (exit_run_failed);
       }
     std::string message = error.what ();
@@ -336,9 +336,17 @@ namespace cello
       {
         try
           {
-            message += "; the last good state (step " +
-                       std::to_string (guard.good_step) + ") is in " +
-                       write_failure_dump ();
+            // With the guards off no later state was checked: the one
+            // kept is the last the guards saw, which says so.
+            message += (scene.settings.time.step_guards
+                          ? "; the last good state (step "
+                          : "; the last state kept (step ") +
+                       std::to_string (guard.good_step) +
+                       (scene.settings.time.step_guards
+                          ? ""
+                          : "; with Scene/Step guards off only the first "
+                            "is") +
+                       ") is in " + write_failure_dump ();
           }
         catch (const RunError &dump_error)
           {

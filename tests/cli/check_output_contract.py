@@ -43,7 +43,7 @@ def path(name):
 
 for name in ["parameters.prm", "statistics.csv", "summary.json", "cells.pvd"]:
     check(os.path.isfile(path(name)), f"{name} is missing")
-leftovers = [f for _, _, files in os.walk(args.output) for f in files if f.endswith(".tmp")]
+leftovers = [f for _, _, files in os.walk(args.output) for f in files if f.endswith("tmp")]
 check(not leftovers, f"temporary files left: {leftovers}")
 
 recheck = subprocess.run([args.cello, "--check", "--quiet", path("parameters.prm")],

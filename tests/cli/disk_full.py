@@ -67,7 +67,7 @@ try:
     if not (len(series) - 1 <= len(rows) <= len(series)):
         problems.append(f"{len(rows)} statistics rows for {len(series)} frames")
     leftovers = [os.path.join(d, f) for d, _, fs in os.walk(directory) for f in fs
-                 if f.endswith(".tmp")]
+                 if f.endswith("tmp")]
     if leftovers:
         problems.append(f"left {leftovers}")
     print(f"disk_full: stopped with {len(series)} whole frames and {len(rows)} rows; "

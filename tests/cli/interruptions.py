@@ -7,11 +7,11 @@
 1. SIGINT, SIGTERM and SIGHUP: the run stops at the next step boundary, writes
    that step's frame and a checkpoint, records status "interrupted" in
    summary.json (with the signal and the step), exits with status 4, and
-   leaves no .tmp file; statistics.csv has one row per .pvd entry, the
+   leaves no temporary file; statistics.csv has one row per .pvd entry, the
    last at the summary's simulated time, and every frame parses; the
    checkpoint continues the run (cello --restart).
 2. SIGKILL mid-run leaves every earlier frame whole; a new run in the same
-   directory removes the killed run's .tmp files and frames. Checkpoints
+   directory removes the killed run's temporary files and frames. Checkpoints
    by wall time keep the newest Output/Checkpoints kept.
 3. The failure/ of an earlier failed run does not survive a later
    successful run in the same directory.
@@ -41,7 +41,7 @@ problems, check = testing.problems, testing.check
 
 def temporaries(directory):
     return [os.path.join(d, f) for d, _, files in os.walk(directory)
-            for f in files if f.endswith(".tmp")]
+            for f in files if f.endswith("tmp")]
 
 
 def start(directory, extra=()):

@@ -20,14 +20,17 @@ anywhere, an accepted one may change only what the manifest lists.
    (frames beyond its own, checkpoints, the failure dump, summary) and
    nothing else (notes, a plots/ folder); the manifest lists every file
    the run left.
+   A user's files named like temporaries (summary.json.tmp) stay.
 4. A manifest that names a path outside its folder is refused, and so is
-   a run folder whose vtk/ became a link elsewhere; output/<Scene/Name>
+   a run folder whose vtk/ became a link elsewhere, a folder in the
+   manifest's place, a dangling link as the folder; output/<Scene/Name>
    that is a link out of output/ is refused at --check.
 5. A scene file inside the folder where the run would replace it (a run's
    own parameters.prm) is refused.
 6. Restarts: into another run's folder, after an input file (the mesh)
    was edited, with an End time or --max-steps before the checkpoint,
-   from a checkpoint outside any run folder without --output: each
+   from a checkpoint outside any run folder without --output, into a run
+   folder that lost its statistics.csv: each
    refused, changing nothing. A copied run folder restarts in the copy
    (the original untouched) and a moved project restarts where it is now.
 
@@ -181,6 +184,27 @@ check(not any(x.startswith("checkpoints/") for x in left), "3. the first run's c
 print(f"3. a run in its own folder: {len(first)} files of the first run, {len(second)} of the "
       "second, the notes and plots untouched")
 
+# A user's files named like temporaries (X.tmp beside cello's X) are
+# theirs: a run and a restart in the folder leave them (cello's own
+# temporaries are X.cello-tmp).
+kept = os.path.join(root, "user-temporaries")
+run_ok("3. set-up", [DEMO, *SHORT, "--output", kept, "--set", "Output/Checkpoint interval=5e-5",
+                     "--set", "Output/Checkpoints kept=10"])
+for name in ("summary.json.tmp", "statistics.csv.tmp", "vtk/cells_00001.vtp.tmp",
+             "checkpoints/checkpoint_000000000050.h5.tmp"):
+    open(os.path.join(kept, name), "w").write("a user's")
+run_ok("3. a rerun beside them", [DEMO, *SHORT, "--output", kept, "--set",
+                                  "Output/Checkpoint interval=5e-5", "--set",
+                                  "Output/Checkpoints kept=10"])
+run_ok("3. a restart beside them",
+       ["--restart", os.path.join(kept, "checkpoints", "checkpoint_000000000100.h5")])
+for name in ("summary.json.tmp", "statistics.csv.tmp", "vtk/cells_00001.vtp.tmp",
+             "checkpoints/checkpoint_000000000050.h5.tmp"):
+    path = os.path.join(kept, name)
+    check(os.path.exists(path) and open(path).read() == "a user's",
+          f"3. a run or a restart removed or changed the user's {name}")
+print("3. a user's X.tmp files stay through a run and a restart")
+
 # 4. A tampered manifest; links.
 tampered = os.path.join(root, "tampered")
 run_ok("4. set-up", [DEMO, *SHORT, "--output", tampered])
@@ -204,6 +228,15 @@ os.makedirs(os.path.join(workdir, "output"))
 os.symlink(elsewhere, os.path.join(workdir, "output", "demo"))
 refused("4. output/<Scene/Name> a link out of output/", ["--check", DEMO], "outside output/",
         [workdir, elsewhere], cwd=workdir)
+
+blocked = os.path.join(root, "manifest-a-folder")
+os.makedirs(os.path.join(blocked, MANIFEST))
+refused("4. a folder where the manifest goes", [DEMO, *SHORT, "--output", blocked],
+        "holds 'cello-manifest.txt', where a run writes", [blocked])
+dangling = os.path.join(root, "dangling")
+os.symlink(os.path.join(root, "nowhere"), dangling)
+refused("4. a dangling link as the output folder", [DEMO, *SHORT, "--output", dangling],
+        "which does not exist", [root])
 
 # 5. A scene file the run would replace.
 inside = os.path.join(root, "inside")
@@ -233,6 +266,12 @@ refused("6. a restart with End time before the checkpoint",
         "lies before the checkpoint's t = 0.01 s", [a])
 refused("6. a restart with --max-steps before the checkpoint",
         ["--restart", checkpoint, "--max-steps", "3"], "lies before the checkpoint's step", [a])
+gone = os.path.join(root, "statistics-gone")
+shutil.copytree(a, gone)
+os.remove(os.path.join(gone, "statistics.csv"))
+refused("6. a restart whose run lost its statistics.csv",
+        ["--restart", os.path.join(gone, "checkpoints", os.path.basename(checkpoint))],
+        "has no statistics.csv to continue", [gone])
 loose = os.path.join(root, "loose.h5")
 shutil.copy(checkpoint, loose)
 refused("6. a checkpoint outside a run folder", ["--restart", loose],

@@ -77,7 +77,7 @@ def same_files(a, b, label, same_ranks=True):
         differing = [n for n in sorted(frames_a) if n in frames_b and
                      read_cells(frames_a[n]) != read_cells(frames_b[n])]
     check(not differing, f"{label}: {len(differing)} frames differ, first {differing[:1]}")
-    leftovers = [f for f in glob.glob(os.path.join(b, "**", "*.tmp"), recursive=True)]
+    leftovers = [f for f in glob.glob(os.path.join(b, "**", "*tmp"), recursive=True)]
     check(not leftovers, f"{label}: left {leftovers}")
 
 

@@ -44,19 +44,28 @@ namespace cello
 
   /**
    * Why @p text is not text a scene may hold (valid UTF-8 without
-   * control characters, a tab excepted): "byte 0xE9 at byte 4 is not
-   * UTF-8", "control character 0x1B at byte 0", or "" when it is.
+   * control characters, C0 or C1, a tab excepted): "byte 0xE9 at byte 4
+   * is not UTF-8", "control character 0x1B at byte 0", or "" when it is.
    */
   std::string
   text_problem (const std::string &text);
 
   /**
-   * @p text safe for a terminal: control characters (but newlines and
-   * tabs) and bytes that are not UTF-8 written as \xHH, so that an echoed
-   * value cannot move the cursor or change the terminal's colours.
+   * @p text safe for a terminal: control characters (C0 and C1, but tabs
+   * and, with @p keep_newlines, newlines) and bytes that are not UTF-8
+   * written as \xHH, so that an echoed value cannot move the cursor,
+   * change the terminal's colours or start a line of its own.
    */
   std::string
-  printable (const std::string &text);
+  printable (const std::string &text, bool keep_newlines = true);
+
+  /**
+   * A message for the terminal: its first part (the message) on one line,
+   * printable (text, false); a usage text the command line appends after
+   * "\nusage: " kept as it is.
+   */
+  std::string
+  printable_message (const std::string &message);
 
   /// @p x with six significant digits, as messages quote a number.
   std::string

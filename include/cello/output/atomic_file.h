@@ -11,7 +11,8 @@ namespace cello
   class AtomicFile
   {
   public:
-    /// Opens "<path>.tmp" for writing; throws RunError if it cannot.
+    /// Opens "<path>.cello-tmp" (a name no user file has: a later run may
+    /// remove it) for writing; throws RunError if it cannot.
     explicit AtomicFile (std::string path);
     /// Removes the temporary file if commit() was not reached.
     ~AtomicFile ();

@@ -3,7 +3,7 @@
 // is a dataset at its path — reals as float64, integers as uint64, texts
 // as variable-length UTF-8 strings — and the root carries the attributes
 // "format", "cello version", "scene" and "checksum" (CRC-32 over the
-// entries in order). Written under PATH.tmp and renamed. doc/restart.md
+// entries in order). Written under PATH.cello-tmp and renamed. doc/restart.md
 // shows the layout (h5dump -H).
 #ifndef CELLO_OUTPUT_CHECKPOINT_FILE_H
 #define CELLO_OUTPUT_CHECKPOINT_FILE_H
@@ -29,7 +29,7 @@ namespace cello
   std::uint64_t
   archive_checksum (const StateArchive &archive);
 
-  /// Writes @p archive to @p path (via @p path.tmp); RunError naming the
+  /// Writes @p archive to @p path (via @p path.cello-tmp); RunError naming the
   /// file when it cannot.
   void
   write_checkpoint_file (const std::string      &path,

@@ -13,7 +13,8 @@
 //   cello output folder
 //   run <id>          (made when the run starts; its checkpoints keep it)
 //   scene <name>
-//   file <path>       (relative to the folder; <path>.tmp is cello's too)
+//   file <path>       (relative to the folder; its temporaries <path>.cello-tmp
+//                     and <path>.appended.cello-tmp are cello's too)
 //   folder <path>     (a folder cello made; removed only once empty)
 #ifndef CELLO_OUTPUT_OUTPUT_FOLDER_H
 #define CELLO_OUTPUT_OUTPUT_FOLDER_H

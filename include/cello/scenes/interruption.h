@@ -6,7 +6,8 @@
 
 namespace cello
 {
-  /// Installs the handlers for its lifetime and restores the earlier ones.
+  /// Installs the handlers for its lifetime and restores the earlier ones;
+  /// nested, only the outermost does (the command line's spans its runs).
   class InterruptionHandlers
   {
   public:
