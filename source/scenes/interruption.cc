@@ -34,8 +34,16 @@ namespace cello
 
   InterruptionHandlers::InterruptionHandlers ()
   {
+    // Nested (a run inside the command's span): installed again, since a
+    // library started in between (PETSc, with MPI) may have put its own
+    // in place; the earlier ones and a signal already received stay.
     if (depth++ > 0)
-      return;
+      {
+        std::signal (SIGINT, ask_to_stop);
+        std::signal (SIGTERM, ask_to_stop);
+        std::signal (SIGHUP, ask_to_stop);
+        return;
+      }
     received_signal = 0;
     previous_int    = std::signal (SIGINT, ask_to_stop);
     previous_term   = std::signal (SIGTERM, ask_to_stop);

@@ -9,7 +9,9 @@ safely. Scenes are drawn (seeded, reproducible) from the declarations
 themselves (`cello --print-parameters json`: every entry's pattern and
 range) as mutations of the shipped scenes — one to four entries set to
 extreme but allowed values (the ends of a range, 0, 1e-300, 1e300,
-empty and huge lists, long and non-ASCII text) — and as scenes made from
+empty and huge lists, long and non-ASCII text, and text that is not text:
+bytes that are not UTF-8, control characters, a '\\' that joins the next
+line) — and as scenes made from
 scratch (random effects, integrator and field, random entries in their
 sections); the regression corpus (the cases of the issue that asked for
 this) comes first.
@@ -145,9 +147,12 @@ def draw_value(description, rng):
         n = rng.choice([lo, min(hi, lo + 1), min(hi, 3), min(hi, 64)])
         return ", ".join(draw_value(inner, rng) for _ in range(n))
     # Anything: text.
+    # (And what text must not hold: a byte that is not UTF-8, control
+    # characters C0 and C1, a '\\' that would join the next line.)
     return rng.choice(["", "x", "A, B", "ü∂ Ω", "a" * 300, "/nonexistent/path",
                        "icosahedron", "icosphere 9", "A A 1; B B 1", "nodes 0 1 2",
-                       "lowest 3 along z", "1e300", "nan"])
+                       "lowest 3 along z", "1e300", "nan", "H\udce9non", "\x1b[2Jx",
+                       "a\tb", "a\u0085b", "joined \\"])
 
 
 def mutation(rng):
@@ -185,7 +190,7 @@ def from_scratch(rng, index):
         lines.append(f"set {entry} = {value}")
     lines += ["end"] * len(open_path)
     path = os.path.join(args.output, f"scratch-{index:05d}.prm")
-    with open(path, "w") as f:
+    with open(path, "w", encoding="utf-8", errors="surrogateescape") as f:
         f.write("\n".join(lines) + "\n")
     return path, []
 
