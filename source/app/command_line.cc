@@ -152,9 +152,9 @@ namespace cello
         return;
       // What comes once per output time (frames and rows) is the output
       // interval's; the rest the checkpoints', the samples' or the cells'.
-      const double rows = e.frames * ResourceEstimate::bytes_per_statistics_row;
-      const double per_output = e.frame_bytes + e.field_frame_bytes + rows;
-      const double rest       = e.other_output_bytes - rows;
+      const double per_output =
+        e.frame_bytes + e.field_frame_bytes + e.statistics_bytes;
+      const double      rest = e.other_output_bytes;
       const std::string entry =
         per_output >= e.checkpoint_bytes && per_output >= rest
           ? "Scene/Output interval"
@@ -173,7 +173,7 @@ namespace cello
               << describe_bytes (e.field_frame_bytes);
       parts << ", checkpoints " << describe_bytes (e.checkpoint_bytes)
             << ", statistics and the rest "
-            << describe_bytes (e.other_output_bytes);
+            << describe_bytes (e.statistics_bytes + e.other_output_bytes);
       scene.values.fail (
         entry,
         "the run would write about " + describe_bytes (e.disk_bytes ()) + " (" +
@@ -258,20 +258,16 @@ namespace cello
     }
 
     void
-    check_restart_parameters (const std::string  &file,
-                              const StateArchive &checkpoint,
-                              const Scene        &scene)
+    check_restart_parameters (const std::string                        &file,
+                              const std::map<std::string, std::string> &saved,
+                              const Scene                              &scene)
     {
       std::ostringstream now;
       print_parameters (scene.schema,
                         &scene.values,
                         ParameterFormat::json,
                         now);
-      std::map<std::string, std::string> saved, current;
-      flatten_parameters (nlohmann::json::parse (
-                            checkpoint.get_text ("scene/parameters")),
-                          "",
-                          saved);
+      std::map<std::string, std::string> current;
       flatten_parameters (nlohmann::json::parse (now.str ()), "", current);
       for (const auto &[entry, value] : current)
         {
@@ -661,10 +657,11 @@ namespace cello
      * before the checkpoint's step.
      */
     void
-    check_restart_identity (const Options            &o,
-                            const StateArchive       &checkpoint,
-                            const Scene              &scene,
-                            std::vector<std::string> &notes)
+    check_restart_identity (const Options      &o,
+                            const StateArchive &checkpoint,
+                            const std::map<std::string, std::string> &saved,
+                            const Scene                              &scene,
+                            std::vector<std::string>                 &notes)
     {
       const auto is_input = [] (const InputFileRead &f) {
         return f.kind != "parameter";
@@ -710,15 +707,9 @@ namespace cello
       // The checkpoint of a run's last step, whose length and end landed
       // on its End time exactly: a longer run's step there ends at
       // step × Time step, which may differ in the last bit.
-      std::map<std::string, std::string> saved;
-      flatten_parameters (nlohmann::json::parse (
-                            checkpoint.get_text ("scene/parameters")),
-                          "",
-                          saved);
+      const auto   end = saved.find ("Scene/End time");
       const double then_end =
-        saved.count ("Scene/End time") > 0
-          ? std::strtod (saved["Scene/End time"].c_str (), nullptr)
-          : -1;
+        end != saved.end () ? std::strtod (end->second.c_str (), nullptr) : -1;
       const bool last_step_landed =
         step > 0 && time == then_end &&
         (double (step) * grid.time_step != time ||
@@ -826,8 +817,14 @@ namespace cello
                      o.restart.empty () && !o.check && !o.print_directory);
       if (!o.restart.empty ())
         {
-          check_restart_parameters (o.restart, in.checkpoint, scene);
-          check_restart_identity (o, in.checkpoint, scene, notes);
+          // Every entry of the checkpoint's run, "Section/Entry" → value.
+          std::map<std::string, std::string> saved;
+          flatten_parameters (nlohmann::json::parse (
+                                in.checkpoint.get_text ("scene/parameters")),
+                              "",
+                              saved);
+          check_restart_parameters (o.restart, saved, scene);
+          check_restart_identity (o, in.checkpoint, saved, scene, notes);
         }
       // Under mpirun every rank reads the same scene: one prints.
       for (const auto &note : notes)

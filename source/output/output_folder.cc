@@ -76,6 +76,22 @@ namespace cello
       return false;
     }
 
+    // A listed file's temporaries and, with @p itself, the file: never
+    // through a link (it may lead out of the folder).
+    void
+    remove_listed (const fs::path    &top,
+                   const std::string &relative,
+                   const bool         itself)
+    {
+      if (through_a_link (top, relative))
+        return;
+      std::error_code error;
+      if (itself)
+        fs::remove (top / relative, error);
+      for (const auto &suffix : temporary_suffixes)
+        fs::remove (top / (relative + suffix), error);
+    }
+
     std::string
     new_run_id ()
     {
@@ -247,7 +263,16 @@ namespace cello
                                const std::string &source,
                                const bool         share)
   {
-    const Survey s = survey (directory);
+    refuse_new_run (survey (directory), directory, source, share);
+  }
+
+
+  void
+  OutputFolder::refuse_new_run (const Survey      &s,
+                                const std::string &directory,
+                                const std::string &source,
+                                const bool         share)
+  {
     if (!s.exists)
       return;
     const bool earlier_cello =
@@ -281,7 +306,16 @@ namespace cello
                                const std::string &run_id,
                                const std::string &source)
   {
-    const Survey s = survey (directory);
+    refuse_restart (survey (directory), directory, run_id, source);
+  }
+
+
+  void
+  OutputFolder::refuse_restart (const Survey      &s,
+                                const std::string &directory,
+                                const std::string &run_id,
+                                const std::string &source)
+  {
     if (!s.has_manifest)
       throw InputError (source + ": '" + directory +
                         "' is not the folder of the checkpoint's run (it " +
@@ -301,24 +335,21 @@ namespace cello
                                const std::string &scene,
                                const bool         share)
   {
-    check_new_run (directory, "the output folder", share);
+    const Survey s = survey (directory);
+    refuse_new_run (s, directory, "the output folder", share);
     root                         = directory;
     const fs::path           top = root;
-    const Survey             s   = survey (directory);
     std::error_code          error;
     std::vector<std::string> folders;
     for (const auto &relative : s.listed)
       {
-        if (through_a_link (top, relative))
-          continue;
         if (relative.back () == '/')
           {
-            folders.push_back (relative);
+            if (!through_a_link (top, relative))
+              folders.push_back (relative);
             continue;
           }
-        fs::remove (top / relative, error);
-        for (const auto &suffix : temporary_suffixes)
-          fs::remove (top / (relative + suffix), error);
+        remove_listed (top, relative, true);
       }
     // The deepest first; a folder that holds anything else stays.
     std::sort (folders.begin (),
@@ -348,28 +379,24 @@ namespace cello
     const std::string                               &run_id,
     const std::function<bool (const std::string &)> &drop)
   {
-    check_restart (directory, run_id, "the output folder");
+    const Survey s = survey (directory);
+    refuse_restart (s, directory, run_id, "the output folder");
     root                   = directory;
     id                     = run_id;
     const fs::path     top = root;
-    const Survey       s   = survey (directory);
-    std::error_code    error;
     std::ostringstream kept;
     kept << first_line << "\nrun " << s.run_id << "\nscene " << s.scene << "\n";
     listed.clear ();
     for (const auto &relative : s.listed)
       {
         const bool is_folder = relative.back () == '/';
-        if (!is_folder && drop (relative) && !through_a_link (top, relative))
+        if (!is_folder && drop (relative))
           {
-            fs::remove (top / relative, error);
-            for (const auto &suffix : temporary_suffixes)
-              fs::remove (top / (relative + suffix), error);
+            remove_listed (top, relative, true);
             continue;
           }
         if (!is_folder)
-          for (const auto &suffix : temporary_suffixes)
-            fs::remove (top / (relative + suffix), error);
+          remove_listed (top, relative, false);
         listed.insert (relative);
         if (is_folder)
           kept << "folder " << relative.substr (0, relative.size () - 1)

@@ -286,10 +286,11 @@ namespace cello
         checkpoints *
         (e.nodes * ResourceEstimate::checkpoint_bytes_per_node +
          e.field_dofs * ResourceEstimate::checkpoint_bytes_per_dof);
-      // The rows, the field samples, and a failure dump (two frames and
-      // the last good state as text, ~100 B a node).
+      e.statistics_bytes =
+        e.frames * ResourceEstimate::bytes_per_statistics_row;
+      // The field samples, and a failure dump (two frames and the last
+      // good state as text, ~100 B a node).
       e.other_output_bytes =
-        e.frames * ResourceEstimate::bytes_per_statistics_row +
         4.0 * o.field_samples * o.field_samples * 60.0 +
         e.nodes * (2 * ResourceEstimate::vtp_bytes_per_node_binary + 100);
     }

@@ -133,6 +133,19 @@ namespace cello
     }
 
   private:
+    /// The checks of check_new_run and check_restart on a folder surveyed
+    /// once (the claim then works from the same survey).
+    static void
+    refuse_new_run (const Survey      &s,
+                    const std::string &directory,
+                    const std::string &source,
+                    bool               share);
+    static void
+    refuse_restart (const Survey      &s,
+                    const std::string &directory,
+                    const std::string &run_id,
+                    const std::string &source);
+
     void
     append (const std::string &line) const;
 

@@ -59,7 +59,8 @@ namespace cello
     double frame_bytes        = 0; ///< the cells' frames (VTK, HDF5)
     double field_frame_bytes  = 0; ///< the field's frames
     double checkpoint_bytes   = 0; ///< the checkpoints at once
-    double other_output_bytes = 0; ///< statistics, samples, dump
+    double statistics_bytes   = 0; ///< statistics.csv's rows
+    double other_output_bytes = 0; ///< the field samples, a failure dump
     /// Per node and frame of the cells' .vtp, by Output/VTK encoding:
     /// 161–186 B raw ('binary'), 124–173 B as text ('ascii'), 32–61 B
     /// compressed (the demo, the red cell and the aggregation scenes;
@@ -87,7 +88,7 @@ namespace cello
     disk_bytes () const
     {
       return frame_bytes + field_frame_bytes + checkpoint_bytes +
-             other_output_bytes;
+             statistics_bytes + other_output_bytes;
     }
 
     double
